@@ -1,0 +1,1 @@
+../../src/ctdem/config.schema.yaml
