@@ -2,3 +2,38 @@
 # Every key and its bounds: workflow/schemas/config.schema.yaml. Missing keys take defaults.
 sample: data/sample/sample.yaml
 results_dir: results
+
+# Stage 1 (ctdem.segment): defaults suit the sample; all keys in the schema.
+segment:
+  roi: auto                       # dark regions >= outside_min_diameter_mm are outside (255)
+  bias_correction: radial         # the sample's beam-hardening bias is radial
+  threshold_method: otsu_midpoint
+  min_aggregate_diameter_mm: 2.0
+  min_void_diameter_mm: 1.0
+
+# Stage 2 and 3 (ctdem.pack, ctdem.specimen): the sample's 50 x 60 mm field gives three discs.
+pack:
+  seed: 0
+  matrix_grading:                 # share of the solid area; linear in d inside each class
+    - {d_min_mm: 0.35, d_max_mm: 0.5, percent: 9.1}
+    - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 30.3}
+    - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+  cluster_sphere_diameter_mm: 1.0
+  mass_rule: union
+specimen:
+  diameters_mm: [25, 35, 45]
+  loading: rod
+  cmod_kind: areas
+
+# Stages 5 and 6 (ctdem.analysis, ctdem.report): fit windows and thresholds fixed so that
+# alpha and the FPZ width compare across diameters (methods in the report's Methods page).
+analysis:
+  alpha_upper: 0.9                # alpha: line through sigma in [0.6, 0.9] sigma_max after the peak
+  alpha_lower: 0.6
+  alpha_cmod_unit: permille       # sigma [MPa] against CMOD/D [per mille]
+  fpz_state: post80               # FPZ width at 0.8 P_max after the peak, as the paper
+  fpz_strip_mm: 10.0
+  strong_force_fraction: 0.5
+report:
+  size_effect_model: auto         # Bazant's law; + residual term from 4 diameters on
+  experiments_csv: null           # CSV of D_mm, sigma_MPa measured, plotted against the fit

@@ -62,5 +62,241 @@ def main(argv=None) -> int:
 # Each stage adds its own block here: a decorated _add_<verb> and the _run_<verb> it calls.
 
 
+@verb
+def _add_analyze(subparsers):
+    parser = subparsers.add_parser(
+        "analyze", help="metrics of one simulation: sim.h5 -> metrics.json (+ CSV row)",
+        description="Strength, brittleness angle, FPZ width, energy, bonds and contacts of "
+                    "one Brazilian test. Writes METRICS.json and a one-row CSV beside it.")
+    parser.add_argument("sim", metavar="SIM.h5", help="simulation file (ctdem simulate)")
+    _add_config_option(parser)
+    parser.add_argument("-o", "--output", metavar="METRICS.json", required=True)
+    parser.set_defaults(run=_run_analyze)
+
+
+def _run_analyze(args):
+    from ctdem.analysis import analyze_file
+    from ctdem.config import load_config
+
+    analyze_file(args.sim, args.output, load_config(args.config))
+
+
+@verb
+def _add_report(subparsers):
+    parser = subparsers.add_parser(
+        "report", help="size-effect report: metrics.json... -> report.pdf, tables/, figures/",
+        description="The size-effect table and fit, the paper's figures for every diameter "
+                    "and a summary of the inputs, as report.pdf, tables/*.csv, figures/*.png.")
+    parser.add_argument("metrics", metavar="METRICS.json", nargs="+",
+                        help="one per specimen (ctdem analyze)")
+    _add_config_option(parser)
+    parser.add_argument("--sims", metavar="SIM.h5", nargs="+", default=None,
+                        help="simulation files in the order of METRICS (default: the sim_file "
+                             "each metrics.json names)")
+    parser.add_argument("--figure", metavar="PNG", action="append", default=[],
+                        help="an earlier stage's figure to include (repeatable)")
+    parser.add_argument("--table", metavar="CSV", action="append", default=[],
+                        help="a small CSV summarised on the inputs page, e.g. phase fractions "
+                             "(repeatable)")
+    parser.add_argument("-o", "--output", metavar="DIR", required=True,
+                        help="folder for report.pdf, tables/ and figures/")
+    parser.set_defaults(run=_run_report)
+
+
+def _run_report(args):
+    from ctdem.config import load_config
+    from ctdem.report import make_report
+
+    make_report(args.metrics, args.output, load_config(args.config), sims=args.sims,
+                extra_figures=args.figure, input_tables=args.table)
+
+
+@verb
+def _add_segment(subparsers):
+    parser = subparsers.add_parser(
+        "segment", help="CT slice -> phase map: IMAGE -> phases.h5 (+ overlay, CSVs)",
+        description="Denoise, correct the brightness bias, classify void / matrix / aggregate, "
+                    "split touching grains and drop grains and voids below their minimum size. "
+                    "Writes PHASES.h5 and, unless given elsewhere, segment/overlay.png, "
+                    "segment/phase_fractions.csv and segment/aggregates.csv beside it.")
+    parser.add_argument("image", metavar="IMAGE",
+                        help="TIFF, PNG or PGM (8/16-bit or float; a 3-D stack with --slice)")
+    parser.add_argument("--pixel-size-mm", type=float, default=None, metavar="P",
+                        help="pixel size in mm (default: from the file's metadata)")
+    parser.add_argument("--pixel-size-assumed", action="store_true",
+                        help="record that the pixel size is an assumption, not a measurement")
+    parser.add_argument("--slice", type=int, default=None, metavar="K",
+                        help="slice index of a 3-D stack (axis 0)")
+    _add_config_option(parser)
+    parser.add_argument("-o", "--output", metavar="PHASES.h5", required=True)
+    parser.add_argument("--overlay", metavar="PNG", default=None,
+                        help="overlay figure (default: <output folder>/segment/overlay.png)")
+    parser.add_argument("--fractions", metavar="CSV", default=None,
+                        help="phase fractions (default: <output folder>/segment/phase_fractions.csv)")
+    parser.add_argument("--aggregates", metavar="CSV", default=None,
+                        help="aggregate sizes and shapes (default: <output folder>/segment/aggregates.csv)")
+    parser.set_defaults(run=_run_segment)
+
+
+def _run_segment(args):
+    from ctdem.config import load_config
+    from ctdem.segment import run_segment
+
+    run_segment(args.image, args.output, pixel_size_mm=args.pixel_size_mm,
+                slice_index=args.slice, config=load_config(args.config), overlay=args.overlay,
+                fractions=args.fractions, aggregates=args.aggregates,
+                pixel_size_is_assumption=args.pixel_size_assumed)
+
+
+@verb
+def _add_phantom(subparsers):
+    parser = subparsers.add_parser(
+        "phantom", help="synthetic CT slice with known truth (for testing segment)",
+        description="Irregular aggregates 2-14 mm, sand grains < 2 mm and micro-pores < 1 mm "
+                    "(truth: matrix), macro-voids, blur, brightness bias, rings and noise. "
+                    "Writes IMAGE (pixel size in its TIFF resolution tags) and TRUTH.h5.")
+    parser.add_argument("-o", "--output", metavar="IMAGE", required=True,
+                        help=".tif (uint8/uint16/float32), .png or .pgm (uint8/uint16)")
+    parser.add_argument("--truth", metavar="TRUTH.h5", required=True)
+    parser.add_argument("--pixel-size-mm", type=float, default=0.1, metavar="P")
+    parser.add_argument("--size-mm", type=float, nargs=2, default=(60.0, 60.0),
+                        metavar=("HEIGHT", "WIDTH"))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--dtype", choices=("uint8", "uint16", "float32"), default="uint16")
+    parser.add_argument("--disc", action="store_true",
+                        help="a cylinder's slice: a disc of material with air around it")
+    parser.add_argument("--noise", type=float, default=0.035, help="noise sigma (matrix = 0.5)")
+    parser.add_argument("--bias", type=float, default=0.12, help="brightness bias amplitude")
+    parser.add_argument("--bias-kind", choices=("radial", "planar"), default="radial")
+    parser.add_argument("--rings", type=float, default=0.03, help="ring artefact amplitude")
+    parser.add_argument("--blur-px", type=float, default=0.8, help="point-spread sigma (px)")
+    parser.set_defaults(run=_run_phantom)
+
+
+def _run_phantom(args):
+    from ctdem.phantom import make_phantom, write_phantom
+
+    phantom = make_phantom(size_mm=tuple(args.size_mm), pixel_size_mm=args.pixel_size_mm,
+                           seed=args.seed, disc=args.disc, noise=args.noise, bias=args.bias,
+                           bias_kind=args.bias_kind, rings=args.rings, blur_px=args.blur_px)
+    write_phantom(phantom, args.output, args.truth, dtype=args.dtype)
+
+
+@verb
+def _add_pack(subparsers):
+    parser = subparsers.add_parser(
+        "pack", help="phase map (or a random grading) -> assembly of spheres",
+        description="Pack rigid aggregate clusters and matrix spheres into a phase map, or "
+                    "(--random) a random 3-phase mesostructure into a disc.")
+    parser.add_argument("phases", nargs="?", metavar="PHASES.h5", help="phase map (segment)")
+    parser.add_argument("--random", action="store_true", help="random mesostructure")
+    parser.add_argument("--diameter-mm", type=float, default=None,
+                        help="disc diameter (or rectangle width) of the random mesostructure")
+    parser.add_argument("--seed", type=int, default=None, help="overrides pack.seed")
+    parser.add_argument("-o", "--output", required=True, metavar="ASSEMBLY.h5")
+    parser.add_argument("--report", metavar="FILE.json", default=None,
+                        help="write the packing report (quality figures) as JSON")
+    parser.add_argument("--figures", metavar="DIR", default=None,
+                        help="write assembly.png and grading.png into DIR")
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_pack)
+
+
+def _run_pack(args):
+    from ctdem.config import load_config
+    from ctdem.pack import run_pack, run_pack_random
+
+    config = load_config(args.config)
+    if args.random:
+        if args.phases is not None:
+            raise InputError(args.phases, None, "a phase map was given with --random",
+                             "give either PHASES.h5 or --random --diameter-mm D")
+        if args.diameter_mm is None:
+            raise InputError(None, "--diameter-mm", "missing with --random",
+                             "give the disc diameter in mm")
+        run_pack_random(args.diameter_mm * 1e-3, args.output, config, seed=args.seed,
+                        report_path=args.report, figure_dir=args.figures,
+                        source=args.config or "config")
+    else:
+        if args.phases is None:
+            raise InputError(None, "PHASES.h5", "missing", "give a phase map, or --random")
+        run_pack(args.phases, args.output, config, report_path=args.report,
+                 figure_dir=args.figures, seed=args.seed)
+
+
+@verb
+def _add_cut(subparsers):
+    parser = subparsers.add_parser(
+        "cut", help="assembly -> disc specimen with loading bodies and CMOD gauge",
+        description="Cut a disc through the clusters of an assembly and add the loading "
+                    "bodies (rod or plates) and the CMOD gauge.")
+    parser.add_argument("assembly", metavar="ASSEMBLY.h5")
+    parser.add_argument("--diameter-mm", type=float, required=True)
+    parser.add_argument("--center-mm", type=float, nargs=2, metavar=("X", "Y"), default=None,
+                        help="disc centre in the assembly (default: specimen.center_mm, or "
+                             "the field's centre)")
+    parser.add_argument("-o", "--output", required=True, metavar="SPECIMEN.h5")
+    parser.add_argument("--figure", metavar="FILE.png", default=None)
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_cut)
+
+
+def _run_cut(args):
+    from ctdem.config import load_config
+    from ctdem.specimen import run_cut
+
+    center = None if args.center_mm is None else (args.center_mm[0] * 1e-3,
+                                                  args.center_mm[1] * 1e-3)
+    run_cut(args.assembly, args.output, args.diameter_mm * 1e-3, load_config(args.config),
+            center=center, figure_path=args.figure)
+
+
+@verb
+def _add_import(subparsers):
+    parser = subparsers.add_parser(
+        "import", help="packing CSV (x_m, y_m, r_m[, phase, cluster]) -> specimen",
+        description="Build a specimen file from a packing made elsewhere (YADE, LIGGGHTS, by "
+                    "hand); rows marked load_top/load_bottom are the loading bodies.")
+    parser.add_argument("csv", metavar="PACKING.csv")
+    parser.add_argument("-o", "--output", required=True, metavar="SPECIMEN.h5")
+    parser.add_argument("--loading", choices=["rod", "plates"], default=None,
+                        help="loading bodies to generate when the CSV has none "
+                             "(default specimen.loading)")
+    parser.add_argument("--figure", metavar="FILE.png", default=None)
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_import)
+
+
+def _run_import(args):
+    from ctdem.config import load_config
+    from ctdem.specimen import run_import
+
+    run_import(args.csv, args.output, load_config(args.config), loading=args.loading,
+               figure_path=args.figure)
+
+
+@verb
+def _add_simulate(subparsers):
+    parser = subparsers.add_parser(
+        "simulate", help="specimen -> DEM Brazilian test (sim.h5)",
+        description="Bond the specimen, run the DEM Brazilian splitting test with the material "
+                    "and dem config sections, and write time series, energies, bonds and "
+                    "snapshots to SIM.h5. A checkpoint SIM.ckpt.h5 is kept beside it.")
+    parser.add_argument("specimen", metavar="SPECIMEN.h5")
+    parser.add_argument("-o", "--output", required=True, metavar="SIM.h5")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue from SIM.ckpt.h5 if it exists (bit-identical)")
+    parser.add_argument("--threads", type=int, default=None, metavar="N",
+                        help="Numba threads (default: all cores)")
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_simulate)
+
+
+def _run_simulate(args):
+    from ctdem.dem.run import simulate
+
+    simulate(args.specimen, args.output, args.config, resume=args.resume, threads=args.threads)
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

@@ -21,46 +21,647 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      roi:
+        description: >
+          Specimen region. auto - dark regions (below the void|matrix threshold) of at least
+          outside_min_diameter_mm are outside (air around a cylinder, rebar holes); circle -
+          roi_circle_mm; mask - roi_mask image; none - the whole image. Outside is labelled 255.
+        type: string
+        enum: [auto, circle, mask, none]
+        default: auto
+      roi_circle_mm:
+        description: Specimen disc [x_mm, y_mm, radius_mm], x right and y up from the image's lower-left corner (roi = circle).
+        type: [array, "null"]
+        items: {type: number, minimum: 0}
+        minItems: 3
+        maxItems: 3
+        default: null
+      roi_mask:
+        description: Image of the same size as the slice, non-zero inside the specimen (roi = mask).
+        type: [string, "null"]
+        default: null
+      outside_min_diameter_mm:
+        description: Dark regions of at least this equivalent diameter are outside the specimen, not voids (roi = auto).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 15.0
+      denoise:
+        description: Denoising filter (median is edge-preserving and fast; see ctdem.segment_filters).
+        type: string
+        enum: [median, gaussian, bilateral, none]
+        default: median
+      denoise_size_px:
+        description: Width of the denoising filter in pixels (odd).
+        type: integer
+        minimum: 1
+        maximum: 15
+        default: 3
+      bias_correction:
+        description: Smooth brightness trend fitted on the matrix and subtracted (beam hardening - radial; drift - planar).
+        type: string
+        enum: [radial, planar, none]
+        default: radial
+      bias_degree:
+        description: Degree of the radial bias polynomial in the distance to its centre.
+        type: integer
+        minimum: 1
+        maximum: 8
+        default: 4
+      bias_centre_mm:
+        description: Centre [x_mm, y_mm] of the radial bias; null fits it (stationary point of a quadratic trend).
+        type: [array, "null"]
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: null
+      threshold_method:
+        description: >
+          otsu_midpoint - three-class Otsu, each threshold then moved to the midpoint of the
+          modes of the two classes it separates (the half-height of a blurred edge); otsu - plain.
+        type: string
+        enum: [otsu_midpoint, otsu]
+        default: otsu_midpoint
+      thresholds:
+        description: Given thresholds [void|matrix, matrix|aggregate] in grey values of the bias-corrected image (the input's scale); null computes them.
+        type: [array, "null"]
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: null
+      histogram_bins:
+        description: Histogram bins for the thresholds (16-bit data is binned, not used at full depth).
+        type: integer
+        minimum: 16
+        maximum: 65536
+        default: 256
+      opening_radius_mm:
+        description: Radius of the disc each phase mask is opened with (removes speckle and thin bridges); 0 skips.
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.2
+      split_touching:
+        description: Split touching aggregates by a distance-transform watershed.
+        type: boolean
+        default: true
+      split_depth_mm:
+        description: A neck at least this much narrower (distance-transform height) than both grains it joins is cut.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.3
+      min_aggregate_diameter_mm:
+        description: Aggregates of a smaller equivalent diameter belong to the matrix (the paper - 2 mm).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 2.0
+      min_void_diameter_mm:
+        description: Voids of a smaller equivalent diameter belong to the matrix (the paper - 1 mm).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 1.0
 
   pack:
     description: Stage 2, phase map (or a random grading) to a packing of spheres (ctdem.pack).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      seed:
+        description: Seed of the random radii; the same seed gives the same packing.
+        type: integer
+        minimum: 0
+        default: 0
+      matrix_grading:
+        description: >
+          Sieve curve of the matrix spheres, one class per item; percent = share of the
+          solid area, linear in d inside a class; the percents must sum to 100.
+          Default the paper's 0.35-2 mm cement matrix (a linear sieve curve).
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [d_min_mm, d_max_mm, percent]
+          properties:
+            d_min_mm: {type: number, exclusiveMinimum: 0, description: Smallest diameter of the class.}
+            d_max_mm: {type: number, exclusiveMinimum: 0, description: Largest diameter of the class.}
+            percent: {type: number, minimum: 0, maximum: 100, description: Share of the solid area.}
+        default:
+          - {d_min_mm: 0.35, d_max_mm: 0.5, percent: 9.1}
+          - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 30.3}
+          - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+      cluster_sphere_diameter_mm:
+        description: Diameter of the spheres that make up an aggregate cluster.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 1.0
+      mass_rule:
+        description: >
+          Cluster mass and inertia; union = the union of the member spheres integrated
+          numerically (overlaps counted once); yade_sum = sum of members with the parallel
+          axis term, as YADE's clumps.
+        type: string
+        enum: [union, yade_sum]
+        default: union
+      union_resolution:
+        description: Grid spacing of the union integration, as a fraction of the member radius.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+      density_kg_m3:
+        description: Density of every sphere (3-D spheres, m = rho 4/3 pi r^3).
+        type: number
+        exclusiveMinimum: 0
+        default: 2600
+      thickness_mm:
+        description: Out-of-plane length L of the model (sigma = 2P/(pi D L)); null = the mean diameter of the free spheres.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      bond_tolerance:
+        description: >
+          Two spheres count as a contact (coordination, and the hint stored for the solver's
+          bonds) when their centre distance is below (1 + bond_tolerance)(r_i + r_j).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.25
+      boundary_tolerance_mm:
+        description: How far a matrix sphere may cross an aggregate, void or outside boundary.
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.05
+      random:
+        description: Random 3-phase mesostructure (paper Sect. 8), used by `ctdem pack --random`.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          shape:
+            description: Domain filled, a disc of the given diameter or a rectangle.
+            type: string
+            enum: [disc, rectangle]
+            default: disc
+          height_mm:
+            description: Height of the rectangle (shape rectangle only).
+            type: number
+            exclusiveMinimum: 0
+            default: 100
+          aggregate_min_diameter_mm:
+            description: Spheres of this diameter and more are aggregates (ITZ contacts).
+            type: number
+            exclusiveMinimum: 0
+            default: 2.0
+          bond_tolerance:
+            description: >
+              pack.bond_tolerance for the random mesostructure, whose small spheres around
+              large aggregates touch more neighbours (0.16 gives the paper's coordination).
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.16
+          grading:
+            description: >
+              Sieve curve of all spheres (area shares, linear in d inside a class). Default:
+              the paper's 50 % aggregates 2-12 mm with a 0.1-2 mm matrix on a linear sieve
+              curve, which gives the paper's sphere counts (the paper's literal 20 % in
+              0.1-0.125 mm would need about 6 times as many spheres; see README).
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [d_min_mm, d_max_mm, percent]
+              properties:
+                d_min_mm: {type: number, exclusiveMinimum: 0, description: Smallest diameter of the class.}
+                d_max_mm: {type: number, exclusiveMinimum: 0, description: Largest diameter of the class.}
+                percent: {type: number, minimum: 0, maximum: 100, description: Share of the solid area.}
+            default:
+              - {d_min_mm: 0.1, d_max_mm: 0.125, percent: 0.7}
+              - {d_min_mm: 0.125, d_max_mm: 2.0, percent: 49.3}
+              - {d_min_mm: 2.0, d_max_mm: 12.0, percent: 50.0}
 
   specimen:
     description: Stage 3, discs cut from the assembly, loading bodies and CMOD gauge (ctdem.specimen).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      diameters_mm:
+        description: Disc diameters cut from the one assembly, one specimen (and job) each.
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [25, 35, 45]
+      center_mm:
+        description: Centre of the discs in the assembly's coordinates; null = centre of the field.
+        type: [array, "null"]
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: null
+      loading:
+        description: Loading bodies, rod = one stiff sphere top and bottom (Sect. 4), plates = rows of stiff spheres of width b (Sect. 8).
+        type: string
+        enum: [rod, plates]
+        default: rod
+      rod_radius_mm:
+        description: Radius of the rod sphere; null = 5 D (as the YADE reference, 0.25 m for D = 50 mm).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      plate_width_fraction:
+        description: Plate width b as a fraction of D (the paper, b = D/6).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.16666666666666666
+      plate_sphere_diameter_mm:
+        description: Diameter of the spheres that make up a plate.
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      stiffness_factor:
+        description: E of the loading bodies over E of the matrix (stored for the solver).
+        type: number
+        exclusiveMinimum: 0
+        default: 10
+      cmod_kind:
+        description: CMOD gauge, areas = two 5 x 15 mm areas 40 mm apart (Sect. 4), spheres = two spheres 65 mm apart (Sect. 8); scaled down for small discs.
+        type: string
+        enum: [areas, spheres]
+        default: areas
+      cmod_gauge_mm:
+        description: Distance between the gauge points; null = 40 mm (areas) or 65 mm (spheres).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      cmod_area_mm:
+        description: Width (x) and height (y) of each gauge area (areas only), scaled with the gauge length.
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 2
+        maxItems: 2
+        default: [5, 15]
+      cmod_max_fraction:
+        description: The gauge length is at most this fraction of D (smaller discs get a scaled gauge).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.8
+      thickness_mm:
+        description: Out-of-plane length L; null = the assembly's (for `ctdem import`, the mean sphere diameter).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
 
   material:
     description: Contact law parameters per phase (ctdem.dem); changing them never re-packs.
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      stiffness_rule:
+        description: >
+          pair - the paper's kn = E_pair 2RaRb/(Ra+Rb), ks = nu kn with E_pair the matrix modulus
+          for matrix-matrix and the ITZ modulus for aggregate-matrix contacts; yade - YADE's
+          per-material harmonic rule (aggregate E = 1/(2/E_itz - 1/E_matrix), physics-spec 8.4).
+        type: string
+        enum: [pair, yade]
+        default: pair
+      matrix_E_GPa:
+        description: Contact modulus E_c of matrix-matrix contacts (paper CT series 15 GPa).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 15.0
+      itz_E_GPa:
+        description: Contact modulus of aggregate-matrix (ITZ) contacts (paper 12 GPa).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 12.0
+      nu:
+        description: Ratio ks/kn of every contact (the paper's nu_c; YADE's poisson).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.2
+      matrix_T_MPa:
+        description: Tensile bond strength T of the matrix; bond capacity T min(R)^2 (paper 25 MPa).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 25.0
+      matrix_C_MPa:
+        description: Shear cohesion C of the matrix; bond capacity C min(R)^2 (paper 140 MPa).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 140.0
+      itz_T_MPa:
+        description: Tensile bond strength of the ITZ (paper 20 MPa).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 20.0
+      itz_C_MPa:
+        description: Shear cohesion of the ITZ (paper 112 MPa).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 112.0
+      friction_deg:
+        description: Inter-particle friction angle mu of every contact (paper 18 deg).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 90
+        default: 18.0
+      density_kg_m3:
+        description: Density of the spheres (3D spheres, m = rho 4/3 pi r^3; paper 2600).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100000
+        default: 2600.0
+      bond_tolerance:
+        description: Pairs with centre distance <= bond_tolerance (Ra + Rb) are bonded before step 0.
+        type: number
+        minimum: 0.5
+        maximum: 2.0
+        default: 1.0
+      loading_stiffness_factor:
+        description: E of the loading bodies / matrix E; null takes the specimen file's /loading attribute.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: null
 
   dem:
     description: Stage 4, numerics and loading of the Brazilian test (ctdem.dem).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      control:
+        description: >
+          cmod - a servo moves the top body so that CMOD grows at cmod_rate_m_s (it may move the
+          top back up, following snap-back); velocity - the top body moves down at velocity_m_s.
+        type: string
+        enum: [cmod, velocity]
+        default: cmod
+      velocity_m_s:
+        description: Downward speed of the top loading body under velocity control.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.02
+      cmod_rate_m_s:
+        description: Rate of CMOD growth under CMOD control.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.005
+      cmod_gain_per_s:
+        description: Gain of the CMOD servo, top speed = gain x (target CMOD - CMOD).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+9
+        default: 20000.0
+      servo_max_velocity_m_s:
+        description: Largest top speed (either way) the CMOD servo may command.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.1
+      damping:
+        description: Local non-viscous damping alpha_d (paper 0.08).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.08
+      dt_s:
+        description: Fixed time step (paper 1e-8 s); null - dt_safety x the critical step.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1
+        default: null
+      dt_safety:
+        description: Time step as a fraction of the global-stiffness critical step.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.8
+      dt_include_kr:
+        description: Include YADE's kr rotational stiffness term in the critical-step estimate (as YADE).
+        type: boolean
+        default: true
+      skin_factor:
+        description: Neighbour-list skin as a fraction of the mean specimen radius.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 5
+        default: 0.2
+      yade_compat:
+        description: >
+          Reproduce YADE exactly - a broken contact is removed at un < u0 and re-contacts fresh
+          from u0 = 0; damping energy is booked on driven bodies too, and shear-break energy as
+          YADE's shearDissip plus an untracked rest. false - the broken contact keeps u0
+          (Fn = kn max(0, un - u0)) until the spheres separate.
+        type: boolean
+        default: false
+      cluster_damping:
+        description: second_order - damping as for spheres (YADE >= 2018-04); first_order - pre-2018 torque damping.
+        type: string
+        enum: [second_order, first_order]
+        default: second_order
+      stop_fraction:
+        description: Stop when P falls below this fraction of P_max after the peak.
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.3
+      max_cmod_mm:
+        description: Stop when CMOD reaches this (null - no limit).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: null
+      max_displacement_mm:
+        description: Stop when the top body has moved down this much (null - no limit).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: null
+      max_steps:
+        description: Stop after this many steps whatever happens.
+        type: integer
+        minimum: 1
+        maximum: 100000000000
+        default: 20000000
+      output_every_steps:
+        description: Steps between two rows of the time series.
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 500
+      progress_every_steps:
+        description: Steps between two progress lines in the log.
+        type: integer
+        minimum: 1
+        maximum: 1000000000
+        default: 50000
+      checkpoint_every_steps:
+        description: Steps between two checkpoints (also written on every stop).
+        type: integer
+        minimum: 1
+        maximum: 100000000000
+        default: 1000000
+      band_width_mm:
+        description: Width of the fractured band |x| < w/2 of the band/rest energy split (paper 4 mm).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 4.0
+      residual_limit:
+        description: Stop (with a checkpoint) when |W - sum of energies| exceeds this fraction of W.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.1
+      parallel_min_particles:
+        description: Scenes with fewer particles run the serial kernels (parallel ones do not pay below).
+        type: integer
+        minimum: 0
+        maximum: 1000000000
+        default: 4000
 
   analysis:
     description: Stage 5, metrics from a simulation (ctdem.analysis).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      thickness_mm:
+        description: >
+          Out-of-plane length L in sigma = 2 P / (pi D L), mm; null takes the specimen's
+          thickness_m from sim.h5.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      alpha_upper:
+        description: >
+          Upper end of the fit window of the brittleness angle alpha (initial softening branch
+          of sigma against CMOD/D), as a fraction of sigma_max.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.9
+      alpha_lower:
+        description: Lower end of the alpha fit window, as a fraction of sigma_max (< alpha_upper).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.6
+      alpha_cmod_unit:
+        description: >
+          Unit of CMOD/D on the abscissa of the alpha fit (sigma in MPa); alpha depends on it,
+          so compare alphas only with the same unit.
+        type: string
+        enum: [permille, percent]
+        default: permille
+      snap_back_tolerance:
+        description: >
+          Smallest fall-back of the top displacement v after the peak, while CMOD grows, that
+          flags a snap-back, as a fraction of the largest v.
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.005
+      fpz_state:
+        description: Snapshot the FPZ width is measured at (the paper used 0.8 P_max after the peak).
+        type: string
+        enum: [pre80, peak, post80, end]
+        default: post80
+      fpz_strip_mm:
+        description: Height of the mid-height strip for the FPZ width and the crack displacements, mm.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 10.0
+      fpz_bin_mm:
+        description: Grid step of the search for the FPZ centre and width (refined ten times finer), mm.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.5
+      fpz_threshold:
+        description: >
+          The FPZ is the ramp of a least-squares fit ux = a + b x + c y + J ramp((x - xc) / w)
+          over the mid-height strip; the jump counts only if it explains at least this share
+          of the variance the uniform part leaves (else the width is NaN: no localized zone).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.5
+      fpz_quantile:
+        description: >
+          Cross-check: the broken-bond band width is the q to 1-q spread of the x of the broken
+          bonds' midpoints in the mid-height strip, divided by 1 - 2q.
+        type: number
+        minimum: 0
+        exclusiveMaximum: 0.5
+        default: 0.05
+      strong_force_fraction:
+        description: A normal force is strong above this fraction of the largest of its sign.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.5
+      curve_points:
+        description: Samples of the sigma-v/D and P-CMOD curves kept in metrics.json.
+        type: integer
+        minimum: 10
+        maximum: 100000
+        default: 400
 
   report:
     description: Stage 6, the size-effect report (ctdem.report).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      size_effect_model:
+        description: >
+          Size-effect law fitted to sigma_max(D): bazant = B f_t / sqrt(1 + D/D0);
+          bazant_residual adds a constant sigma_r (the large-size asymptote); auto takes
+          bazant_residual from 4 diameters on, bazant below.
+        type: string
+        enum: [auto, bazant, bazant_residual]
+        default: auto
+      experiments_csv:
+        description: >
+          Optional CSV of measured strengths (columns D_mm, sigma_MPa) plotted against the
+          simulated size effect; null for none.
+        type: [string, "null"]
+        default: null
+      magnification:
+        description: >
+          Displacement magnification of the deformed-specimen figures; null picks one that
+          shows the largest displacement as 4 % of D.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      dpi:
+        description: Resolution of the PNG figures, dots per inch.
+        type: integer
+        minimum: 50
+        maximum: 600
+        default: 150

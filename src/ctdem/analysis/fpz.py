@@ -1,0 +1,178 @@
+"""Fracture process zone: width from the displacement jump at mid-height, crack displacements.
+
+Method (the same words are in the report and in the config schema):
+
+1. Take the specimen particles whose initial centre lies in the horizontal strip
+   ``|y0| < strip/2`` at mid-height and inside the central ``1 - 2 edge`` part of the
+   chord (the circumference is left out).
+2. Fit their horizontal displacement by least squares with a uniform deformation plus a
+   smeared jump: ``ux = a + b x + c y + J/2 * clip(2 (x - xc) / w, -1, 1)``.  The ramp
+   centre ``xc`` and width ``w`` are searched coarse to fine (centres every D/100 and 24
+   geometric widths from one bin to D/4, then ``bin`` steps around the best, then a
+   tenth of a bin); ``a, b, c, J`` are linear.  ``w`` is the FPZ width, ``J`` the crack opening across it.
+3. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
+   variance left by the uniform part alone, and ``w`` stays below D/4 (the search bound);
+   otherwise the width is NaN (no localized zone).
+
+The crack opening (normal, omega) and sliding (tangential, delta) at any state are the
+jumps ``J`` of ux and of uy fitted with the same basis and the zone (``xc``, ``w``) found
+at the FPZ state.  The broken-bond band is the width between the ``q`` and ``1 - q``
+quantiles of the x of the broken bonds' midpoints in the same strip, divided by
+``1 - 2 q`` (exact for a uniform band).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["ramp_basis", "fit_jump", "fpz_from_jump", "crack_displacements",
+           "broken_bond_band"]
+
+
+def ramp_basis(x, xc, w):
+    """``clip(2 (x - xc) / w, -1, 1) / 2``: a unit jump smeared linearly over width w."""
+    return 0.5 * np.clip(2.0 * (np.asarray(x) - xc) / w, -1.0, 1.0)
+
+
+def fit_jump(x, y, u, xc, w):
+    """Least-squares ``u = a + b x + c y + J ramp(x; xc, w)``.
+
+    Returns
+    -------
+    jump : float
+        J (same unit as u).
+    sse : float
+        Sum of squared residuals.
+    """
+    A = np.column_stack([np.ones_like(x), x, y, ramp_basis(x, xc, w)])
+    coef, *_ = np.linalg.lstsq(A, u, rcond=None)
+    resid = u - A @ coef
+    return float(coef[3]), float(resid @ resid)
+
+
+def _grid_search(x, y, u, centres, widths):
+    """Best (sse, xc, w, J) over a grid, vectorised over the centres."""
+    base = np.column_stack([np.ones_like(x), x, y])
+    # Project u and every ramp column on the orthogonal complement of the uniform part.
+    q, _ = np.linalg.qr(base)
+    u_perp = u - q @ (q.T @ u)
+    best = (np.inf, math.nan, math.nan, math.nan)
+    for w in widths:
+        R = ramp_basis(x[:, None], centres[None, :], w)          # (n, m)
+        R_perp = R - q @ (q.T @ R)
+        rr = np.einsum("ij,ij->j", R_perp, R_perp)
+        ur = u_perp @ R_perp
+        ok = rr > 1e-30 * max(float(rr.max()), 1e-300)
+        jump = np.where(ok, ur / np.where(ok, rr, 1.0), 0.0)
+        sse = float(u_perp @ u_perp) - np.where(ok, ur * jump, 0.0)
+        k = int(np.argmin(sse))
+        if sse[k] < best[0]:
+            best = (float(sse[k]), float(centres[k]), float(w), float(jump[k]))
+    return best, float(u_perp @ u_perp)
+
+
+def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge=0.05):
+    """Width of the localized zone from the jump of ux across mid-height.
+
+    Parameters
+    ----------
+    x0, y0 : (N,) array_like
+        Initial particle centres (m), disc centre at (0, 0).
+    ux : (N,) array_like
+        Horizontal displacement (m) at the state analysed.
+    diameter_m : float
+        D (m).
+    strip_m, bin_m : float
+        Height of the mid-height strip and grid step of the search (m).
+    threshold : float
+        Least share of the non-uniform variance the jump must explain.
+    edge : float
+        Fraction of the chord left out at each end.
+
+    Returns
+    -------
+    dict
+        ``width_m``, ``centre_m``, ``left_m``, ``right_m``, ``jump_m``, ``explained``
+        (share of the variance), ``particles`` (in the strip); NaN width when no jump
+        is found.
+    """
+    x0, y0, ux = (np.asarray(a, dtype=float) for a in (x0, y0, ux))
+    half = 0.5 * diameter_m * (1.0 - 2.0 * edge)
+    sel = (np.abs(y0) < 0.5 * strip_m) & (np.abs(x0) <= half)
+    out = {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan, "right_m": math.nan,
+           "jump_m": math.nan, "explained": math.nan, "particles": int(sel.sum())}
+    if sel.sum() < 8:
+        return out
+    x, y, u = x0[sel], y0[sel], ux[sel]
+    # Coarse to fine: centres every D/100 and 24 geometric widths, then the bin grid around
+    # the best, then a tenth of a bin.
+    coarse = max(bin_m, diameter_m / 100.0)
+    w_max = 0.25 * diameter_m
+    widths = np.unique(np.r_[np.geomspace(bin_m, w_max, 24), w_max])
+    (sse, xc, w, jump), total = _grid_search(x, y, u, np.arange(-half, half + 0.5 * coarse,
+                                                                coarse), widths)
+    at_bound = w >= w_max
+    k = int(np.searchsorted(widths, w))
+    hi_w = widths[min(k + 1, widths.size - 1)]
+    (sse, xc, w, jump), _ = _grid_search(
+        x, y, u, np.arange(xc - 2 * coarse, xc + 2 * coarse + 0.5 * bin_m, bin_m),
+        np.arange(bin_m, hi_w + 0.5 * bin_m, bin_m))
+    fine = bin_m / 10.0
+    (sse, xc, w, jump), _ = _grid_search(
+        x, y, u, np.arange(xc - bin_m, xc + bin_m + 0.5 * fine, fine),
+        np.arange(max(w - bin_m, fine), w + bin_m + 0.5 * fine, fine))
+    explained = 1.0 - sse / total if total > 0 else 0.0
+    out.update({"explained": float(explained), "jump_m": jump, "centre_m": xc})
+    # A ramp as wide as the search allows is a smooth non-uniform field, not a localized zone.
+    if jump > 0 and explained >= threshold and not at_bound:
+        out.update({"width_m": w, "left_m": xc - 0.5 * w, "right_m": xc + 0.5 * w})
+    return out
+
+
+def crack_displacements(x0, y0, ux, uy, *, centre_m, width_m, strip_m):
+    """Crack opening and sliding at mid-height across a known zone.
+
+    Returns
+    -------
+    dict
+        ``normal_m`` (jump of ux), ``tangential_m`` (jump of uy) across the zone;
+        NaN when the strip holds fewer than 8 particles.
+    """
+    x0, y0, ux, uy = (np.asarray(a, dtype=float) for a in (x0, y0, ux, uy))
+    sel = np.abs(y0) < 0.5 * strip_m
+    if sel.sum() < 8 or not math.isfinite(width_m):
+        return {"normal_m": math.nan, "tangential_m": math.nan}
+    normal, _ = fit_jump(x0[sel], y0[sel], ux[sel], centre_m, width_m)
+    tangential, _ = fit_jump(x0[sel], y0[sel], uy[sel], centre_m, width_m)
+    return {"normal_m": normal, "tangential_m": tangential}
+
+
+def broken_bond_band(mid_x, mid_y, *, strip_m, q=0.05, min_bonds=5):
+    """Width of the band holding the broken bonds at mid-height.
+
+    Parameters
+    ----------
+    mid_x, mid_y : (B,) array_like
+        Initial midpoints of the broken bonds (m).
+    strip_m : float
+        Height of the mid-height strip (m).
+    q : float
+        Quantile (the width is the q to 1-q spread divided by 1 - 2q).
+    min_bonds : int
+        Fewer broken bonds in the strip give NaN.
+
+    Returns
+    -------
+    dict
+        ``width_m``, ``centre_m``, ``bonds`` (in the strip).
+    """
+    mid_x = np.asarray(mid_x, dtype=float)
+    sel = np.abs(np.asarray(mid_y, dtype=float)) < 0.5 * strip_m
+    n = int(sel.sum())
+    if n < min_bonds:
+        return {"width_m": math.nan, "centre_m": math.nan, "bonds": n}
+    lo, hi = np.quantile(mid_x[sel], [q, 1.0 - q])
+    return {"width_m": float((hi - lo) / (1.0 - 2.0 * q)), "centre_m": float(np.median(mid_x[sel])),
+            "bonds": n}

@@ -1,0 +1,234 @@
+"""Numba kernels of contact detection: cell grid, pair lists, merge, CSR.
+
+Pairs are ``(i, j)`` with ``i < j``, sorted by the key ``i * n + j``.  Specimen
+particles (kinds 0 and 1) are binned in a cell grid; loading bodies (kinds 2 and 3,
+few and possibly huge) are tested against every specimen particle.  Members of
+one cluster never interact, nor do two loading bodies.
+"""
+
+import numpy as np
+from numba import njit
+
+__all__ = ["find_pairs", "merge_lists", "build_csr", "pair_properties"]
+
+
+@njit(cache=True)
+def _may_interact(i, j, kind, cluster):
+    if kind[i] >= 2 and kind[j] >= 2:
+        return False
+    if cluster[i] >= 0 and cluster[i] == cluster[j]:
+        return False
+    return True
+
+
+@njit(cache=True)
+def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
+    """Pairs with ``|d| <= factor (ri + rj) + pad``, sorted by ``i * n + j``.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        int64 arrays ``i`` and ``j``.
+    """
+    n = x.shape[0]
+    spec = np.zeros(n, dtype=np.bool_)
+    rmax = 0.0
+    xmin = np.inf
+    ymin = np.inf
+    xmax = -np.inf
+    ymax = -np.inf
+    for p in range(n):
+        if kind[p] < 2:
+            spec[p] = True
+            rmax = max(rmax, r[p])
+            xmin = min(xmin, x[p])
+            ymin = min(ymin, y[p])
+            xmax = max(xmax, x[p])
+            ymax = max(ymax, y[p])
+    h = max(factor * 2.0 * rmax + pad, 1e-12)
+    if xmin > xmax:
+        xmin = 0.0
+        xmax = 0.0
+        ymin = 0.0
+        ymax = 0.0
+    ncx = int((xmax - xmin) / h) + 1
+    ncy = int((ymax - ymin) / h) + 1
+    ncell = ncx * ncy
+    cell = np.full(n, -1, dtype=np.int64)
+    count = np.zeros(ncell + 1, dtype=np.int64)
+    for p in range(n):
+        if spec[p]:
+            cx = int((x[p] - xmin) / h)
+            cy = int((y[p] - ymin) / h)
+            cell[p] = cy * ncx + cx
+            count[cell[p] + 1] += 1
+    for q in range(ncell):
+        count[q + 1] += count[q]
+    fill = count[:-1].copy()
+    members = np.empty(max(count[ncell], 1), dtype=np.int64)
+    for p in range(n):
+        if spec[p]:
+            members[fill[cell[p]]] = p
+            fill[cell[p]] += 1
+    # two passes: count, then fill
+    out_i = np.empty(0, dtype=np.int64)
+    out_j = np.empty(0, dtype=np.int64)
+    for rep in range(2):
+        npair = 0
+        for p in range(n):
+            if spec[p]:
+                cx = int((x[p] - xmin) / h)
+                cy = int((y[p] - ymin) / h)
+                for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                    for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                        q = gy * ncx + gx
+                        for e in range(count[q], count[q + 1]):
+                            o = members[e]
+                            if o <= p or not _may_interact(p, o, kind, cluster):
+                                continue
+                            dx = x[o] - x[p]
+                            dy = y[o] - y[p]
+                            lim = factor * (r[p] + r[o]) + pad
+                            if dx * dx + dy * dy <= lim * lim:
+                                if rep == 1:
+                                    out_i[npair] = p
+                                    out_j[npair] = o
+                                npair += 1
+            else:
+                for o in range(n):
+                    if o == p or not spec[o] or not _may_interact(p, o, kind, cluster):
+                        continue
+                    dx = x[o] - x[p]
+                    dy = y[o] - y[p]
+                    lim = factor * (r[p] + r[o]) + pad
+                    if dx * dx + dy * dy <= lim * lim:
+                        if rep == 1:
+                            out_i[npair] = min(p, o)
+                            out_j[npair] = max(p, o)
+                        npair += 1
+        if rep == 0:
+            out_i = np.empty(npair, dtype=np.int64)
+            out_j = np.empty(npair, dtype=np.int64)
+    key = out_i * n + out_j
+    order = np.argsort(key, kind="mergesort")
+    ki = out_i[order]
+    kj = out_j[order]
+    # a loader pair is found twice (from both sides only if both were loaders: excluded),
+    # so keys are unique; keep the guard anyway
+    keep = np.ones(ki.shape[0], dtype=np.bool_)
+    for e in range(1, ki.shape[0]):
+        if ki[e] == ki[e - 1] and kj[e] == kj[e - 1]:
+            keep[e] = False
+    return ki[keep], kj[keep]
+
+
+@njit(cache=True)
+def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
+    """Union of the real interactions of the old list and the pairs of the new list.
+
+    Returns
+    -------
+    (ndarray, ndarray, ndarray)
+        ``i``, ``j`` of the merged, sorted list and ``src``: the index of the row in the old
+        list each merged row comes from (-1 for a new candidate).
+    """
+    no = old_i.shape[0]
+    nn = new_i.shape[0]
+    cap = no + nn
+    mi = np.empty(cap, dtype=np.int64)
+    mj = np.empty(cap, dtype=np.int64)
+    src = np.empty(cap, dtype=np.int64)
+    a = 0
+    b = 0
+    m = 0
+    while a < no or b < nn:
+        ka = old_i[a] * n + old_j[a] if a < no else -1
+        kb = new_i[b] * n + new_j[b] if b < nn else -1
+        if b >= nn or (a < no and ka < kb):
+            if old_state[a] == 1:
+                mi[m] = old_i[a]
+                mj[m] = old_j[a]
+                src[m] = a
+                m += 1
+            a += 1
+        elif a >= no or kb < ka:
+            mi[m] = new_i[b]
+            mj[m] = new_j[b]
+            src[m] = -1
+            m += 1
+            b += 1
+        else:
+            mi[m] = old_i[a]
+            mj[m] = old_j[a]
+            src[m] = a
+            m += 1
+            a += 1
+            b += 1
+    return mi[:m].copy(), mj[:m].copy(), src[:m].copy()
+
+
+@njit(cache=True)
+def build_csr(n, ci, cj):  # pragma: no cover
+    """Per particle, the interactions it takes part in, in ascending interaction index."""
+    start = np.zeros(n + 1, dtype=np.int64)
+    for k in range(ci.shape[0]):
+        start[ci[k] + 1] += 1
+        start[cj[k] + 1] += 1
+    for p in range(n):
+        start[p + 1] += start[p]
+    fill = start[:-1].copy()
+    lst = np.empty(start[n], dtype=np.int64)
+    for k in range(ci.shape[0]):
+        lst[fill[ci[k]]] = k
+        fill[ci[k]] += 1
+        lst[fill[cj[k]]] = k
+        fill[cj[k]] += 1
+    return start, lst
+
+
+@njit(cache=True)
+def pair_properties(ci, cj, r, mat, rule, e_mat, nu_mat, e_pair, nu_pair, t_mat, c_mat,
+                    t_pair, c_pair, tanphi_pair):  # pragma: no cover
+    """Stiffness, strengths and friction of each pair (physics-spec 1 and 8.4).
+
+    ``rule`` 0 = ``pair`` (``kn = E_pair 2 ra rb/(ra + rb)``, ``ks = nu kn``, strengths from the
+    pair tables times ``min(r)^2``), 1 = ``yade`` (harmonic per-material rule, evaluated left to
+    right as YADE does; strengths ``min(T) min(r)^2``).
+
+    Returns
+    -------
+    kn, ks, an, as_, tanphi : ndarray
+    """
+    nc = ci.shape[0]
+    kn = np.empty(nc)
+    ks = np.empty(nc)
+    an = np.empty(nc)
+    as_ = np.empty(nc)
+    tp = np.empty(nc)
+    for k in range(nc):
+        i = ci[k]
+        j = cj[k]
+        ra = r[i]
+        rb = r[j]
+        ma = mat[i]
+        mb = mat[j]
+        rmin = min(ra, rb)
+        if rule == 0:
+            kn[k] = e_pair[ma, mb] * 2.0 * ra * rb / (ra + rb)
+            ks[k] = nu_pair[ma, mb] * kn[k]
+            an[k] = t_pair[ma, mb] * rmin * rmin
+            as_[k] = c_pair[ma, mb] * rmin * rmin
+        else:
+            ea = e_mat[ma]
+            eb = e_mat[mb]
+            kn[k] = 2.0 * ea * ra * eb * rb / (ea * ra + eb * rb)
+            va = nu_mat[ma]
+            vb = nu_mat[mb]
+            if va != 0.0 and vb != 0.0:
+                ks[k] = 2.0 * ea * ra * va * eb * rb * vb / (ea * ra * va + eb * rb * vb)
+            else:
+                ks[k] = 0.0
+            an[k] = min(t_mat[ma], t_mat[mb]) * rmin * rmin
+            as_[k] = min(c_mat[ma], c_mat[mb]) * rmin * rmin
+        tp[k] = tanphi_pair[ma, mb]
+    return kn, ks, an, as_, tp

@@ -1,0 +1,196 @@
+"""Numba kernels of the motion integration (physics-spec.md section 4, 8.8).
+
+Per particle: gather the per-interaction forces through the CSR list of its
+interactions (ascending interaction index: a fixed order, so the sums are the same
+bits for any thread count), then the leapfrog of YADE's NewtonIntegrator with local
+damping ``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and
+theta.  Particle kinds: 0 free, 1 cluster member (forces gathered only; the
+cluster kernel moves it), 2 top loading body, 3 bottom loading body (prescribed
+velocity).
+
+Accumulator columns (``acc[chunk, col]``): 8/9 damping dissipation (band/rest),
+10/11 kinetic energy (band/rest), 12 external work, 13 P (force of the specimen on
+the top body, +y), 14 max squared displacement since the last neighbour-list
+build, 15 force of the specimen on the bottom body (-y).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = ["integrate_serial", "integrate_parallel", "integrate_clusters"]
+
+
+@njit(cache=True, inline="always")
+def _sgn(v):
+    if v > 0.0:
+        return 1.0
+    if v < 0.0:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True)
+def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+                     x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                     dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+    n = x.shape[0]
+    lo = (n * c) // nchunk
+    hi = (n * (c + 1)) // nchunk
+    for p in range(lo, hi):
+        sfx = 0.0
+        sfy = 0.0
+        stq = 0.0
+        for e in range(p_start[p], p_start[p + 1]):
+            k = p_list[e]
+            if ci[k] == p:
+                sfx -= ofx[k]
+                sfy -= ofy[k]
+                stq += oti[k]
+            else:
+                sfx += ofx[k]
+                sfy += ofy[k]
+                stq += otj[k]
+        fx[p] = sfx
+        fy[p] = sfy
+        tq[p] = stq
+        kd = kind[p]
+        reg = 0 if abs(x[p]) < band_half else 1
+        if kd == 0:
+            mp = m[p]
+            ip = inertia[p]
+            vx0 = vx[p]
+            vy0 = vy[p]
+            w0 = w[p]
+            ax = sfx / mp
+            ay = sfy / mp
+            aw = stq / ip
+            gx = 1.0 - lam * _sgn(ax * (vx0 + (0.5 * dt) * ax))
+            gy = 1.0 - lam * _sgn(ay * (vy0 + (0.5 * dt) * ay))
+            gw = 1.0 - lam * _sgn(aw * (w0 + (0.5 * dt) * aw))
+            vx1 = vx0 + dt * (ax * gx)
+            vy1 = vy0 + dt * (ay * gy)
+            w1 = w0 + dt * (aw * gw)
+            if yade_compat:
+                acc[c, 8 + reg] += lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy)
+                                               + abs(w0) * abs(stq))
+            else:
+                # work of the damping force -F (1 - g) over the step, at v_avg
+                acc[c, 8 + reg] += dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
+                                         + (1.0 - gy) * sfy * 0.5 * (vy0 + vy1)
+                                         + (1.0 - gw) * stq * 0.5 * (w0 + w1))
+            acc[c, 10 + reg] += 0.5 * mp * (vx0 * vx1 + vy0 * vy1) + 0.5 * ip * (w0 * w1)
+            vx[p] = vx1
+            vy[p] = vy1
+            w[p] = w1
+            x[p] += vx1 * dt
+            y[p] += vy1 * dt
+            th[p] += w1 * dt
+        elif kd == 2:
+            vyo = vy[p]
+            acc[c, 13] += sfy
+            if yade_compat:
+                acc[c, 8 + reg] += lam * dt * (abs(vx[p]) * abs(sfx) + abs(vyo) * abs(sfy))
+            vy1 = -v_top_new
+            # the loader pushes on the specimen with -F
+            acc[c, 12] += -sfy * 0.5 * (vyo + vy1) * dt - sfx * vx[p] * dt
+            vy[p] = vy1
+            x[p] += vx[p] * dt
+            y[p] += vy1 * dt
+        elif kd == 3:
+            acc[c, 15] -= sfy
+        ddx = x[p] - xref[p]
+        ddy = y[p] - yref[p]
+        dd = ddx * ddx + ddy * ddy
+        if dd > acc[c, 14]:
+            acc[c, 14] = dd
+
+
+@njit(cache=True)
+def integrate_serial(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+                     x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                     dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+    """Gather and integrate every particle, chunk after chunk (one thread)."""
+    for c in range(nchunk):
+        _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                         dt, lam, band_half, v_top_new, yade_compat, acc)
+
+
+@njit(cache=True, parallel=True)
+def integrate_parallel(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+                       x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                       dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+    """Gather and integrate every particle, chunks spread over threads."""
+    for c in prange(nchunk):
+        _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                         dt, lam, band_half, v_top_new, yade_compat, acc)
+
+
+@njit(cache=True)
+def integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, ci_,
+                       x, y, th, vx, vy, w, fx, fy, tq, dt, lam, first_order,
+                       band_half, yade_compat, out):  # pragma: no cover
+    """Integrate rigid clusters as bodies and place their members (section 4.1, 8.3).
+
+    ``out`` receives [damping band, damping rest, kinetic band, kinetic rest].
+    ``first_order`` selects pre-2018 YADE torque damping ``T (1 - lam sgn(T w))``.
+    """
+    nc = cx.shape[0]
+    for c in range(nc):
+        sfx = 0.0
+        sfy = 0.0
+        stq = 0.0
+        for e in range(m_start[c], m_start[c + 1]):
+            p = m_list[e]
+            sfx += fx[p]
+            sfy += fy[p]
+            stq += tq[p] + ((x[p] - cx[c]) * fy[p] - (y[p] - cy[c]) * fx[p])
+        reg = 0 if abs(cx[c]) < band_half else 1
+        mc = cm[c]
+        ic = ci_[c]
+        vx0 = cvx[c]
+        vy0 = cvy[c]
+        w0 = cw[c]
+        ax = sfx / mc
+        ay = sfy / mc
+        gx = 1.0 - lam * _sgn(ax * (vx0 + (0.5 * dt) * ax))
+        gy = 1.0 - lam * _sgn(ay * (vy0 + (0.5 * dt) * ay))
+        if first_order:
+            tqd = stq * (1.0 - lam * _sgn(stq * w0))
+            aw = tqd / ic
+            gw = 1.0 - lam * _sgn(stq * w0)
+        else:
+            aw = stq / ic
+            gw = 1.0 - lam * _sgn(aw * (w0 + (0.5 * dt) * aw))
+            aw = aw * gw
+        vx1 = vx0 + dt * (ax * gx)
+        vy1 = vy0 + dt * (ay * gy)
+        w1 = w0 + dt * aw
+        if lam > 0.0:
+            if yade_compat:
+                out[reg] += lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy)
+                                        + abs(w0) * abs(stq))
+            else:
+                out[reg] += dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
+                                  + (1.0 - gy) * sfy * 0.5 * (vy0 + vy1)
+                                  + (1.0 - gw) * stq * 0.5 * (w0 + w1))
+        out[2 + reg] += 0.5 * mc * (vx0 * vx1 + vy0 * vy1) + 0.5 * ic * (w0 * w1)
+        cvx[c] = vx1
+        cvy[c] = vy1
+        cw[c] = w1
+        cx[c] += vx1 * dt
+        cy[c] += vy1 * dt
+        cth[c] += w1 * dt
+        co = np.cos(cth[c])
+        si = np.sin(cth[c])
+        for e in range(m_start[c], m_start[c + 1]):
+            p = m_list[e]
+            ox = co * lx[p] - si * ly[p]
+            oy = si * lx[p] + co * ly[p]
+            x[p] = cx[c] + ox
+            y[p] = cy[c] + oy
+            vx[p] = vx1 - w1 * oy
+            vy[p] = vy1 + w1 * ox
+            w[p] = w1
+            th[p] = cth[c]

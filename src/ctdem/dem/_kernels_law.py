@@ -1,0 +1,190 @@
+"""Numba kernels of the contact law (physics-spec.md sections 2, 3 and 8.6).
+
+One interaction ``k`` joins particles ``ci[k] < cj[k]`` ("body 1" and "body 2" of
+YADE).  Every step each interaction is evaluated on its own slot: a candidate
+(``state 0``) becomes a real contact when the spheres touch; a real contact
+(``state 1``) gets its geometry, the shear increment, the bonded or frictional
+Mohr-Coulomb law, and writes the force on body 2 (``ofx, ofy``) and the two
+torques (``oti, otj``) into per-interaction arrays.  Nothing is scattered to
+particles here (the gather is in ``_kernels_integrate``), so the parallel loop has
+no races.  Energies go to per-chunk accumulators summed afterwards in chunk order:
+the bits do not depend on the number of threads.
+
+Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest),
+2/3 removed in tension, 4/5 removed in shear, 6/7 untracked (``yade_compat``).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = ["law_serial", "law_parallel"]
+
+
+@njit(cache=True, inline="always")
+def _region(xc, band_half):
+    """0 for the band ``|x| < band_half``, 1 for the rest (column offset)."""
+    return 0 if abs(xc) < band_half else 1
+
+
+@njit(cache=True)
+def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+               cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+               dt, step, band_half, yade_compat, acc):  # pragma: no cover
+    nc = ci.shape[0]
+    lo = (nc * c) // nchunk
+    hi = (nc * (c + 1)) // nchunk
+    for k in range(lo, hi):
+        i = ci[k]
+        j = cj[k]
+        dx = x[j] - x[i]
+        dy = y[j] - y[i]
+        d2 = dx * dx + dy * dy
+        ri = r[i]
+        rj = r[j]
+        rsum = ri + rj
+        fresh = False
+        if state[k] == 0:
+            if rsum * rsum - d2 < 0.0:
+                ofx[k] = 0.0
+                ofy[k] = 0.0
+                oti[k] = 0.0
+                otj[k] = 0.0
+                continue
+            # a new frictional contact (never a bond): fresh, unp = 0
+            state[k] = 1
+            fresh = True
+            bond[k] = -1
+            u0[k] = 0.0
+            an[k] = 0.0
+            as_[k] = 0.0
+            fn[k] = 0.0
+            fsx[k] = 0.0
+            fsy[k] = 0.0
+        d = np.sqrt(d2)
+        inv_d = 1.0 / d
+        nx = dx * inv_d
+        ny = dy * inv_d
+        un = rsum - d
+        b = bond[k]
+        intact = b >= 0 and b_mode[b] == 0
+        fnt = kn[k] * (un - u0[k])
+        if -fnt > an[k]:
+            # energy held at the end of the previous step is what the contact loses
+            e_prev = 0.5 * fn[k] * fn[k] / kn[k]
+            if ks[k] > 0.0:
+                e_prev += 0.5 * (fsx[k] * fsx[k] + fsy[k] * fsy[k]) / ks[k]
+            reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
+            # tensile break of a bond, or a frictional contact pulled apart
+            if intact:
+                b_mode[b] = 1
+                b_step[b] = step
+                an[k] = 0.0
+                as_[k] = 0.0
+                acc[c, 2 + reg] += e_prev
+            else:
+                acc[c, 0 + reg] += e_prev
+            remove = yade_compat or un < min(0.0, u0[k])
+            if remove:
+                state[k] = 0
+            fn[k] = 0.0
+            fsx[k] = 0.0
+            fsy[k] = 0.0
+            cnx[k] = nx
+            cny[k] = ny
+            ofx[k] = 0.0
+            ofy[k] = 0.0
+            oti[k] = 0.0
+            otj[k] = 0.0
+            continue
+        nforce = fnt
+        # carry the stored shear force into the new tangent plane (first order)
+        sx = fsx[k]
+        sy = fsy[k]
+        if not fresh:
+            s = cnx[k] * ny - cny[k] * nx
+            sx, sy = sx - s * sy, sy + s * sx
+        # shear increment from the relative velocity at the contact (radii, alpha factor)
+        alpha = rsum * inv_d
+        rw = ri * w[i] + rj * w[j]
+        rvx = alpha * (vx[j] - vx[i]) + rw * ny
+        rvy = alpha * (vy[j] - vy[i]) - rw * nx
+        vn = nx * rvx + ny * rvy
+        sx -= ks[k] * ((rvx - vn * nx) * dt)
+        sy -= ks[k] * ((rvy - vn * ny) * dt)
+        cap = as_[k] + fnt * tanphi[k]
+        if cap < 0.0:
+            cap = 0.0
+        fs2 = sx * sx + sy * sy
+        if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
+            fs = np.sqrt(fs2)
+            reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
+            tx = sx
+            ty = sy
+            if intact:
+                b_mode[b] = 2
+                b_step[b] = step
+                an[k] = 0.0
+                as_[k] = 0.0
+                cap = fnt * tanphi[k]
+                if cap < 0.0:
+                    cap = 0.0
+            ratio = cap / fs
+            sx = sx * ratio
+            sy = sy * ratio
+            if ks[k] > 0.0:
+                slip = ((tx - sx) / ks[k]) * sx + ((ty - sy) / ks[k]) * sy
+                if slip < 0.0:
+                    slip = 0.0
+                drop = 0.5 * (tx * tx + ty * ty - sx * sx - sy * sy) / ks[k]
+            else:
+                slip = 0.0
+                drop = 0.0
+            if fnt < 0.0:
+                nforce = 0.0
+            if intact:
+                if fnt < 0.0:
+                    drop += 0.5 * fnt * fnt / kn[k]
+                if yade_compat:
+                    acc[c, 0 + reg] += slip
+                    acc[c, 6 + reg] += drop - slip
+                else:
+                    acc[c, 4 + reg] += drop
+            else:
+                acc[c, 0 + reg] += slip
+        fn[k] = nforce
+        fsx[k] = sx
+        fsy[k] = sy
+        cnx[k] = nx
+        cny[k] = ny
+        # force on body 2; body 1 gets the opposite; torques with arms r - un/2
+        f2x = nforce * nx + sx
+        f2y = nforce * ny + sy
+        ofx[k] = f2x
+        ofy[k] = f2y
+        a1 = ri - 0.5 * un
+        a2 = rj - 0.5 * un
+        cross1 = nx * (-f2y) - ny * (-f2x)
+        oti[k] = a1 * cross1
+        otj[k] = a2 * cross1
+
+
+@njit(cache=True)
+def law_serial(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+               cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+               dt, step, band_half, yade_compat, acc):  # pragma: no cover
+    """Evaluate every interaction, chunk after chunk (one thread)."""
+    for c in range(nchunk):
+        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+                   cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+                   dt, step, band_half, yade_compat, acc)
+
+
+@njit(cache=True, parallel=True)
+def law_parallel(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+                 cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+                 dt, step, band_half, yade_compat, acc):  # pragma: no cover
+    """Evaluate every interaction, chunks spread over threads (same bits as serial)."""
+    for c in prange(nchunk):
+        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+                   cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+                   dt, step, band_half, yade_compat, acc)

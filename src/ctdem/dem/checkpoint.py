@@ -1,0 +1,111 @@
+"""Checkpoints: everything a run needs to continue bit for bit (HDF5, written atomically).
+
+A checkpoint holds the particle and cluster arrays, the interaction list with its
+stored forces and normals, the bond table, the kernel scalars (time, dt, servo speed,
+cumulative energies), the time series so far and the snapshots (and the ladder of
+pre-peak states the ``pre80`` snapshot is picked from).  With the same thread count
+(in fact any: the reductions do not depend on it) a resumed run writes the same bits
+as one that was never interrupted.  The specimen hash and the parameters are stored
+and checked on resume.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+
+import h5py
+import numpy as np
+
+from ctdem.errors import InputError
+from ctdem.io import atomic_path, provenance
+
+__all__ = ["write_checkpoint", "read_checkpoint"]
+
+log = logging.getLogger(__name__)
+
+
+def _put_snap(group, snap):
+    for key, value in snap.items():
+        if key == "attrs":
+            for name, v in value.items():
+                group.attrs[name] = v
+        else:
+            group.create_dataset(key, data=value)
+
+
+def _get_snap(group):
+    snap = {key: group[key][()] for key in group}
+    snap["attrs"] = {k: (v.item() if hasattr(v, "item") else v) for k, v in group.attrs.items()}
+    return snap
+
+
+def write_checkpoint(path, state, recorder, extra: dict, inputs=(), parameters=None) -> None:
+    """Write a checkpoint of ``state`` and ``recorder`` to ``path`` atomically."""
+    with atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as h5:
+            for key, value in provenance(inputs, parameters).items():
+                h5.attrs[key] = value
+            for group, arrays in (("p", state.p), ("c", state.c), ("inter", state.inter),
+                                  ("bonds", state.bonds)):
+                g = h5.create_group(group)
+                for name, arr in arrays.items():
+                    g.create_dataset(name, data=arr)
+            for name in ("sc", "isc", "prm"):
+                h5.create_dataset(name, data=getattr(state, name))
+            rec = h5.create_group("rec")
+            rows = rec.create_group("rows")
+            for name, values in recorder.rows.items():
+                rows.create_dataset(name, data=np.asarray(values))
+            for region, terms in recorder.energy.items():
+                g = rec.create_group(f"energy/{region}")
+                for term, values in terms.items():
+                    g.create_dataset(term, data=np.asarray(values, dtype=np.float64))
+            for name, snap in recorder.snaps.items():
+                _put_snap(rec.create_group(f"snaps/{name}"), snap)
+            lad = rec.create_group("ladder")
+            for k, (P, snap) in enumerate(recorder.ladder):
+                g = lad.create_group(f"{k:04d}")
+                g.attrs["ladder_P"] = P
+                _put_snap(g, snap)
+            rec.attrs["p_max"] = recorder.p_max
+            rec.attrs["ladder_level"] = recorder.ladder_level
+            rec.attrs["below"] = recorder.below
+            h5.attrs["extra"] = json.dumps(extra)
+    log.info("checkpoint at step %d: %s", state.step, path)
+
+
+def read_checkpoint(path, state, recorder) -> dict:
+    """Load a checkpoint into ``state`` and ``recorder``; return its ``extra`` dict."""
+    try:
+        h5 = h5py.File(path, "r")
+    except OSError:
+        raise InputError(path, None, "not a readable checkpoint",
+                         "delete it and run without --resume") from None
+    with h5:
+        for group, target in (("p", state.p), ("c", state.c), ("inter", state.inter),
+                              ("bonds", state.bonds)):
+            target.clear()
+            for name in h5[group]:
+                target[name] = h5[group][name][()]
+        for name in ("sc", "isc", "prm"):
+            getattr(state, name)[:] = h5[name][()]
+        rec = h5["rec"]
+        for name in recorder.rows:
+            recorder.rows[name] = list(rec["rows"][name][()])
+        for region in recorder.energy:
+            for term in recorder.energy[region]:
+                recorder.energy[region][term] = list(rec[f"energy/{region}/{term}"][()])
+        recorder.snaps = {name: _get_snap(rec["snaps"][name]) for name in rec.get("snaps", {})}
+        recorder.ladder = []
+        for key in sorted(rec["ladder"]):
+            g = rec["ladder"][key]
+            snap = _get_snap(g)
+            snap["attrs"].pop("ladder_P", None)
+            recorder.ladder.append((float(g.attrs["ladder_P"]), snap))
+        recorder.p_max = float(rec.attrs["p_max"])
+        recorder.ladder_level = float(rec.attrs["ladder_level"])
+        recorder.below = int(rec.attrs["below"])
+        extra = json.loads(h5.attrs["extra"])
+    state.acc = np.zeros_like(state.acc)
+    return extra

@@ -1,0 +1,139 @@
+"""Bonds and the neighbour list: made once, rebuilt when particles may have met.
+
+Bonds are made once before step 0 (:func:`make_bonds`) for every pair within the
+bond tolerance ``|d| <= f (ri + rj)`` whose materials are both cohesive (loading
+bodies are not) and that is not inside one cluster; each stores ``u0 = un`` and
+starts with ``Fs = 0``.  The interaction list (:func:`rebuild`) holds every real
+contact plus every candidate pair within the skin; a candidate becomes a real,
+fresh, frictional contact in the step the spheres touch.  The list is rebuilt
+only when some particle has moved more than half the skin since the last build,
+so no contact can be missed.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from ctdem.dem._kernels_contacts import build_csr, find_pairs, merge_lists, pair_properties
+
+__all__ = ["make_bonds", "rebuild", "properties"]
+
+log = logging.getLogger(__name__)
+
+# per-interaction arrays carried over a rebuild, with their fill value for new candidates
+INTERACTION_FIELDS = {
+    "state": (np.int8, 0), "bond": (np.int64, -1), "u0": (np.float64, 0.0),
+    "kn": (np.float64, 0.0), "ks": (np.float64, 0.0), "tanphi": (np.float64, 0.0),
+    "an": (np.float64, 0.0), "as_": (np.float64, 0.0), "fn": (np.float64, 0.0),
+    "fsx": (np.float64, 0.0), "fsy": (np.float64, 0.0), "cnx": (np.float64, 0.0),
+    "cny": (np.float64, 0.0),
+}
+
+
+def properties(scene, ci, cj):
+    """kn, ks, an, as_, tanphi of pairs ``(ci, cj)`` under the scene's stiffness rule."""
+    mt = scene.materials
+    return pair_properties(ci, cj, scene.r, scene.mat, mt.rule, mt.e_mat, mt.nu_mat, mt.e_pair,
+                           mt.nu_pair, mt.t_mat, mt.c_mat, mt.t_pair, mt.c_pair,
+                           mt.tanphi_pair)
+
+
+def make_bonds(scene, x, y, tolerance: float) -> dict:
+    """The bond table of a scene at positions ``x, y``.
+
+    Parameters
+    ----------
+    scene : Scene
+    x, y : (N,) ndarray
+        Positions at bonding time.
+    tolerance : float
+        Bond tolerance ``f``: pairs with ``|d| <= f (ri + rj)`` are bonded.
+
+    Returns
+    -------
+    dict of ndarray
+        ``i, j, kind`` (0 matrix-matrix, 1 ITZ: an aggregate sphere is involved), ``u0``,
+        ``kn, ks``, ``tensile_strength, shear_cohesion``, ``tanphi``, ``break_step``,
+        ``break_mode``.
+    """
+    bi, bj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, float(tolerance), 0.0)
+    coh = scene.materials.cohesive
+    keep = coh[scene.mat[bi]] & coh[scene.mat[bj]]
+    bi = np.ascontiguousarray(bi[keep])
+    bj = np.ascontiguousarray(bj[keep])
+    kn, ks, an, as_, tp = properties(scene, bi, bj)
+    d = np.hypot(x[bj] - x[bi], y[bj] - y[bi])
+    u0 = scene.r[bi] + scene.r[bj] - d
+    kind = ((scene.mat[bi] == 1) | (scene.mat[bj] == 1)).astype(np.uint8)
+    log.info("bonds: %d (%d ITZ), tolerance %.4g", bi.size, int(kind.sum()), tolerance)
+    return {"i": bi, "j": bj, "kind": kind, "u0": u0, "kn": kn, "ks": ks,
+            "tensile_strength": an, "shear_cohesion": as_, "tanphi": tp,
+            "break_step": np.full(bi.size, -1, np.int64),
+            "break_mode": np.zeros(bi.size, np.uint8)}
+
+
+def initial_interactions(scene, x, y, bonds) -> dict:
+    """Interaction arrays holding the bonds as real contacts (before the first rebuild)."""
+    nb = bonds["i"].size
+    out = {name: np.full(nb, fill, dtype) for name, (dtype, fill) in INTERACTION_FIELDS.items()}
+    out["i"] = bonds["i"].copy()
+    out["j"] = bonds["j"].copy()
+    out["state"][:] = 1
+    out["bond"][:] = np.arange(nb)
+    for name in ("u0", "kn", "ks", "tanphi"):
+        out[name][:] = bonds[name]
+    out["an"][:] = bonds["tensile_strength"]
+    out["as_"][:] = bonds["shear_cohesion"]
+    d = np.hypot(x[bonds["j"]] - x[bonds["i"]], y[bonds["j"]] - y[bonds["i"]])
+    out["cnx"][:] = (x[bonds["j"]] - x[bonds["i"]]) / d
+    out["cny"][:] = (y[bonds["j"]] - y[bonds["i"]]) / d
+    return out
+
+
+def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
+    """A new interaction list: the real contacts of ``inter`` plus candidates within the skin.
+
+    Parameters
+    ----------
+    scene : Scene
+    x, y : (N,) ndarray
+        Current positions.
+    inter : dict of ndarray
+        The current interaction arrays (``i, j`` sorted by ``i * N + j``).
+    skin : float
+        Candidate pairs are those with ``|d| <= ri + rj + skin`` (m).
+
+    Returns
+    -------
+    dict of ndarray
+        The merged arrays plus ``p_start, p_list`` (CSR of each particle's interactions) and
+        the per-step outputs ``ofx, ofy, oti, otj``.
+    """
+    ni, nj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, 1.0, float(skin))
+    mi, mj, src = merge_lists(scene.n, inter["i"], inter["j"], inter["state"], ni, nj)
+    out = {"i": mi, "j": mj}
+    old = src >= 0
+    for name, (dtype, fill) in INTERACTION_FIELDS.items():
+        arr = np.full(mi.size, fill, dtype)
+        arr[old] = inter[name][src[old]]
+        out[name] = arr
+    new = ~old
+    if np.any(new):
+        kn, ks, _, _, tp = properties(scene, mi[new], mj[new])
+        out["kn"][new] = kn
+        out["ks"][new] = ks
+        out["tanphi"][new] = tp
+    # candidates keep the stiffness they will have when they touch
+    cand = out["state"] == 0
+    if np.any(cand & old):
+        sel = cand & old
+        kn, ks, _, _, tp = properties(scene, mi[sel], mj[sel])
+        out["kn"][sel] = kn
+        out["ks"][sel] = ks
+        out["tanphi"][sel] = tp
+    out["p_start"], out["p_list"] = build_csr(scene.n, mi, mj)
+    for name in ("ofx", "ofy", "oti", "otj"):
+        out[name] = np.zeros(mi.size)
+    return out

@@ -1,0 +1,80 @@
+"""The energy ledger (physics-spec 8.9), whole specimen and band / rest regions.
+
+Cumulative terms come from the step kernel (``SimState.sc``): friction (YADE's slip
+formula), removed-bond energy (the elastic energy a contact held at the end of the
+step before it broke, tensile or shear; at a shear break the whole elastic drop),
+damping (the work of the damping force at the step-average velocity; with
+``yade_compat`` YADE's estimate ``lambda dt |v| |F|`` on every body, driven ones
+included), external work ``W = sum (force of loader on specimen) . v_avg dt``.  State
+terms are evaluated at output: elastic ``sum Fn^2/2kn`` and ``|Fs|^2/2ks`` from the
+stored post-law forces, kinetic ``sum m v^{n-1/2} . v^{n+1/2} / 2`` (the on-step
+estimate, with which an undamped linear lattice conserves energy to round-off).
+The band is ``|x| < band_width/2`` (contact point for contact terms, centre for
+particle terms); the regional residual is not a balance (energy crosses the band
+boundary) and W is booked to the band (the loaders sit on the centre line).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ctdem.dem.state import SC
+
+__all__ = ["TERMS", "ledger"]
+
+#: the ledger's terms in sim.h5 order (``untracked`` is non-zero only with yade_compat)
+TERMS = ("W", "elastic_normal", "elastic_shear", "friction", "kinetic", "damping",
+         "removed_tensile", "removed_shear", "untracked", "residual")
+
+
+def _elastic(state):
+    it = state.inter
+    real = it["state"] == 1
+    x, y, r = state.p["x"], state.p["y"], state.scene.r
+    i, j = it["i"][real], it["j"][real]
+    kn, ks = it["kn"][real], it["ks"][real]
+    fn = it["fn"][real]
+    en = 0.5 * fn * fn / kn
+    with np.errstate(divide="ignore", invalid="ignore"):
+        es = np.where(ks > 0, 0.5 * (it["fsx"][real] ** 2 + it["fsy"][real] ** 2) / ks, 0.0)
+    dx = x[j] - x[i]
+    dy = y[j] - y[i]
+    d = np.hypot(dx, dy)
+    un = r[i] + r[j] - d
+    xc = x[i] + (r[i] - 0.5 * un) * dx / d
+    return en, es, xc
+
+
+def ledger(state) -> dict:
+    """Energy terms now, in J.
+
+    Returns
+    -------
+    dict
+        ``{"whole": {...}, "band": {...}, "rest": {...}}``, each with the keys of :data:`TERMS`.
+    """
+    sc = state.sc
+    band_half = state.prm[1]
+    en, es, xc = _elastic(state)
+    inband = np.abs(xc) < band_half
+    out = {}
+    for region, sel, suffix in (("band", inband, "_band"), ("rest", ~inband, "_rest")):
+        terms = {
+            "W": float(sc[SC["W"]]) if region == "band" else 0.0,
+            "elastic_normal": float(np.sum(en[sel])),
+            "elastic_shear": float(np.sum(es[sel])),
+            "friction": float(sc[SC["friction" + suffix]]),
+            "kinetic": float(sc[SC["kinetic" + suffix]]),
+            "damping": float(sc[SC["damping" + suffix]]),
+            "removed_tensile": float(sc[SC["removed_tensile" + suffix]]),
+            "removed_shear": float(sc[SC["removed_shear" + suffix]]),
+            "untracked": float(sc[SC["untracked" + suffix]]),
+        }
+        out[region] = terms
+    whole = {k: out["band"][k] + out["rest"][k] for k in out["band"]}
+    whole["elastic_normal"] = float(np.sum(en))
+    whole["elastic_shear"] = float(np.sum(es))
+    for terms in (whole, out["band"], out["rest"]):
+        terms["residual"] = terms["W"] - sum(v for k, v in terms.items() if k != "W")
+    out["whole"] = whole
+    return out

@@ -1,0 +1,106 @@
+"""Time series and named snapshots of a run (the ``/series`` and ``/snapshots`` of sim.h5).
+
+Snapshots: ``peak`` (the state of the highest P so far), ``post80`` (the first output
+after the current peak with P < 0.8 P_max), ``pre80`` (the first state on the way up with
+P >= 0.8 P_max, taken from a ladder of states recorded each time P passed a new level
+2 % above the last: its P is within 2 % of 0.8 P_max), ``end``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ctdem.dem.energy import TERMS, ledger
+from ctdem.dem.loading import cmod_now, top_displacement
+
+__all__ = ["Recorder", "snapshot"]
+
+SERIES = ("step", "t", "dt", "v_top", "P", "P_bottom", "cmod", "broken_bonds", "coordination",
+          "matrix_tension", "matrix_shear", "itz_tension", "itz_shear")
+LADDER_STEP = 1.02
+LADDER_KEEP = 0.78
+
+
+def snapshot(state) -> dict:
+    """Positions, displacements, bond states and contact forces now."""
+    p, it, s = state.p, state.inter, state.scene
+    real = np.flatnonzero(it["state"] == 1)
+    bond = it["bond"][real]
+    bonded = np.zeros(real.size, bool)
+    has = bond >= 0
+    bonded[has] = state.bonds["break_mode"][bond[has]] == 0
+    return {
+        "x": p["x"].copy(), "y": p["y"].copy(), "theta": p["th"].copy(),
+        "ux": p["x"] - s.x, "uy": p["y"] - s.y,
+        "bond_state": state.bonds["break_mode"].copy(),
+        "contact_i": it["i"][real].copy(), "contact_j": it["j"][real].copy(),
+        "fn": it["fn"][real].copy(), "fs_x": it["fsx"][real].copy(),
+        "fs_y": it["fsy"][real].copy(), "contact_bonded": bonded,
+        "attrs": {"step": state.step, "t": state.t, "P": float(state.sc[16]),
+                  "v_top": top_displacement(state), "cmod": cmod_now(state)},
+    }
+
+
+class Recorder:
+    """Rows of the time series and the snapshot bookkeeping."""
+
+    def __init__(self):
+        self.rows = {name: [] for name in SERIES}
+        self.energy = {region: {t: [] for t in TERMS} for region in ("whole", "band", "rest")}
+        self.p_max = 0.0
+        self.snaps = {}
+        self.ladder = []  # (P, snapshot), P increasing
+        self.ladder_level = 0.0
+        self.below = 0  # consecutive rows below the stop fraction after the peak
+
+    def record(self, state) -> dict:
+        """Append a row for the current state; update snapshots; return the row."""
+        s = state.scene
+        bonds = state.bonds
+        mode, kind = bonds["break_mode"], bonds["kind"]
+        spec = s.kind < 2
+        it = state.inter
+        real = it["state"] == 1
+        both = real & spec[it["i"]] & spec[it["j"]]
+        row = {
+            "step": state.step, "t": state.t, "dt": state.dt,
+            "v_top": top_displacement(state), "P": float(state.sc[16]),
+            "P_bottom": float(state.sc[17]), "cmod": cmod_now(state),
+            "broken_bonds": int(np.count_nonzero(mode)),
+            "coordination": 2.0 * int(np.count_nonzero(both)) / max(int(spec.sum()), 1),
+            "matrix_tension": int(np.count_nonzero((mode == 1) & (kind == 0))),
+            "matrix_shear": int(np.count_nonzero((mode == 2) & (kind == 0))),
+            "itz_tension": int(np.count_nonzero((mode == 1) & (kind == 1))),
+            "itz_shear": int(np.count_nonzero((mode == 2) & (kind == 1))),
+        }
+        for name in SERIES:
+            self.rows[name].append(row[name])
+        led = ledger(state)
+        for region, terms in led.items():
+            for term in TERMS:
+                self.energy[region][term].append(terms[term])
+        row["energy"] = led["whole"]
+        self._snapshots(state, row["P"])
+        return row
+
+    def _snapshots(self, state, P):
+        if P > self.p_max:
+            self.p_max = P
+            self.snaps["peak"] = snapshot(state)
+            self.snaps.pop("post80", None)
+            if P >= self.ladder_level:
+                self.ladder.append((P, self.snaps["peak"]))
+                self.ladder_level = P * LADDER_STEP
+            self.ladder = [(q, snap) for q, snap in self.ladder if q >= LADDER_KEEP * P]
+        elif "post80" not in self.snaps and P < 0.8 * self.p_max:
+            self.snaps["post80"] = snapshot(state)
+
+    def finish(self, state) -> dict:
+        """The named snapshots at the end of a run."""
+        snaps = dict(self.snaps)
+        snaps["end"] = snapshot(state)
+        for P, snap in self.ladder:
+            if P >= 0.8 * self.p_max:
+                snaps["pre80"] = snap
+                break
+        return snaps

@@ -1,0 +1,355 @@
+"""The driver: a Brazilian test from a scene to sim.h5.
+
+``run_scene`` makes the bonds, picks the time step, then advances the step kernel
+from event to event: a time-series row every ``output_every_steps``, a progress line
+every ``progress_every_steps`` (and a bar with an ETA on a terminal), a checkpoint
+every ``checkpoint_every_steps`` and on every stop.  The neighbour list is rebuilt
+when a particle has moved half the skin; the critical step is re-estimated then
+(an automatic dt follows it, growing at most 5 % per estimate; a fixed dt above it
+stops the run).  The run stops when P stays below ``stop_fraction`` P_max after the
+peak, at a CMOD or displacement limit, or at ``max_steps``; it stops with a
+checkpoint and a one-line error on non-finite values or a growing energy residual.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from ctdem.dem import loading
+from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
+from ctdem.dem.energy import TERMS
+from ctdem.dem.record import SERIES, Recorder
+from ctdem.dem.state import PRM, SC, SimState
+from ctdem.dem.timestep import check_dt, critical_dt
+from ctdem.errors import InputError
+from ctdem.io import write_h5
+
+__all__ = ["run_scene", "simulate", "checkpoint_path"]
+
+log = logging.getLogger(__name__)
+
+#: rows that P must stay below stop_fraction P_max (a loader that lost contact for a
+#: moment, as in YADE's rod-loaded discs, must not end the test)
+STOP_HOLD_ROWS = 20
+
+
+def checkpoint_path(output) -> Path:
+    """The checkpoint file of an output: ``sim.h5`` -> ``sim.ckpt.h5``."""
+    output = Path(output)
+    return output.with_name(output.stem + ".ckpt.h5")
+
+
+def _setup(scene, config):
+    dem, material = config["dem"], config["material"]
+    spec_r = scene.r[scene.kind < 2]
+    skin = dem["skin_factor"] * float(np.mean(spec_r))
+    state = SimState(scene, bond_tolerance=material["bond_tolerance"], skin=skin)
+    prm = state.prm
+    prm[PRM["damping"]] = dem["damping"]
+    prm[PRM["band_half"]] = 0.5e-3 * dem["band_width_mm"]
+    prm[PRM["yade_compat"]] = float(dem["yade_compat"])
+    prm[PRM["first_order"]] = float(dem["cluster_damping"] == "first_order")
+    parallel = scene.n >= dem["parallel_min_particles"] and numba.get_num_threads() > 1
+    prm[PRM["parallel"]] = float(parallel)
+    loading.configure(state, dem)
+    crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"],
+                       include_kr=dem["dt_include_kr"])
+    if dem["dt_s"] is not None:
+        check_dt(dem["dt_s"], crit)
+        dt = dem["dt_s"]
+    else:
+        if not math.isfinite(crit):
+            raise InputError(scene.source, "particles", "no contact or bond in the scene",
+                             "check the specimen (or set dem.dt_s)")
+        dt = dem["dt_safety"] * crit
+    state.sc[SC["dt"]] = dt
+    log.info("scene: %d particles (%d clusters), %d bonds, dt %.4g s (critical %.4g s), "
+             "%s kernels, %d threads", scene.n, scene.n_clusters, state.bonds["i"].size, dt,
+             crit, "parallel" if parallel else "serial", numba.get_num_threads())
+    return state
+
+
+def _reestimate(state, dem, where):
+    crit = critical_dt(state.scene, state.inter, state.p["x"], state.p["y"],
+                       cl_x=state.c["cx"], cl_y=state.c["cy"], include_kr=dem["dt_include_kr"])
+    dt = state.dt
+    if dem["dt_s"] is not None:
+        if dt > crit:
+            return (f"time step {dt:.4g} s became unstable (critical {crit:.4g} s) at step "
+                    f"{state.step}")
+        return None
+    new = min(dem["dt_safety"] * crit, 1.05 * dt)
+    state.sc[SC["dt"]] = new
+    return None
+
+
+class _Progress:
+    def __init__(self, dem, enabled):
+        self.dem = dem
+        self.enabled = enabled
+        self.t0 = time.monotonic()
+
+    def fraction(self, state, rec, row):
+        dem = self.dem
+        parts = [state.step / dem["max_steps"]]
+        if dem["max_displacement_mm"]:
+            parts.append(row["v_top"] / (1e-3 * dem["max_displacement_mm"]))
+        if dem["max_cmod_mm"]:
+            parts.append(row["cmod"] / (1e-3 * dem["max_cmod_mm"]))
+        if rec.p_max > 0 and row["P"] < rec.p_max and dem["stop_fraction"] < 1:
+            parts.append(0.5 + 0.5 * (1 - row["P"] / rec.p_max) / (1 - dem["stop_fraction"]))
+        return min(max(parts), 1.0)
+
+    def bar(self, state, rec, row, wall):
+        if not self.enabled:
+            return
+        frac = self.fraction(state, rec, row)
+        eta = wall * (1 - frac) / frac if frac > 0 else float("nan")
+        filled = int(30 * frac)
+        sys.stderr.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {100 * frac:5.1f}% "
+                         f"step {state.step} P {row['P']:.4g} N ETA {eta:6.0f} s ")
+        sys.stderr.flush()
+
+
+def _check(state, rec, row, dem):
+    """A reason to stop with an error, or None."""
+    e = row["energy"]
+    if not (np.all(np.isfinite(state.sc)) and math.isfinite(float(np.sum(state.p["x"])))):
+        return f"non-finite values at step {state.step}"
+    w = e["W"]
+    if rec.p_max > 0 and w > 1e-9 and abs(e["residual"]) > dem["residual_limit"] * w:
+        return (f"energy residual {e['residual']:.3g} J is {abs(e['residual']) / w:.1%} of W at "
+                f"step {state.step}")
+    return None
+
+
+def _stop(state, rec, row, dem):
+    """A reason to stop cleanly, or None."""
+    if state.step >= dem["max_steps"]:
+        return "max_steps"
+    if dem["max_displacement_mm"] and row["v_top"] >= 1e-3 * dem["max_displacement_mm"]:
+        return "displacement limit"
+    if dem["max_cmod_mm"] and row["cmod"] >= 1e-3 * dem["max_cmod_mm"]:
+        return "CMOD limit"
+    if rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < dem["stop_fraction"] * rec.p_max:
+        rec.below += 1
+        if rec.below >= STOP_HOLD_ROWS:
+            return f"P below {dem['stop_fraction']:.2f} P_max after the peak"
+    else:
+        rec.below = 0
+    return None
+
+
+def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
+              stop_at_step=None) -> dict:
+    """Run the Brazilian test of ``scene`` and write ``output`` (sim.h5).
+
+    Parameters
+    ----------
+    scene : Scene
+    config : dict
+        The validated configuration (``material`` and ``dem`` sections are used).
+    output : path-like
+        sim.h5 to write; the checkpoint goes beside it (:func:`checkpoint_path`).
+    resume : bool
+        Continue from the checkpoint if there is one.
+    inputs : sequence of path-like
+        Input files for the provenance.
+    progress : bool, optional
+        Progress bar on stderr (default: when stderr is a terminal).
+    stop_at_step : int, optional
+        Write a checkpoint and return at this step without writing ``output`` (tests).
+
+    Returns
+    -------
+    dict
+        ``output``, ``steps``, ``p_max``, ``reason``, ``wall_s``.
+
+    Raises
+    ------
+    InputError
+        Bad parameters, a time step above the critical one, or a run that became unstable
+        (after writing a checkpoint).
+    """
+    dem = config["dem"]
+    output = Path(output)
+    ckpt = checkpoint_path(output)
+    params = {"material": config["material"], "dem": config["dem"]}
+    state = _setup(scene, config)
+    rec = Recorder()
+    wall_before = 0.0
+    if resume and ckpt.is_file():
+        extra = read_checkpoint(ckpt, state, rec)
+        if extra.get("parameters") != _canon(params) or extra.get("n") != scene.n:
+            raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
+                             "another specimen", "delete it or run without --resume")
+        wall_before = extra["wall_s"]
+        log.info("resumed from %s at step %d", ckpt, state.step)
+    elif resume:
+        log.info("no checkpoint %s: starting from step 0", ckpt)
+    bar = _Progress(dem, sys.stderr.isatty() if progress is None else progress)
+    t0 = time.monotonic()
+
+    def save():
+        extra = {"parameters": _canon(params), "n": scene.n,
+                 "wall_s": wall_before + time.monotonic() - t0}
+        write_checkpoint(ckpt, state, rec, extra, inputs, params)
+
+    if state.step == 0 and not rec.rows["step"]:
+        rec.record(state)
+    reason = None
+    every = {"out": dem["output_every_steps"], "prog": dem["progress_every_steps"],
+             "ckpt": dem["checkpoint_every_steps"]}
+    try:
+        while reason is None:
+            step = state.step
+            target = min((step // e + 1) * e for e in every.values())
+            target = min(target, dem["max_steps"])
+            if stop_at_step is not None:
+                target = min(target, stop_at_step)
+            _, rebuilt = state.advance(target - step)
+            if rebuilt:
+                problem = _reestimate(state, dem, "dem.dt_s")
+                if problem:
+                    save()
+                    raise InputError(None, "dem.dt_s", problem + f"; checkpoint {ckpt}",
+                                     "lower dem.dt_s (or leave it null)")
+            step = state.step
+            if step % every["out"] == 0 or step >= dem["max_steps"]:
+                row = rec.record(state)
+                problem = _check(state, rec, row, dem)
+                if problem:
+                    save()
+                    raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
+                                     "lower dem.dt_safety or the loading rate")
+                reason = _stop(state, rec, row, dem)
+                wall = wall_before + time.monotonic() - t0
+                bar.bar(state, rec, row, wall)
+                if step % every["prog"] == 0 or reason:
+                    e = row["energy"]
+                    res = e["residual"] / e["W"] if e["W"] > 0 else 0.0
+                    log.info("step %d t %.5g s v %.5g mm P %.5g N CMOD %.5g mm broken %d "
+                             "dt %.4g residual %.3g%% wall %.0f s", step, state.t,
+                             1e3 * row["v_top"], row["P"], 1e3 * row["cmod"],
+                             row["broken_bonds"], state.dt, 100 * res, wall)
+            if step % every["ckpt"] == 0 and reason is None:
+                save()
+            if stop_at_step is not None and step >= stop_at_step and reason is None:
+                save()
+                return {"output": None, "steps": step, "p_max": rec.p_max,
+                        "reason": "stop_at_step", "wall_s": time.monotonic() - t0}
+    except KeyboardInterrupt:
+        save()
+        raise
+    if bar.enabled:
+        sys.stderr.write("\n")
+    save()
+    wall = wall_before + time.monotonic() - t0
+    log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
+             rec.p_max, wall)
+    _write_sim(output, state, rec, config, inputs, params, wall, reason)
+    return {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
+            "wall_s": wall}
+
+
+def _canon(params):
+    import json
+
+    return json.dumps(params, sort_keys=True)
+
+
+def _write_sim(output, state, rec, config, inputs, params, wall, reason):
+    scene = state.scene
+    ds = {}
+    units = {"step": "1", "t": "s", "dt": "s", "v_top": "m", "P": "N", "P_bottom": "N",
+             "cmod": "m", "broken_bonds": "1", "coordination": "1"}
+    for name in SERIES:
+        arr = np.asarray(rec.rows[name])
+        if name in ("matrix_tension", "matrix_shear", "itz_tension", "itz_shear"):
+            ds[f"series/broken/{name}"] = (arr.astype(np.int64), "1")
+        elif name in ("step", "broken_bonds"):
+            ds[f"series/{name}"] = (arr.astype(np.int64), "1")
+        else:
+            ds[f"series/{name}"] = (arr.astype(np.float64), units[name])
+    for region, group in (("whole", "energy"), ("band", "energy_band"), ("rest", "energy_rest")):
+        for term in TERMS:
+            ds[f"series/{group}/{term}"] = (np.asarray(rec.energy[region][term]), "J")
+    b = state.bonds
+    for name, units_ in (("i", "1"), ("j", "1"), ("kind", "label"), ("u0", "m"), ("kn", "N/m"),
+                         ("ks", "N/m"), ("tensile_strength", "N"), ("shear_cohesion", "N"),
+                         ("break_step", "1"), ("break_mode", "label")):
+        ds[f"bonds/{name}"] = (b[name], units_)
+    ds["particles/x0"] = (scene.x, "m")
+    ds["particles/y0"] = (scene.y, "m")
+    ds["particles/r"] = (scene.r, "m")
+    ds["particles/phase"] = (scene.phase, "label")
+    ds["particles/cluster"] = (scene.cluster.astype(np.int32), "label")
+    snap_units = {"x": "m", "y": "m", "theta": "rad", "ux": "m", "uy": "m", "bond_state": "label",
+                  "contact_i": "1", "contact_j": "1", "fn": "N", "fs_x": "N", "fs_y": "N",
+                  "contact_bonded": "1"}
+    attrs = {}
+    for name, snap in rec.finish(state).items():
+        for key, value in snap.items():
+            if key == "attrs":
+                for a, v in value.items():
+                    attrs[f"snapshots/{name}/{a}"] = v
+            else:
+                arr = value.astype(np.uint8) if key == "bond_state" else value
+                ds[f"snapshots/{name}/{key}"] = (arr, snap_units[key])
+    spec = int(np.count_nonzero(scene.kind < 2))
+    attrs.update({
+        "dt": state.dt, "particle_steps": spec * state.step, "wall_s": wall,
+        "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,
+        "loading_kind": scene.loading_kind, "control": config["dem"]["control"],
+        "stop_reason": reason or "", "p_max_N": rec.p_max, "yade_compat": config["dem"]["yade_compat"],
+        "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
+        "series/energy_band/band_width_m": 1e-3 * config["dem"]["band_width_mm"],
+    })
+    write_h5(output, ds, attrs, inputs=inputs, parameters=params)
+
+
+def simulate(specimen, output, config_path=None, *, config=None, resume=False, threads=None,
+             overrides=None) -> dict:
+    """``ctdem simulate``: read a specimen file and the configuration, run, write sim.h5.
+
+    Parameters
+    ----------
+    specimen : path-like
+        Specimen file (docs/file-formats.md).
+    output : path-like
+        sim.h5 to write.
+    config_path : path-like, optional
+        YAML configuration (defaults for every missing key).
+    config : dict, optional
+        A (partial) configuration instead of ``config_path`` (the workflow's sections).
+    resume : bool
+        Continue from ``<output stem>.ckpt.h5`` if present.
+    threads : int, optional
+        Numba threads.
+    overrides : dict, optional
+        Nested config keys replacing the file's.
+    """
+    from ctdem.config import load_config
+    from ctdem.dem.scene import load_specimen
+
+    if threads is not None:
+        if threads < 1 or threads > numba.config.NUMBA_NUM_THREADS:
+            raise InputError(None, "--threads", f"{threads} threads asked, "
+                             f"{numba.config.NUMBA_NUM_THREADS} available",
+                             f"give 1..{numba.config.NUMBA_NUM_THREADS}")
+        numba.set_num_threads(int(threads))
+    if config is not None:
+        from ctdem.config import validate_config
+
+        config = validate_config(dict(config), source="workflow config")
+    else:
+        config = load_config(config_path, overrides)
+    scene = load_specimen(specimen, config["material"])
+    return run_scene(scene, config, output, resume=resume, inputs=[specimen])

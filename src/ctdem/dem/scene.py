@@ -1,0 +1,287 @@
+"""The scene of a simulation: particles, clusters, loading bodies, gauge, materials.
+
+A :class:`Scene` is built from plain arrays (:func:`build_scene`) or read from a
+specimen file of the contract in docs/file-formats.md (:func:`load_specimen`).
+Masses and inertias follow YADE's ``utils.sphere`` (3D spheres,
+``m = (4/3 pi r^3) rho``, ``I = (2/5 V r^2) rho``); clusters take mass and inertia
+from the specimen file, scaled by material density / file density.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+
+import numpy as np
+
+from ctdem.errors import InputError
+from ctdem.io import read_attrs, read_datasets
+
+__all__ = ["Scene", "Materials", "build_scene", "load_specimen", "materials_from_config",
+           "KIND_FREE", "KIND_MEMBER", "KIND_TOP", "KIND_BOTTOM"]
+
+log = logging.getLogger(__name__)
+
+KIND_FREE, KIND_MEMBER, KIND_TOP, KIND_BOTTOM = 0, 1, 2, 3
+MAT_MATRIX, MAT_AGGREGATE, MAT_LOADER = 0, 1, 2
+
+
+@dataclasses.dataclass
+class Materials:
+    """Contact parameters as tables indexed by material (0 matrix, 1 aggregate, 2 loader).
+
+    ``rule`` 0 = ``pair`` (paper), 1 = ``yade`` (harmonic per material).  Per-material
+    arrays are used by the yade rule, ``*_pair`` (3, 3) tables by the pair rule.
+    """
+
+    rule: int
+    e_mat: np.ndarray
+    nu_mat: np.ndarray
+    t_mat: np.ndarray
+    c_mat: np.ndarray
+    e_pair: np.ndarray
+    nu_pair: np.ndarray
+    t_pair: np.ndarray
+    c_pair: np.ndarray
+    tanphi_pair: np.ndarray
+    density: float
+    cohesive: np.ndarray  # bool per material
+
+
+def materials_from_config(material: dict, stiffness_factor: float = 10.0) -> Materials:
+    """Tables of :class:`Materials` from the ``material`` config section.
+
+    Parameters
+    ----------
+    material : dict
+        The validated ``material`` section (moduli in GPa, strengths in MPa).
+    stiffness_factor : float
+        E of the loading bodies over the matrix E (from the specimen's ``/loading`` attrs,
+        unless ``material.loading_stiffness_factor`` overrides it).
+    """
+    if material.get("loading_stiffness_factor") is not None:
+        stiffness_factor = float(material["loading_stiffness_factor"])
+    em = material["matrix_E_GPa"] * 1e9
+    ei = material["itz_E_GPa"] * 1e9
+    nu = material["nu"]
+    tm = material["matrix_T_MPa"] * 1e6
+    cm = material["matrix_C_MPa"] * 1e6
+    ti = material["itz_T_MPa"] * 1e6
+    cii = material["itz_C_MPa"] * 1e6
+    el = stiffness_factor * em
+    if 2.0 / ei - 1.0 / em <= 0:
+        raise InputError(None, "material.itz_E_GPa", "must be below twice the matrix modulus",
+                         "lower itz_E_GPa")
+    e_agg = 1.0 / (2.0 / ei - 1.0 / em)  # harmonic rule gives E_itz for equal radii
+    tanphi = math.tan(math.radians(material["friction_deg"]))
+    e_pair = np.array([[em, ei, el], [ei, ei, el], [el, el, el]])
+    t_pair = np.array([[tm, ti, 0.0], [ti, ti, 0.0], [0.0, 0.0, 0.0]])
+    c_pair = np.array([[cm, cii, 0.0], [cii, cii, 0.0], [0.0, 0.0, 0.0]])
+    return Materials(
+        rule={"pair": 0, "yade": 1}[material["stiffness_rule"]],
+        e_mat=np.array([em, e_agg, el]), nu_mat=np.full(3, nu),
+        t_mat=np.array([tm, ti, 0.0]), c_mat=np.array([cm, cii, 0.0]),
+        e_pair=e_pair, nu_pair=np.full((3, 3), nu), t_pair=t_pair, c_pair=c_pair,
+        tanphi_pair=np.full((3, 3), tanphi), density=float(material["density_kg_m3"]),
+        cohesive=np.array([True, True, False]))
+
+
+@dataclasses.dataclass
+class Scene:
+    """Arrays of a scene (all float64 SI, ints int64).
+
+    Attributes
+    ----------
+    x, y, r, m, inertia : (N,) ndarray
+    kind : (N,) int8 ndarray, 0 free, 1 cluster member, 2 top loader, 3 bottom loader.
+    mat : (N,) int64 ndarray, material index (0 matrix, 1 aggregate, 2 loader).
+    phase : (N,) uint8, as in the specimen file.
+    cluster : (N,) int64, -1 free.
+    cl_x, cl_y, cl_m, cl_inertia : (C,) ndarray, cluster centroid, mass, inertia.
+    top, bottom, cmod_left, cmod_right : int64 ndarray of particle ids.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    r: np.ndarray
+    m: np.ndarray
+    inertia: np.ndarray
+    kind: np.ndarray
+    mat: np.ndarray
+    phase: np.ndarray
+    cluster: np.ndarray
+    cl_x: np.ndarray
+    cl_y: np.ndarray
+    cl_m: np.ndarray
+    cl_inertia: np.ndarray
+    top: np.ndarray
+    bottom: np.ndarray
+    cmod_left: np.ndarray
+    cmod_right: np.ndarray
+    materials: Materials
+    diameter_m: float = 0.0
+    thickness_m: float = 1e-3
+    loading_kind: str = "rod"
+    source: str = "arrays"
+
+    @property
+    def n(self) -> int:
+        """Number of particles (loading bodies included)."""
+        return self.x.shape[0]
+
+    @property
+    def n_clusters(self) -> int:
+        """Number of rigid clusters."""
+        return self.cl_x.shape[0]
+
+
+def _sphere_mass(r, rho):
+    volume = 4.0 / 3.0 * math.pi * r ** 3
+    return volume * rho, 2.0 / 5.0 * volume * r ** 2 * rho
+
+
+def build_scene(x, y, r, phase=None, cluster=None, *, materials: Materials,
+                cluster_mass=None, cluster_inertia=None, cluster_x=None, cluster_y=None,
+                file_density_kg_m3=None, top=(), bottom=(), cmod_left=(), cmod_right=(),
+                diameter_m=0.0, thickness_m=1e-3, loading_kind="rod", source="arrays") -> Scene:
+    """A :class:`Scene` from arrays.
+
+    Parameters
+    ----------
+    x, y, r : (N,) array_like
+        Centres and radii in m.
+    phase : (N,) array_like of int, optional
+        1 matrix (default), 2 aggregate, 3 loading body.
+    cluster : (N,) array_like of int, optional
+        Cluster index, -1 free (default all free).
+    materials : Materials
+        From :func:`materials_from_config`.
+    cluster_mass, cluster_inertia, cluster_x, cluster_y : (C,) array_like, optional
+        Cluster mass (kg), inertia about z through the centroid (kg m^2) and centroid; when
+        missing they are computed as YADE (sum of member spheres, parallel-axis terms).
+    file_density_kg_m3 : float, optional
+        Density the cluster masses were computed with; masses are scaled by
+        ``materials.density / file_density_kg_m3``.
+    top, bottom : sequence of int
+        Particle ids of the top (moving) and bottom (fixed) loading bodies.
+    cmod_left, cmod_right : sequence of int
+        Particle ids of the CMOD gauge.
+
+    Returns
+    -------
+    Scene
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    r = np.ascontiguousarray(r, dtype=np.float64)
+    n = x.shape[0]
+    if y.shape != (n,) or r.shape != (n,):
+        raise InputError(source, "particles", "x, y, r differ in length", "give equal arrays")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(r > 0)):
+        raise InputError(source, "particles", "non-finite centre or radius <= 0",
+                         "fix the packing")
+    phase = np.ones(n, np.uint8) if phase is None else np.asarray(phase, dtype=np.uint8)
+    cluster = np.full(n, -1, np.int64) if cluster is None else np.asarray(cluster, np.int64)
+    top = np.asarray(top, dtype=np.int64)
+    bottom = np.asarray(bottom, dtype=np.int64)
+    kind = np.zeros(n, dtype=np.int8)
+    kind[cluster >= 0] = KIND_MEMBER
+    kind[top] = KIND_TOP
+    kind[bottom] = KIND_BOTTOM
+    loaders = (kind == KIND_TOP) | (kind == KIND_BOTTOM)
+    if np.any(loaders & (cluster >= 0)):
+        raise InputError(source, "particles/cluster", "a loading-body sphere is in a cluster",
+                         "set cluster -1 for loading bodies")
+    mat = np.where(phase == 2, MAT_AGGREGATE, MAT_MATRIX).astype(np.int64)
+    mat[loaders] = MAT_LOADER
+    rho = materials.density
+    m, inertia = _sphere_mass(r, rho)
+    ncl = int(cluster.max()) + 1 if n and cluster.max() >= 0 else 0
+    if ncl:
+        counts = np.bincount(cluster[cluster >= 0], minlength=ncl)
+        if np.any(counts == 0):
+            raise InputError(source, "particles/cluster", "a cluster index has no members",
+                             "number clusters 0..C-1 without gaps")
+        sel = cluster >= 0
+        msum = np.bincount(cluster[sel], weights=m[sel], minlength=ncl)
+        if cluster_x is None:
+            cluster_x = np.bincount(cluster[sel], weights=(m * x)[sel], minlength=ncl) / msum
+            cluster_y = np.bincount(cluster[sel], weights=(m * y)[sel], minlength=ncl) / msum
+        cluster_x = np.asarray(cluster_x, np.float64)
+        cluster_y = np.asarray(cluster_y, np.float64)
+        if cluster_mass is None:
+            rho2 = (x - cluster_x[np.maximum(cluster, 0)]) ** 2 \
+                + (y - cluster_y[np.maximum(cluster, 0)]) ** 2
+            cluster_mass = msum
+            cluster_inertia = np.bincount(cluster[sel], weights=(inertia + m * rho2)[sel],
+                                          minlength=ncl)
+        else:
+            scale = 1.0
+            if file_density_kg_m3 and file_density_kg_m3 != rho:
+                scale = rho / file_density_kg_m3
+                log.info("cluster masses scaled by %.4g (material density / file density)",
+                         scale)
+            cluster_mass = np.asarray(cluster_mass, np.float64) * scale
+            cluster_inertia = np.asarray(cluster_inertia, np.float64) * scale
+        if cluster_mass.shape != (ncl,) or np.any(cluster_mass <= 0) or \
+                np.any(cluster_inertia <= 0):
+            raise InputError(source, "clusters/mass", "cluster mass or inertia missing or <= 0",
+                             "regenerate the specimen")
+    else:
+        cluster_x = cluster_y = cluster_mass = cluster_inertia = np.zeros(0)
+    return Scene(x=x, y=y, r=r, m=m, inertia=inertia, kind=kind, mat=mat, phase=phase,
+                 cluster=cluster, cl_x=np.asarray(cluster_x, np.float64).copy(),
+                 cl_y=np.asarray(cluster_y, np.float64).copy(),
+                 cl_m=np.asarray(cluster_mass, np.float64),
+                 cl_inertia=np.asarray(cluster_inertia, np.float64), top=top, bottom=bottom,
+                 cmod_left=np.asarray(cmod_left, np.int64),
+                 cmod_right=np.asarray(cmod_right, np.int64), materials=materials,
+                 diameter_m=float(diameter_m), thickness_m=float(thickness_m),
+                 loading_kind=str(loading_kind), source=str(source))
+
+
+def load_specimen(path, material: dict) -> Scene:
+    """Read a specimen file (docs/file-formats.md) into a :class:`Scene`.
+
+    Parameters
+    ----------
+    path : path-like
+        ``specimen_D{mm}.h5`` from ``ctdem cut`` or ``ctdem import``.
+    material : dict
+        The validated ``material`` config section.
+
+    Raises
+    ------
+    InputError
+        If a dataset or attribute of the contract is missing or has wrong units.
+    """
+    names = ["particles/x", "particles/y", "particles/r", "particles/phase",
+             "particles/cluster", "loading/top", "loading/bottom", "cmod/left", "cmod/right"]
+    units = {"particles/x": "m", "particles/y": "m", "particles/r": "m"}
+    data = read_datasets(path, names, units)
+    root = read_attrs(path)
+    load_attrs = read_attrs(path, "loading")
+    for key in ("diameter_m", "thickness_m"):
+        if key not in root:
+            raise InputError(path, key, "root attribute missing", "regenerate with ctdem cut")
+    cluster = data["particles/cluster"].astype(np.int64)
+    cl = {}
+    file_rho = None
+    if cluster.size and cluster.max() >= 0:
+        cl = read_datasets(path, ["clusters/mass", "clusters/inertia", "clusters/x",
+                                  "clusters/y"],
+                           {"clusters/mass": "kg", "clusters/inertia": "kg m^2",
+                            "clusters/x": "m", "clusters/y": "m"})
+        file_rho = read_attrs(path, "clusters").get("density_kg_m3",
+                                                     root.get("density_kg_m3"))
+    mats = materials_from_config(material, float(load_attrs.get("stiffness_factor", 10.0)))
+    return build_scene(
+        data["particles/x"], data["particles/y"], data["particles/r"], data["particles/phase"],
+        cluster, materials=mats, cluster_mass=cl.get("clusters/mass"),
+        cluster_inertia=cl.get("clusters/inertia"), cluster_x=cl.get("clusters/x"),
+        cluster_y=cl.get("clusters/y"), file_density_kg_m3=file_rho,
+        top=data["loading/top"], bottom=data["loading/bottom"],
+        cmod_left=data["cmod/left"], cmod_right=data["cmod/right"],
+        diameter_m=root["diameter_m"], thickness_m=root["thickness_m"],
+        loading_kind=load_attrs.get("kind", "rod"), source=str(path))

@@ -1,0 +1,138 @@
+"""The mutable state of a simulation and the call into the step kernel.
+
+Everything a run needs to continue bit for bit lives in :class:`SimState`: the
+particle and cluster arrays, the interaction list, the bond table, the scalars
+``sc`` (time, dt, top speed, cumulative energies) and ``isc`` (step).  A
+checkpoint (:mod:`ctdem.dem.checkpoint`) is a dump of these arrays.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from ctdem.dem import contacts
+from ctdem.dem._kernels_step import advance as _advance
+from ctdem.dem.scene import KIND_MEMBER
+
+__all__ = ["SimState", "SC", "PRM", "NCHUNK"]
+
+log = logging.getLogger(__name__)
+
+#: most work chunks; a scene uses one chunk per CHUNK_PARTICLES particles (a chunk call
+#: costs about a microsecond).  The reductions follow chunk order: the number of chunks
+#: depends on the scene only, never on the threads, so neither do the bits.
+NCHUNK = 64
+CHUNK_PARTICLES = 1024
+
+#: index of each scalar in ``SimState.sc``
+SC = {"t": 0, "dt": 1, "v_top": 2,
+      "friction_band": 3, "friction_rest": 4, "removed_tensile_band": 5,
+      "removed_tensile_rest": 6, "removed_shear_band": 7, "removed_shear_rest": 8,
+      "untracked_band": 9, "untracked_rest": 10, "damping_band": 11, "damping_rest": 12,
+      "W": 13, "kinetic_band": 14, "kinetic_rest": 15, "P": 16, "P_bottom": 17,
+      "max_disp2": 18, "cmod": 19}
+N_SC = 24
+
+#: index of each parameter in ``SimState.prm``
+PRM = {"damping": 0, "band_half": 1, "control": 2, "velocity": 3, "cmod_rate": 4,
+       "cmod_gain": 5, "v_max": 6, "skin_half2": 7, "yade_compat": 8, "first_order": 9,
+       "cmod0": 10, "parallel": 11}
+N_PRM = 16
+
+PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
+CLUSTER_FIELDS = ("cx", "cy", "cth", "cvx", "cvy", "cw")
+
+
+class SimState:
+    """Arrays of a running simulation.
+
+    Parameters
+    ----------
+    scene : Scene
+    bond_tolerance : float
+        ``f`` of the bonding rule ``|d| <= f (ri + rj)``.
+    skin : float
+        Neighbour-list skin in m.
+    """
+
+    def __init__(self, scene, bond_tolerance=1.0, skin=1e-4):
+        self.scene = scene
+        n = scene.n
+        self.skin = float(skin)
+        self.p = {name: np.zeros(n) for name in PARTICLE_FIELDS}
+        self.p["x"][:] = scene.x
+        self.p["y"][:] = scene.y
+        self.c = {name: np.zeros(scene.n_clusters) for name in CLUSTER_FIELDS}
+        self.c["cx"][:] = scene.cl_x
+        self.c["cy"][:] = scene.cl_y
+        members = np.flatnonzero(scene.kind == KIND_MEMBER)
+        order = members[np.argsort(scene.cluster[members], kind="stable")]
+        self.m_list = np.ascontiguousarray(order, dtype=np.int64)
+        counts = np.bincount(scene.cluster[order], minlength=scene.n_clusters)
+        self.m_start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        self.lx = np.zeros(n)
+        self.ly = np.zeros(n)
+        if scene.n_clusters:
+            self.lx[order] = scene.x[order] - scene.cl_x[scene.cluster[order]]
+            self.ly[order] = scene.y[order] - scene.cl_y[scene.cluster[order]]
+        self.bonds = contacts.make_bonds(scene, scene.x, scene.y, bond_tolerance)
+        self.inter = contacts.initial_interactions(scene, scene.x, scene.y, self.bonds)
+        self.sc = np.zeros(N_SC)
+        self.isc = np.zeros(2, dtype=np.int64)
+        self.prm = np.zeros(N_PRM)
+        self.prm[PRM["band_half"]] = math.inf
+        self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), 16))
+        self.cl_out = np.zeros(4)
+        self.rebuild()
+
+    # -- neighbour list -------------------------------------------------------------------
+    def rebuild(self):
+        """Rebuild the interaction list at the current positions; reset the displacement ref."""
+        self.inter = contacts.rebuild(self.scene, self.p["x"], self.p["y"], self.inter, self.skin)
+        self.p["xref"][:] = self.p["x"]
+        self.p["yref"][:] = self.p["y"]
+        self.prm[PRM["skin_half2"]] = (0.5 * self.skin) ** 2
+        self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
+
+    # -- stepping -------------------------------------------------------------------------
+    @property
+    def step(self) -> int:
+        """Steps done."""
+        return int(self.isc[0])
+
+    @property
+    def t(self) -> float:
+        """Simulated time in s."""
+        return float(self.sc[SC["t"]])
+
+    @property
+    def dt(self) -> float:
+        """Current time step in s."""
+        return float(self.sc[SC["dt"]])
+
+    def advance(self, nsteps: int) -> tuple[int, bool]:
+        """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt)."""
+        p, c, it, s = self.p, self.c, self.inter, self.scene
+        done, flag = _advance(
+            int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
+            it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
+            it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],
+            it["cny"], it["ofx"], it["ofy"], it["oti"], it["otj"], it["p_start"], it["p_list"],
+            self.bonds["break_step"], self.bonds["break_mode"],
+            s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"], p["w"], s.r, s.m, s.inertia,
+            p["fx"], p["fy"], p["tq"], p["xref"], p["yref"], s.cmod_left, s.cmod_right,
+            self.m_start, self.m_list, self.lx, self.ly, c["cx"], c["cy"], c["cth"], c["cvx"],
+            c["cvy"], c["cw"], s.cl_m, s.cl_inertia)
+        if flag:
+            self.rebuild()
+        return int(done), bool(flag)
+
+    def run(self, nsteps: int) -> None:
+        """Run exactly ``nsteps`` steps (rebuilding the list as needed)."""
+        left = int(nsteps)
+        while left > 0:
+            done, _ = self.advance(left)
+            left -= done

@@ -1,0 +1,501 @@
+"""Stage 2, pack: a phase map (or a random grading) becomes an assembly of spheres.
+
+From a phase map (``phases.h5``): every aggregate label becomes one rigid cluster of
+spheres of one diameter filling the grain (:mod:`ctdem.clusters`); matrix spheres of the
+configured grading fill the matrix pixels by an advancing front (:mod:`ctdem.packing`),
+packed against the clusters; macro-voids and the outside stay empty.
+
+Random mesostructure (paper Sect. 8): spheres of the random grading fill a disc (or a
+rectangle); those of ``aggregate_min_diameter_mm`` and more are aggregates (phase 2,
+free spheres whose contacts with the matrix are ITZ), the rest matrix.
+
+The result is written as ``assembly.h5`` (docs/file-formats.md) with a report of the
+packing's quality (:func:`packing_report`).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+
+from ctdem import io
+from ctdem import _kernels_pack as K
+from ctdem.clusters import cluster_properties, grain_spheres
+from ctdem.errors import InputError
+from ctdem.grading import Grading, achieved_shares, parse_grading
+from ctdem.packing import Domain, front_pack
+
+__all__ = ["Assembly", "read_phases", "pack_phase_map", "pack_random", "packing_report",
+           "write_assembly", "read_assembly", "run_pack", "run_pack_random"]
+
+log = logging.getLogger(__name__)
+
+PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE, PHASE_LOAD, PHASE_OUTSIDE = 0, 1, 2, 3, 255
+
+
+@dataclass
+class Assembly:
+    """Spheres of an assembly or specimen (SI units), with their rigid clusters."""
+
+    x: np.ndarray
+    y: np.ndarray
+    r: np.ndarray
+    phase: np.ndarray
+    cluster: np.ndarray
+    cluster_mass: np.ndarray
+    cluster_inertia: np.ndarray
+    cluster_x: np.ndarray
+    cluster_y: np.ndarray
+    density: float
+    thickness: float
+    mass_rule: str
+    attrs: dict = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return int(self.x.size)
+
+
+# --- input ---------------------------------------------------------------------------------
+
+def read_phases(path):
+    """Read and check a phase map (``phases.h5``).
+
+    Returns
+    -------
+    phase : (M, N) uint8 ndarray
+    label : (M, N) int32 ndarray
+    pixel_size : float
+        m.
+
+    Raises
+    ------
+    InputError
+        Missing datasets, wrong units, missing or non-positive ``pixel_size_m``, shapes that
+        differ, or phase codes outside {0, 1, 2, 255}.
+    """
+    data = io.read_datasets(path, ["phase", "aggregate_label"],
+                            units={"phase": "label", "aggregate_label": "label"})
+    attrs = io.read_attrs(path)
+    size = attrs.get("pixel_size_m")
+    if size is None or not np.isfinite(size) or not float(size) > 0:
+        raise InputError(path, "pixel_size_m", f"missing or not positive ({size!r})",
+                         "store the pixel size in m as a root attribute")
+    phase = np.asarray(data["phase"])
+    label = np.asarray(data["aggregate_label"]).astype(np.int32)
+    if phase.ndim != 2 or phase.shape != label.shape:
+        raise InputError(path, "/aggregate_label",
+                         f"shape {label.shape} differs from /phase {phase.shape}",
+                         "write both maps on the same 2-D pixel grid")
+    bad = ~np.isin(phase, [PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE, PHASE_OUTSIDE])
+    if bad.any():
+        raise InputError(path, "/phase", f"{int(bad.sum())} pixels with codes outside "
+                         "{0, 1, 2, 255}", "use 0 void, 1 matrix, 2 aggregate, 255 outside")
+    if not (phase == PHASE_MATRIX).any():
+        raise InputError(path, "/phase", "no matrix pixels", "check the segmentation")
+    return phase.astype(np.uint8), label, float(size)
+
+
+def _config_grading(cfg_list, source, field_name) -> Grading:
+    return parse_grading(cfg_list, source, field_name)
+
+
+# --- packing from a phase map -------------------------------------------------------------
+
+def _signed_distance(mask, pixel_size):
+    """Signed distance (m) from pixel centres to the outline of ``mask`` (pixel squares)."""
+    inside = ndimage.distance_transform_edt(np.pad(mask, 1))[1:-1, 1:-1]
+    outside = ndimage.distance_transform_edt(np.pad(~mask, 1, constant_values=True))[1:-1, 1:-1]
+    return np.where(mask, inside - 0.5, -(outside - 0.5)) * pixel_size
+
+
+def pixel_domain(mask, pixel_size) -> Domain:
+    """The free region of the pixels of ``mask`` (row 0 at the top) in model coordinates."""
+    n_rows, n_cols = mask.shape
+    dist = _signed_distance(np.asarray(mask, bool), pixel_size)[::-1, :]
+    return Domain(np.ascontiguousarray(dist), 0.5 * pixel_size, 0.5 * pixel_size, pixel_size,
+                  (0.0, 0.0, n_cols * pixel_size, n_rows * pixel_size))
+
+
+def _clusters_from_labels(phase, label, pixel_size, radius):
+    """Member spheres of every grain: arrays x, y and the cluster index of each."""
+    grains = np.where(phase == PHASE_AGGREGATE, label, 0)
+    if (phase == PHASE_AGGREGATE).any() and not (grains > 0).any():
+        grains, _ = ndimage.label(phase == PHASE_AGGREGATE)
+    n_rows = phase.shape[0]
+    xs, ys, cs = [], [], []
+    ids = np.unique(grains[grains > 0])
+    slices = ndimage.find_objects(grains)
+    k = 0
+    for gid in ids:
+        sl = slices[gid - 1]
+        if sl is None:
+            continue
+        mask = grains[sl] == gid
+        origin = (sl[1].start * pixel_size, (n_rows - sl[0].stop) * pixel_size)
+        x, y = grain_spheres(mask, pixel_size, radius, origin)
+        if x.size == 0:
+            continue
+        xs.append(x)
+        ys.append(y)
+        cs.append(np.full(x.size, k, np.int32))
+        k += 1
+    if not xs:
+        return np.empty(0), np.empty(0), np.empty(0, np.int32)
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(cs)
+
+
+def _cluster_table(x, y, r, cluster, density, rule, resolution):
+    n_clusters = int(cluster.max()) + 1 if cluster.size and cluster.max() >= 0 else 0
+    table = np.zeros((4, n_clusters))
+    order = np.argsort(cluster, kind="stable")
+    bounds = np.searchsorted(cluster[order], np.arange(n_clusters + 1))
+    for c in range(n_clusters):
+        members = order[bounds[c]:bounds[c + 1]]
+        table[:, c] = cluster_properties(x[members], y[members], r[members], density, rule,
+                                         resolution)
+    return table
+
+
+def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases.h5"):
+    """Pack spheres into a phase map.
+
+    Parameters
+    ----------
+    phase, label : (M, N) ndarray
+        Phase codes and aggregate labels (docs/file-formats.md).
+    pixel_size : float
+        m.
+    pack_cfg : dict
+        The validated ``pack`` section of the configuration.
+    seed : int, optional
+        Overrides ``pack_cfg["seed"]``.
+    source : str
+        For error messages.
+
+    Returns
+    -------
+    Assembly
+    """
+    grading = _config_grading(pack_cfg["matrix_grading"], source, "pack.matrix_grading")
+    rng = np.random.default_rng(pack_cfg["seed"] if seed is None else seed)
+    rc = 0.5e-3 * pack_cfg["cluster_sphere_diameter_mm"]
+    cx, cy, ccl = _clusters_from_labels(phase, label, pixel_size, rc)
+    cr = np.full(cx.size, rc)
+    domain = pixel_domain(phase == PHASE_MATRIX, pixel_size)
+    mx, my, mr, _ = front_pack(domain, grading, rng, fixed_x=cx, fixed_y=cy, fixed_r=cr,
+                               domain_tol=1e-3 * pack_cfg["boundary_tolerance_mm"])
+    x = np.concatenate([cx, mx])
+    y = np.concatenate([cy, my])
+    r = np.concatenate([cr, mr])
+    ph = np.concatenate([np.full(cx.size, PHASE_AGGREGATE, np.uint8),
+                         np.full(mx.size, PHASE_MATRIX, np.uint8)])
+    cl = np.concatenate([ccl, np.full(mx.size, -1, np.int32)]).astype(np.int32)
+    density = float(pack_cfg["density_kg_m3"])
+    table = _cluster_table(x, y, r, cl, density, pack_cfg["mass_rule"],
+                           pack_cfg["union_resolution"])
+    n_rows, n_cols = phase.shape
+    d_agg = _largest_grain(label, phase, pixel_size)
+    attrs = {"mesostructure": "ct", "field_m": [0.0, 0.0, n_cols * pixel_size,
+                                                   n_rows * pixel_size],
+             "pixel_size_m": pixel_size, "d_max_m": max(d_agg, float(2 * r.max()))}
+    return _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs)
+
+
+def _largest_grain(label, phase, pixel_size):
+    grains = np.where(phase == PHASE_AGGREGATE, label, 0)
+    if not (grains > 0).any():
+        return 0.0
+    areas = np.bincount(grains.ravel())[1:]
+    return float(np.sqrt(4 * areas.max() / np.pi) * pixel_size)
+
+
+def _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs):
+    thickness = pack_cfg.get("thickness_mm")
+    thickness = 1e-3 * thickness if thickness else float(2 * np.mean(r[cl < 0])
+                                                            if (cl < 0).any() else 2 * r.mean())
+    attrs = dict(attrs, bond_tolerance=float(pack_cfg["bond_tolerance"]))
+    return Assembly(x, y, r, ph, cl, table[0], table[1], table[2], table[3], density,
+                    float(thickness), pack_cfg["mass_rule"], attrs)
+
+
+# --- random mesostructure ------------------------------------------------------------------
+
+def random_domain(width, height=None, spacing=None) -> Domain:
+    """A disc of diameter ``width`` (``height`` None) or a rectangle, centred at (0, 0)."""
+    spacing = spacing or min(0.5e-3, width / 200)
+    half_w = width / 2
+    half_h = (height if height else width) / 2
+    gx = np.arange(-half_w - spacing, half_w + 2 * spacing, spacing)
+    gy = np.arange(-half_h - spacing, half_h + 2 * spacing, spacing)
+    X, Y = np.meshgrid(gx, gy)
+    if height is None:
+        dist = half_w - np.hypot(X, Y)
+    else:
+        dist = np.minimum(half_w - np.abs(X), half_h - np.abs(Y))
+    return Domain(np.ascontiguousarray(dist), gx[0], gy[0], spacing,
+                  (-half_w, -half_h, half_w, half_h))
+
+
+def pack_random(diameter, pack_cfg, seed=None, source="config"):
+    """A random 3-phase mesostructure (paper Sect. 8) in a disc of ``diameter`` m.
+
+    With ``pack.random.shape: rectangle`` the domain is ``diameter`` wide and
+    ``pack.random.height_mm`` high.  Spheres of ``aggregate_min_diameter_mm`` and more are
+    aggregates (phase 2, cluster -1); the others matrix; no voids.
+    """
+    rcfg = pack_cfg["random"]
+    grading = _config_grading(rcfg["grading"], source, "pack.random.grading")
+    rng = np.random.default_rng(pack_cfg["seed"] if seed is None else seed)
+    height = 1e-3 * rcfg["height_mm"] if rcfg["shape"] == "rectangle" else None
+    domain = random_domain(diameter, height)
+    x, y, r, _ = front_pack(domain, grading, rng, domain_tol=0.0)
+    agg = 2 * r >= 1e-3 * rcfg["aggregate_min_diameter_mm"] * (1 - 1e-12)
+    ph = np.where(agg, PHASE_AGGREGATE, PHASE_MATRIX).astype(np.uint8)
+    cl = np.full(x.size, -1, np.int32)
+    table = np.zeros((4, 0))
+    half_h = (height or diameter) / 2
+    attrs = {"mesostructure": "random", "field_m": [-diameter / 2, -half_h, diameter / 2, half_h],
+             "d_max_m": float(2 * r.max()), "random_shape": rcfg["shape"]}
+    return _make_assembly(x, y, r, ph, cl, table, float(pack_cfg["density_kg_m3"]),
+                          dict(pack_cfg, bond_tolerance=rcfg["bond_tolerance"]), attrs)
+
+
+# --- quality report ------------------------------------------------------------------------
+
+def contacts(x, y, r, factor):
+    """Pairs (i, j, gap) with centre distance below ``factor (r_i + r_j)``."""
+    x = np.ascontiguousarray(x, float)
+    y = np.ascontiguousarray(y, float)
+    r = np.ascontiguousarray(r, float)
+    if x.size < 2:
+        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0)
+    cs = max(float(np.quantile(2 * r, 0.75)) * factor, 1e-9)
+    pad = (factor - 1) * r.max() + r.max()
+    x0, y0 = x.min() - pad, y.min() - pad
+    nx = int(np.ceil((x.max() + pad - x0) / cs)) + 1
+    ny = int(np.ceil((y.max() + pad - y0) / cs)) + 1
+    return K.contact_pairs(x, y, r, factor, x0, y0, cs, nx, ny)
+
+
+def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain | None = None,
+                   free_area=None) -> dict:
+    """Quality figures of a packing.
+
+    Returns
+    -------
+    dict
+        ``particles``, ``clusters``; ``coordination`` = mean number of contacts (within the
+        bond tolerance, members of one cluster excluded) per free sphere;
+        ``coordination_all`` = 2 contacts / all spheres; ``coordination_interior``, the
+        first without the free spheres within 4 largest radii of the field's edge; ``overlap_max``, ``overlap_mean``
+        (over the smaller radius, touching pairs of different bodies); ``grading``
+        (requested and achieved area share per class); ``filled_fraction`` (free-sphere
+        area over ``free_area``); ``boundary_crossing_max_m``.
+    """
+    factor = 1.0 + asm.attrs.get("bond_tolerance", 0.0)
+    i, j, gap = contacts(asm.x, asm.y, asm.r, factor)
+    other = (asm.cluster[i] < 0) | (asm.cluster[i] != asm.cluster[j])
+    i, j, gap = i[other], j[other], gap[other]
+    free = asm.cluster < 0
+    count = np.bincount(i, minlength=asm.n) + np.bincount(j, minlength=asm.n)
+    rmin = np.minimum(asm.r[i], asm.r[j])
+    ov = np.clip(-gap, 0, None) / rmin
+    touching = gap <= 1e-9 * rmin
+    out = {
+        "particles": asm.n,
+        "free_spheres": int(free.sum()),
+        "cluster_members": int((~free).sum()),
+        "clusters": int(asm.cluster_mass.size),
+        "bond_tolerance": factor - 1.0,
+        "contacts": int(i.size),
+        "coordination": float(count[free].mean()) if free.any() else 0.0,
+        "coordination_all": float(2 * i.size / max(asm.n, 1)),
+        "overlap_max": float(ov.max()) if ov.size else 0.0,
+        "overlap_mean": float(ov[touching].mean()) if touching.any() else 0.0,
+        "density_per_mm2": None,
+    }
+    field = asm.attrs.get("field_m")
+    if field is not None and free.any():
+        f = np.asarray(field, float)
+        margin = 4 * float(asm.r[free].max())
+        inner = free & (asm.x > f[0] + margin) & (asm.x < f[2] - margin)
+        inner &= (asm.y > f[1] + margin) & (asm.y < f[3] - margin)
+        if asm.attrs.get("random_shape") == "disc":
+            inner = free & (np.hypot(asm.x, asm.y) < f[2] - margin)
+        if inner.any():
+            out["coordination_interior"] = float(count[inner].mean())
+    if grading is not None:
+        ach = achieved_shares(asm.r[free], grading)
+        out["grading"] = [
+            {"d_min_mm": 1e3 * lo, "d_max_mm": 1e3 * hi, "requested_percent": 100 * s,
+             "achieved_percent": 100 * a, "relative_error": float(abs(a - s) / s)}
+            for lo, hi, s, a in zip(grading.d_min, grading.d_max, grading.share, ach)]
+        out["grading_error_max"] = max(g["relative_error"] for g in out["grading"])
+    if free_area:
+        out["filled_fraction"] = float(np.sum(np.pi * asm.r[free] ** 2) / free_area)
+        out["density_per_mm2"] = float(free.sum() / (free_area * 1e6))
+    if domain is not None:
+        d = np.array([K.domain_distance(px, py, domain.dist, domain.gx0, domain.gy0, domain.gh)
+                      for px, py in zip(asm.x[free], asm.y[free])])
+        out["boundary_crossing_max_m"] = float(max(0.0, np.max(asm.r[free] - d)))
+    return out
+
+
+# --- files ---------------------------------------------------------------------------------
+
+def assembly_datasets(asm: Assembly) -> dict:
+    """The datasets of an assembly file (docs/file-formats.md)."""
+    return {
+        "particles/x": (asm.x, "m"), "particles/y": (asm.y, "m"), "particles/r": (asm.r, "m"),
+        "particles/phase": (asm.phase.astype(np.uint8), "label"),
+        "particles/cluster": (asm.cluster.astype(np.int32), "label"),
+        "clusters/mass": (asm.cluster_mass, "kg"), "clusters/inertia": (asm.cluster_inertia,
+                                                                        "kg m^2"),
+        "clusters/x": (asm.cluster_x, "m"), "clusters/y": (asm.cluster_y, "m"),
+    }
+
+
+def assembly_attrs(asm: Assembly) -> dict:
+    attrs = {"density_kg_m3": asm.density, "thickness_m": asm.thickness,
+             "clusters/density_kg_m3": asm.density, "clusters/mass_rule": asm.mass_rule}
+    for key, value in asm.attrs.items():
+        attrs[key] = value
+    return attrs
+
+
+def write_assembly(path, asm: Assembly, inputs=(), parameters=None):
+    """Write ``assembly.h5`` atomically."""
+    return io.write_h5(path, assembly_datasets(asm), assembly_attrs(asm), inputs=inputs,
+                       parameters=parameters)
+
+
+def read_assembly(path) -> Assembly:
+    """Read an assembly or specimen file, checking datasets and units."""
+    names = {"particles/x": "m", "particles/y": "m", "particles/r": "m",
+             "particles/phase": "label", "particles/cluster": "label", "clusters/mass": "kg",
+             "clusters/inertia": "kg m^2", "clusters/x": "m", "clusters/y": "m"}
+    d = io.read_datasets(path, list(names), units=names)
+    attrs = io.read_attrs(path)
+    for key in ("density_kg_m3", "thickness_m"):
+        if key not in attrs:
+            raise InputError(path, key, "root attribute missing", "regenerate with `ctdem pack`")
+    rule = io.read_attrs(path, "clusters").get("mass_rule", "union")
+    extra = {k: v for k, v in attrs.items()
+             if k not in ("density_kg_m3", "thickness_m", "ctdem_version", "created_utc",
+                          "inputs", "parameters")}
+    return Assembly(d["particles/x"].astype(float), d["particles/y"].astype(float),
+                    d["particles/r"].astype(float), d["particles/phase"].astype(np.uint8),
+                    d["particles/cluster"].astype(np.int32), d["clusters/mass"],
+                    d["clusters/inertia"], d["clusters/x"], d["clusters/y"],
+                    float(attrs["density_kg_m3"]), float(attrs["thickness_m"]), rule, extra)
+
+
+def _write_report(path, report):
+    if path is None:
+        return
+    with io.atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(report, indent=2, sort_keys=True))
+
+
+def run_pack(phases_path, out_path, config, report_path=None, figure_dir=None, seed=None):
+    """``ctdem pack PHASES.h5``: read, pack, check, write assembly (+ report, figures)."""
+    phase, label, pixel_size = read_phases(phases_path)
+    pack_cfg = config["pack"]
+    start = time.perf_counter()
+    asm = pack_phase_map(phase, label, pixel_size, pack_cfg, seed=seed, source=str(phases_path))
+    wall = time.perf_counter() - start
+    grading = parse_grading(pack_cfg["matrix_grading"], phases_path, "pack.matrix_grading")
+    matrix_area = float(np.count_nonzero(phase == PHASE_MATRIX)) * pixel_size**2
+    report = packing_report(asm, grading, pixel_domain(phase == PHASE_MATRIX, pixel_size),
+                            matrix_area)
+    report["wall_s"] = wall
+    report["outline_deviation_max_m"] = outline_deviation(asm, phase, label, pixel_size)
+    log.info("packed %d spheres (%d clusters) in %.1f s; coordination %.2f; filled %.3f",
+             asm.n, report["clusters"], wall, report["coordination"],
+             report["filled_fraction"])
+    write_assembly(out_path, asm, inputs=[phases_path], parameters={"pack": pack_cfg})
+    _write_report(report_path, report)
+    if figure_dir is not None:
+        from ctdem import pack_figures
+        pack_figures.assembly_figure(asm, f"{figure_dir}/assembly.png", phase=phase,
+                                     pixel_size=pixel_size)
+        pack_figures.grading_figure(report, f"{figure_dir}/grading.png")
+    return asm, report
+
+
+def run_pack_random(diameter, out_path, config, seed=None, report_path=None, figure_dir=None,
+                    source="config"):
+    """``ctdem pack --random``: pack a random mesostructure and write the assembly."""
+    if not np.isfinite(diameter) or diameter <= 0:
+        raise InputError(None, "--diameter-mm", f"must be positive, got {diameter * 1e3:g}",
+                         "give the disc diameter in mm")
+    pack_cfg = config["pack"]
+    start = time.perf_counter()
+    asm = pack_random(diameter, pack_cfg, seed=seed, source=source)
+    wall = time.perf_counter() - start
+    rcfg = pack_cfg["random"]
+    grading = parse_grading(rcfg["grading"], source, "pack.random.grading")
+    if rcfg["shape"] == "rectangle":
+        area = diameter * 1e-3 * rcfg["height_mm"]
+    else:
+        area = np.pi * diameter**2 / 4
+    report = packing_report(asm, grading, random_domain(diameter, 1e-3 * rcfg["height_mm"]
+                                                        if rcfg["shape"] == "rectangle"
+                                                        else None), area)
+    report["wall_s"] = wall
+    log.info("random mesostructure D = %.0f mm: %d spheres in %.1f s; coordination %.2f",
+             diameter * 1e3, asm.n, wall, report["coordination"])
+    write_assembly(out_path, asm, parameters={"pack": pack_cfg, "diameter_m": diameter,
+                                              "seed": seed})
+    _write_report(report_path, report)
+    if figure_dir is not None:
+        from ctdem import pack_figures
+        pack_figures.assembly_figure(asm, f"{figure_dir}/assembly.png")
+        pack_figures.grading_figure(report, f"{figure_dir}/grading.png")
+    return asm, report
+
+
+def outline_deviation(asm: Assembly, phase, label, pixel_size) -> float:
+    """Largest distance (m) between a grain's outline and its cluster's surface.
+
+    Sampled at the outer edge midpoints of every boundary pixel of every grain that became
+    a cluster: the signed distance to the union of the cluster's spheres is taken there.
+    """
+    grains = np.where(phase == PHASE_AGGREGATE, label, 0)
+    if asm.cluster_mass.size == 0 or not (grains > 0).any():
+        return 0.0
+    members = asm.cluster >= 0
+    mx, my, mr = asm.x[members], asm.y[members], asm.r[members]
+    n_rows = grains.shape[0]
+    worst = 0.0
+    edge = grains > 0
+    padded = np.pad(grains, 1)
+    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        neighbour = padded[1 + dr:1 + dr + grains.shape[0], 1 + dc:1 + dc + grains.shape[1]]
+        rows, cols = np.nonzero(edge & (neighbour != grains))
+        if rows.size == 0:
+            continue
+        qx = (cols + 0.5 + 0.5 * dc) * pixel_size
+        qy = (n_rows - rows - 0.5 - 0.5 * dr) * pixel_size
+        gaps = _union_distance(qx, qy, mx, my, mr)
+        worst = max(worst, float(np.max(np.abs(gaps))))
+    return worst
+
+
+def _union_distance(qx, qy, x, y, r):
+    """Signed distance from points to the union of discs (negative inside), chunked."""
+    reach = 4e-3
+    out = np.empty(qx.size)
+    x0, y0 = min(x.min(), qx.min()) - reach, min(y.min(), qy.min()) - reach
+    cs = 1e-3
+    nx = int(np.ceil((max(x.max(), qx.max()) + reach - x0) / cs)) + 1
+    ny = int(np.ceil((max(y.max(), qy.max()) + reach - y0) / cs)) + 1
+    out[:] = K.surface_gaps(np.ascontiguousarray(qx, float), np.ascontiguousarray(qy, float),
+                            x, y, r, reach, x0, y0, cs, nx, ny)
+    return out

@@ -1,0 +1,227 @@
+"""Dense packing of discs in a domain by an advancing front (the engine behind ctdem.pack).
+
+The domain is a distance field: for every point, the distance to the nearest boundary the
+discs may not cross (a void, an aggregate outline, the outside), sampled on a regular grid
+and interpolated bilinearly.  Discs given beforehand (aggregate cluster members) are
+obstacles and tangency partners.  A front grows from seeds: each active disc receives new
+discs tangent to itself and a neighbour, at the free position nearest to the front's origin,
+until none fits (Feng, Han & Owen 2003, simplified to a first-in-first-out front).  Regions
+the front never reached get new seeds until no gap big enough for the largest class is left.
+Cost is O(N): every disc is placed once, each placement looks only at its cell neighbours.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ctdem import _kernels_pack as K
+from ctdem.grading import Grading
+
+__all__ = ["Domain", "front_pack"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Domain:
+    """Where discs may go.
+
+    Attributes
+    ----------
+    dist : (NY, NX) float64 ndarray
+        Signed distance (m) from grid point (iy, ix) at ``(gx0 + ix gh, gy0 + iy gh)`` to the
+        boundary: positive inside the free region.
+    gx0, gy0, gh : float
+        Grid origin and spacing (m).
+    box : (float, float, float, float)
+        ``(x0, y0, x1, y1)`` that bounds every disc (m).
+    """
+
+    dist: np.ndarray
+    gx0: float
+    gy0: float
+    gh: float
+    box: tuple
+
+    def points(self):
+        """Coordinates (m) of the grid points and their distances."""
+        ny, nx = self.dist.shape
+        gx = self.gx0 + self.gh * np.arange(nx)
+        gy = self.gy0 + self.gh * np.arange(ny)
+        px, py = np.meshgrid(gx, gy)
+        return px.ravel(), py.ravel(), self.dist.ravel()
+
+
+def _cell_size(streams, min_size):
+    pooled = np.concatenate([s for s in streams if s.size])
+    return max(float(np.quantile(2 * pooled, 0.75)), min_size)
+
+
+def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
+               fixed_x=None, fixed_y=None, fixed_r=None, solid_fraction=0.85,
+               domain_tol=0.0, overlap_tol=0.0, excess=0.02, hard_excess=0.04,
+               max_rounds=400):
+    """Fill a domain with discs of a grading.
+
+    Parameters
+    ----------
+    domain : Domain
+        The free region.
+    grading : Grading
+        Size classes and their area shares.
+    rng : numpy.random.Generator
+        Source of the radii (the result is deterministic for a seeded generator).
+    fixed_x, fixed_y, fixed_r : (F,) array_like, optional
+        Discs already in place (cluster members): obstacles and tangency partners.
+    solid_fraction : float
+        Expected filled fraction, to size the radius streams (more are drawn than needed).
+    domain_tol : float
+        How far (m) a disc may cross the domain boundary.
+    overlap_tol : float
+        Overlap (m) tolerated between discs when testing a position (rounding only).
+    excess : float
+        Relative surplus of area a class may reach before it is used only to fill a gap
+        no other class fits.
+    hard_excess : float
+        Relative surplus of area no class may pass.
+    max_rounds : int
+        Most seeding rounds.
+
+    Returns
+    -------
+    x, y, r : (N,) ndarray
+        The new discs (fixed ones not included), in the order they were placed.
+    klass : (N,) int64 ndarray
+        Size class of each new disc.
+    """
+    fx = np.ascontiguousarray(fixed_x if fixed_x is not None else [], float)
+    fy = np.ascontiguousarray(fixed_y if fixed_y is not None else [], float)
+    fr = np.ascontiguousarray(fixed_r if fixed_r is not None else [], float)
+    x0, y0, x1, y1 = domain.box
+    px, py, pd = domain.points()
+    free_area = np.count_nonzero(pd > 0) * domain.gh**2
+    streams = grading.draw(free_area * solid_fraction, rng)
+    n_fixed = fx.size
+    capacity = n_fixed + sum(s.size for s in streams)
+    cs = _cell_size(streams, 2 * grading.d_min.min())
+    nx = max(int(np.ceil((x1 - x0) / cs)), 1)
+    ny = max(int(np.ceil((y1 - y0) / cs)), 1)
+
+    x = np.zeros(capacity)
+    y = np.zeros(capacity)
+    r = np.zeros(capacity)
+    klass = -np.ones(capacity, np.int64)
+    ox = np.zeros(capacity)
+    oy = np.zeros(capacity)
+    x[:n_fixed], y[:n_fixed], r[:n_fixed] = fx, fy, fr
+    head = -np.ones(nx * ny, np.int64)
+    nxt = np.empty(max(64, 4 * capacity), np.int64)
+    who = np.empty_like(nxt)
+    n_entries = 0
+    for k in range(n_fixed):
+        nxt, who, n_entries = K.grid_insert(k, x, y, r, x0, y0, cs, nx, ny, head, nxt, who,
+                                            n_entries)
+    stream_all = np.concatenate(streams)
+    stream_end = np.cumsum([s.size for s in streams]).astype(np.int64)
+    stream_start = (stream_end - [s.size for s in streams]).astype(np.int64)
+    stream_ptr = stream_start.copy()
+    share = np.ascontiguousarray(grading.share, float)
+    placed_area = np.zeros(len(grading))
+    max_defer = 10
+    queue = np.empty((max_defer + 2) * capacity, np.int64)
+    defer = np.zeros(capacity, np.int64)
+    stamp = -np.ones(capacity, np.int64)
+    dist = np.ascontiguousarray(domain.dist, float)
+    r_big = float(grading.d_max.max()) / 2
+    inside = pd > 0
+    gap_cs = max(cs, r_big)
+    gnx = max(int(np.ceil((x1 - x0) / gap_cs)), 1)
+    gny = max(int(np.ceil((y1 - y0) / gap_cs)), 1)
+    qx, qy, qd = px[inside], py[inside], pd[inside]
+    n = n_fixed
+    for round_ in range(max_rounds):
+        seeds = _seeds(qx, qy, qd, x[:n], y[:n], r[:n], r_big, x0, y0, gap_cs, gnx, gny)
+        placed = 0
+        q_tail = 0
+        for sx, sy, room in seeds:
+            c = _next_class(share, placed_area, stream_ptr, stream_end, stream_all, room)
+            if c < 0 or n >= capacity:
+                continue
+            rr = stream_all[stream_ptr[c]]
+            if not _is_free(sx, sy, rr, x[:n], y[:n], r[:n]):
+                continue
+            x[n], y[n], r[n], klass[n], ox[n], oy[n] = sx, sy, rr, c, sx, sy
+            nxt, who, n_entries = K.grid_insert(n, x, y, r, x0, y0, cs, nx, ny, head, nxt, who,
+                                                n_entries)
+            placed_area[c] += rr * rr
+            stream_ptr[c] += 1
+            queue[q_tail] = n
+            q_tail += 1
+            n += 1
+            placed += 1
+        if placed == 0:
+            break
+        tic = time.perf_counter()
+        n, _, _, nxt, who, n_entries = K.advance_front(
+            x, y, r, klass, ox, oy, n, queue, 0, q_tail, stream_all, stream_start, stream_end,
+            stream_ptr, share, placed_area, x0, y0, cs, nx, ny, head, nxt, who, n_entries,
+            stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol, excess,
+            hard_excess, defer, max_defer)
+        log.debug("round %d: %d seeds, %d discs, front %.2f s", round_, placed, n - n_fixed,
+                  time.perf_counter() - tic)
+        if np.any(stream_ptr >= stream_end):
+            log.warning("a size class ran out of radii; the packing may be looser than usual")
+            break
+    else:
+        log.warning("seeding stopped after %d rounds", max_rounds)
+    log.debug("front packing: %d discs in %d seeding rounds", n - n_fixed, round_ + 1)
+    sl = slice(n_fixed, n)
+    return x[sl].copy(), y[sl].copy(), r[sl].copy(), klass[sl].copy()
+
+
+def _is_free(px, py, pr, x, y, r):
+    if x.size == 0:
+        return True
+    return bool(np.all((x - px) ** 2 + (y - py) ** 2 >= (r + pr) ** 2))
+
+
+def _next_class(share, placed_area, ptr, end, stream, room):
+    """The class with the largest area deficit whose next radius fits in ``room``."""
+    total = placed_area.sum()
+    order = np.argsort(-(share * total - placed_area), kind="stable")
+    for c in order:
+        if ptr[c] < end[c] and stream[ptr[c]] <= room:
+            return int(c)
+    return -1
+
+
+def _seeds(qx, qy, qd, x, y, r, r_big, x0, y0, cs, nx, ny):
+    """Seed points in regions no disc has reached: the deepest first, far apart.
+
+    A point qualifies when no disc surface is within ``r_big`` of it and it lies at least
+    ``r_big``... or as deep as its region allows, inside the domain.
+    """
+    if x.size:
+        gaps = K.surface_gaps(qx, qy, x, y, r, r_big, x0, y0, cs, nx, ny)
+    else:
+        gaps = np.full(qx.size, r_big)
+    room = np.minimum(gaps, qd)
+    ok = gaps >= r_big * (1 - 1e-9)
+    if not ok.any():
+        return []
+    idx = np.flatnonzero(ok)
+    idx = idx[np.lexsort((-qd[idx], -room[idx]))]
+    chosen = []
+    spacing2 = (40 * r_big) ** 2
+    for k in idx:
+        if room[k] <= 0:
+            break
+        if all((qx[k] - sx) ** 2 + (qy[k] - sy) ** 2 > spacing2 for sx, sy, _ in chosen):
+            chosen.append((qx[k], qy[k], room[k]))
+            if len(chosen) >= 64:
+                break
+    return chosen

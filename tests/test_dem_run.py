@@ -1,0 +1,143 @@
+"""The driver: sim.h5 contract, CLI errors, checkpoint/resume after SIGKILL, same bits."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numba
+import numpy as np
+import pytest
+import yaml
+
+from ctdem.cli import main
+from ctdem.config import validate_config
+from ctdem.dem.run import checkpoint_path, run_scene
+from ctdem.dem.scene import materials_from_config
+from ctdem.dem.synthetic import lattice_disc, write_specimen
+
+FAST = {"control": "velocity", "velocity_m_s": 0.05, "output_every_steps": 100,
+        "progress_every_steps": 5000, "checkpoint_every_steps": 5000}
+
+
+def _disc(D=0.012, r=0.5e-3, seed=0, clusters=0):
+    cfg = validate_config({})
+    return lattice_disc(D, r, materials_from_config(cfg["material"]), jitter=0.02, seed=seed,
+                        clusters=clusters)
+
+
+@pytest.fixture(scope="module")
+def specimen(tmp_path_factory):
+    path = tmp_path_factory.mktemp("spec") / "specimen_D12.h5"
+    write_specimen(path, _disc(clusters=2))
+    return path
+
+
+def _config(tmp_path, **dem):
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump({"dem": {**FAST, **dem}}))
+    return path
+
+
+def test_sim_file_follows_the_contract(specimen, tmp_path):
+    out = tmp_path / "sim.h5"
+    cfg = _config(tmp_path, max_steps=60000)
+    assert main(["simulate", str(specimen), "-o", str(out), "--config", str(cfg)]) == 0
+    with h5py.File(out) as h5:
+        for name in ("step", "t", "v_top", "P", "cmod", "broken_bonds", "coordination"):
+            assert h5[f"series/{name}"].shape[0] > 10
+        assert h5["series/P"].attrs["units"] == "N"
+        P = h5["series/P"][()]
+        assert P.max() > 1.0
+        for group in ("energy", "energy_band", "energy_rest"):
+            for term in ("W", "elastic_normal", "elastic_shear", "friction", "kinetic",
+                         "damping", "removed_tensile", "removed_shear", "residual"):
+                assert h5[f"series/{group}/{term}"].attrs["units"] == "J"
+        e = h5["series/energy"]
+        peak = int(np.argmax(P))
+        assert abs(e["residual"][peak]) < 0.01 * e["W"][peak]
+        assert abs(e["residual"][-1]) < 0.02 * e["W"][-1]
+        for name in ("matrix_tension", "matrix_shear", "itz_tension", "itz_shear"):
+            assert h5[f"series/broken/{name}"].dtype == np.int64
+        nb = h5["bonds/i"].shape[0]
+        assert nb > 100 and h5["bonds/break_step"].shape == (nb,)
+        assert np.any(h5["bonds/kind"][()] == 1)  # ITZ bonds around the clusters
+        for state in ("peak", "end"):
+            snap = h5[f"snapshots/{state}"]
+            assert snap["bond_state"].shape == (nb,)
+            assert snap.attrs["P"] >= 0
+        assert h5["snapshots/peak"].attrs["P"] == pytest.approx(P.max())
+        assert h5.attrs["particle_steps"] == h5["series/step"][-1] * (h5["particles/r"].shape[0] - 2)
+        assert h5.attrs["control"] == "velocity"
+        assert h5["series/energy_band"].attrs["band_width_m"] == pytest.approx(4e-3)
+
+
+def test_missing_specimen_exits_2_without_output(tmp_path, capsys):
+    out = tmp_path / "sim.h5"
+    assert main(["simulate", str(tmp_path / "none.h5"), "-o", str(out)]) == 2
+    assert "file not found" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_dt_above_critical_exits_2_without_output(specimen, tmp_path, capsys):
+    out = tmp_path / "sim.h5"
+    cfg = _config(tmp_path, dt_s=1e-5)
+    assert main(["simulate", str(specimen), "-o", str(out), "--config", str(cfg)]) == 2
+    assert "above the critical step" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def _series(path):
+    with h5py.File(path) as h5:
+        out = {}
+        h5.visititems(lambda name, obj: out.__setitem__(name, obj[()])
+                      if isinstance(obj, h5py.Dataset) and name.startswith(("series", "snap",
+                                                                               "bonds")) else None)
+    return out
+
+
+def test_same_bits_for_one_and_two_threads(tmp_path):
+    cfg = validate_config({"dem": {**FAST, "max_steps": 1500, "parallel_min_particles": 0}})
+    outs = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, 2, 2):
+            numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+            out = tmp_path / f"sim{len(outs)}.h5"
+            run_scene(_disc(seed=3), cfg, out)
+            outs.append(_series(out))
+    finally:
+        numba.set_num_threads(before)
+    for other in outs[1:]:
+        for name, arr in outs[0].items():
+            assert np.array_equal(arr, other[name]), name
+
+
+@pytest.mark.slow
+def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
+    cfg = _config(tmp_path, max_steps=120000, checkpoint_every_steps=20000)
+    ref = tmp_path / "ref" / "sim.h5"
+    cmd = [sys.executable, "-m", "ctdem.cli", "simulate", str(specimen), "--config", str(cfg),
+           "--threads", "1"]
+    subprocess.run(cmd + ["-o", str(ref)], check=True, capture_output=True)
+    out = tmp_path / "run" / "sim.h5"
+    proc = subprocess.Popen(cmd + ["-o", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    ckpt = checkpoint_path(out)
+    deadline = time.monotonic() + 120
+    while not ckpt.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert ckpt.exists() and not out.exists()
+    with h5py.File(ckpt) as h5:
+        killed_at = int(h5["isc"][0])
+    assert 0 < killed_at < 120000
+    subprocess.run(cmd + ["-o", str(out), "--resume"], check=True, capture_output=True)
+    a, b = _series(ref), _series(out)
+    assert a.keys() == b.keys()
+    for name in a:
+        assert np.array_equal(a[name], b[name]), name

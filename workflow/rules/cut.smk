@@ -1,0 +1,29 @@
+# Stage 3: one disc specimen per diameter in specimen.diameters_mm, cut from one assembly.
+
+
+rule cut:
+    input:
+        assembly=f"{RESULTS}/assembly.h5",
+    output:
+        specimen=f"{RESULTS}/specimen_D{{d}}.h5",
+        figure=f"{RESULTS}/specimen/specimen_D{{d}}.png",
+    log:
+        f"logs/cut/{SAMPLE['name']}_D{{d}}.log",
+    params:
+        config={"specimen": config["specimen"]},
+    wildcard_constraints:
+        d=r"\d+(\.\d+)?",
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/cut.py"
+
+
+FINAL_TARGETS["cut"] = expand(
+    f"{RESULTS}/{{kind}}",
+    kind=[
+        name
+        for d in config["specimen"]["diameters_mm"]
+        for name in (f"specimen_D{d:g}.h5", f"specimen/specimen_D{d:g}.png")
+    ],
+)

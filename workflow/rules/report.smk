@@ -1,0 +1,48 @@
+# Stage 6: the size-effect report over every diameter (ctdem.report).
+
+REPORT_DIR = config["results_dir"]
+REPORT_DIAMETERS = [f"{d:g}" for d in config["specimen"]["diameters_mm"]]
+
+
+rule report:
+    input:
+        metrics=expand(f"{RESULTS}/D{{d}}/metrics.json", d=REPORT_DIAMETERS),
+        sims=expand(f"{RESULTS}/D{{d}}/sim.h5", d=REPORT_DIAMETERS),
+        overlay=f"{RESULTS}/segment/overlay.png",
+        assembly=f"{RESULTS}/pack/assembly.png",
+        grading=f"{RESULTS}/pack/grading.png",
+        phase_fractions=f"{RESULTS}/segment/phase_fractions.csv",
+    output:
+        pdf=report(
+            f"{REPORT_DIR}/report.pdf",
+            caption="../report/report_pdf.rst",
+            category="Report",
+        ),
+        tables=report(
+            directory(f"{REPORT_DIR}/tables"),
+            patterns=["{name}.csv"],
+            caption="../report/tables.rst",
+            category="Tables",
+        ),
+        figures=report(
+            directory(f"{REPORT_DIR}/figures"),
+            patterns=["{name}.png"],
+            caption="../report/figures.rst",
+            category="Figures",
+        ),
+    log:
+        f"logs/report/{SAMPLE['name']}.log",
+    params:
+        config=config,
+        sample=SAMPLE,
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/report.py"
+
+
+FINAL_TARGETS["report"] = [
+    f"{REPORT_DIR}/report.pdf",
+    f"{REPORT_DIR}/tables",
+    f"{REPORT_DIR}/figures",
+]

@@ -1,0 +1,17 @@
+"""Snakemake script of rule simulate: the same call as `ctdem simulate SPECIMEN.h5 -o SIM.h5`.
+
+Resumes from the checkpoint beside the output when a killed job is re-run.
+"""
+
+import logging
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
+                    format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+
+import numba  # noqa: E402
+
+from ctdem.dem.run import simulate  # noqa: E402
+
+numba.set_num_threads(min(int(snakemake.threads), numba.config.NUMBA_NUM_THREADS))  # noqa: F821
+simulate(snakemake.input.specimen, snakemake.output.sim,  # noqa: F821
+         config=snakemake.params.config, resume=True)  # noqa: F821
