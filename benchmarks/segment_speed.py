@@ -33,7 +33,8 @@ def main():
     start = time.perf_counter()
     phantom = make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=pixel_mm, seed=0, supersample=1)
     write_phantom(phantom, image_path, work / "truth.h5", dtype="uint16")
-    print(f"phantom {args.size} x {args.size} uint16 written in {time.perf_counter() - start:.1f} s")
+    elapsed = time.perf_counter() - start
+    print(f"phantom {args.size} x {args.size} uint16 written in {elapsed:.1f} s")
     image, _ = read_image(image_path)
     segment_image(image[:200, :200], pixel_mm)  # imports and first-call costs out of the timing
     full, core = [], []
@@ -46,8 +47,8 @@ def main():
         core.append(time.perf_counter() - start)
     agg_iou = ((seg.phase == 2) & (phantom.phase == 2)).sum() / ((seg.phase == 2)
                                                                   | (phantom.phase == 2)).sum()
-    print(f"run_segment (read + segment + overlay + CSVs + h5): median {statistics.median(full):.2f} s"
-          f" of {args.runs} runs {[round(t, 2) for t in full]}")
+    print(f"run_segment (read + segment + overlay + CSVs + h5): median "
+          f"{statistics.median(full):.2f} s of {args.runs} runs {[round(t, 2) for t in full]}")
     print(f"segment_image alone: median {statistics.median(core):.2f} s "
           f"{[round(t, 2) for t in core]}")
     print("steps of the last run_segment (s):",

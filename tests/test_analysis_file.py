@@ -39,7 +39,8 @@ def test_metrics_match_the_constructed_answers(sims, tmp_path, which):
     assert m["fpz_width_mm"] == pytest.approx(known["fpz_width_mm"], abs=0.1)
     for key, count in known["broken"].items():
         assert m["broken_bonds_by"][key] == count
-    assert m["broken_bonds_peak"] == sum(v for k, v in known["broken"].items() if k.endswith("_peak"))
+    before = sum(v for k, v in known["broken"].items() if k.endswith("_peak"))
+    assert m["broken_bonds_peak"] == before
     assert m["coordination_start"] > m["coordination_peak"] > m["coordination_end"]
     shares = m["energy_shares_peak"]
     assert shares["elastic"] + shares["damping"] + shares["removed"] + shares["friction"] \

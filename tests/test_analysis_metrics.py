@@ -166,7 +166,8 @@ def test_energy_split_sums_to_its_total_and_shares_to_one():
     assert parts == pytest.approx(1.0, abs=1e-12)
     assert shares["elastic"] == pytest.approx(shares["elastic_normal"] + shares["elastic_shear"])
     stats = energy.residual_stats(whole, 30)
-    assert stats["peak"] == pytest.approx(0.01 / 1.01) and stats["max"] == pytest.approx(0.01 / 1.01)
+    assert stats["peak"] == pytest.approx(0.01 / 1.01)
+    assert stats["max"] == pytest.approx(0.01 / 1.01)
 
 
 def test_broken_counts_by_kind_mode_and_time():

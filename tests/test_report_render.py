@@ -50,6 +50,10 @@ def report(inputs):
     config = defaults()
     config["report"]["experiments_csv"] = str(root / "exp.csv")
     config["report"]["dpi"] = 60
+    pd.DataFrame({"knob": ["dt_safety", "dt_safety"], "value": [0.5, 0.8],
+                  "sigma_max_MPa": [3.51, 3.50], "wall_s": [200.0, 125.0]}) \
+        .to_csv(root / "knobs.csv", index=False)
+    config["report"]["speed_accuracy_csv"] = str(root / "knobs.csv")
     out = root / "results"
     result = make_report(metrics, out, config, extra_figures=[root / "overlay.png"],
                          input_tables=[root / "phase_fractions.csv"])
@@ -82,6 +86,7 @@ def test_tables_hold_the_metrics_and_the_fit(report):
     assert b / np.sqrt(1 + 50.0 / d0) == pytest.approx(s[0], rel=1e-6)  # 2 points: exact
     curves = pd.read_csv(out / "tables" / "curves_D100.csv")
     assert curves["sigma_MPa"].max() == pytest.approx(s[1])
+    assert list(pd.read_csv(out / "tables" / "speed_accuracy.csv")["wall_s"]) == [200.0, 125.0]
     for name in ("energy", "contacts", "numerics", "inputs"):
         assert len(pd.read_csv(out / "tables" / f"{name}.csv")) >= 2
 
@@ -102,7 +107,7 @@ def test_pdf_pages_render_with_tables_labels_and_captions(report):
     assert "sigma_max [MPa]" in first
     inputs = " ".join(_page_text(pdf[k]) for k in range(1, front))
     for word in ("pixel_size_mm", "Packing", "Material", "Numerics", "Versions", "numba",
-                 "aggregate", "FPZ width"):
+                 "aggregate", "FPZ width", "numerical knobs", "dt_safety"):
         assert word in inputs
     for k in range(front, len(pdf)):
         page = pdf[k]
@@ -150,3 +155,18 @@ def test_one_diameter_without_its_simulation_still_reports(inputs, tmp_path):
     assert fit.empty
     pages = len(pdfium.PdfDocument(tmp_path / "out" / "report.pdf"))
     assert 4 + len(names) <= pages <= 6 + len(names)  # text pages (inputs may take two)
+
+
+def test_report_cli_arguments_reach_make_report(monkeypatch, tmp_path):
+    import ctdem.report
+
+    seen = {}
+    monkeypatch.setattr(ctdem.report, "make_report",
+                        lambda metrics, out, config, **kw: seen.update(metrics=metrics, out=out,
+                                                                       config=config, **kw))
+    code = main(["report", "a.json", "b.json", "--sims", "a.h5", "b.h5", "--figure", "o.png",
+                 "--table", "p.csv", "-o", str(tmp_path)])
+    assert code == 0
+    assert seen["metrics"] == ["a.json", "b.json"] and seen["sims"] == ["a.h5", "b.h5"]
+    assert seen["extra_figures"] == ["o.png"] and seen["input_tables"] == ["p.csv"]
+    assert seen["config"]["report"]["size_effect_model"] == "auto"

@@ -89,29 +89,57 @@ def _free(px, py, pr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who, overlap_tol
 
 
 @njit(cache=True)
+def _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head, nxt, who,
+           overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):  # pragma: no cover
+    """True when a disc at (px, py) of radius rr is in the box and domain and overlaps nothing."""
+    if px - rr < bx0 or py - rr < by0 or px + rr > box_x1 or py + rr > box_y1:
+        return False
+    if domain_distance(px, py, dist, gx0, gy0, gh) < rr - domain_tol:
+        return False
+    if not complete:
+        return _free(px, py, rr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who, overlap_tol)
+    for q in range(n_list):
+        k = nbuf[q]
+        dx = px - x[k]
+        dy = py - y[k]
+        reach = rr + r[k] - overlap_tol
+        if dx * dx + dy * dy < reach * reach:
+            return False
+    return True
+
+
+@njit(cache=True)
 def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who, stamp, query,
-                   dist, gx0, gy0, gh, domain_tol, overlap_tol, box_x1, box_y1):  # pragma: no cover
+                   dist, gx0, gy0, gh, domain_tol, overlap_tol, box_x1, box_y1,
+                   nbuf):  # pragma: no cover
     """The valid position of a disc of radius rr tangent to disc ``a`` and one neighbour.
 
     Among all positions tangent to ``a`` and to a neighbour ``b``, free of overlap and
     inside the domain, returns the one nearest to ``a``'s origin.  With no neighbour in
     reach (a lone seed), or none of those positions free around a disc more than twice as
     large, positions tangent to ``a`` alone are tried.  Returns
-    (found, px, py).
+    (found, px, py).  ``nbuf`` is scratch for the neighbour list: every disc that can
+    overlap such a position is a neighbour, so a position is tested against the list only
+    (against the cell grid when the list overflowed).
     """
     reach = r[a] + 2.0 * rr
     i0 = max(int((x[a] - reach - bx0) / cs), 0)
     i1 = min(int((x[a] + reach - bx0) / cs), nx - 1)
     j0 = max(int((y[a] - reach - by0) / cs), 0)
     j1 = min(int((y[a] + reach - by0) / cs), ny - 1)
-    best = 1e300
-    bx = 0.0
-    by = 0.0
-    found = False
-    n_neigh = 0
     ra = r[a] + rr
+    # 1. every disc that can touch or overlap a disc of radius rr tangent to a
+    n_neigh = 0
+    complete = True
+    cap = nbuf.shape[0]
     for j in range(j0, j1 + 1):
+        cy0 = by0 + j * cs - y[a]
+        fy = max(cy0 * cy0, (cy0 + cs) * (cy0 + cs))
         for i in range(i0, i1 + 1):
+            cx0 = bx0 + i * cs - x[a]
+            fx = max(cx0 * cx0, (cx0 + cs) * (cx0 + cs))
+            if fx + fy < r[a] * r[a]:
+                continue  # the cell lies inside a: nothing but a is there
             e = head[j * nx + i]
             while e >= 0:
                 b = who[e]
@@ -121,52 +149,63 @@ def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who,
                 stamp[b] = query
                 dx = x[b] - x[a]
                 dy = y[b] - y[a]
-                d2 = dx * dx + dy * dy
                 rb = r[b] + rr
-                if d2 >= (ra + rb) * (ra + rb) or d2 <= (ra - rb) * (ra - rb):
+                if dx * dx + dy * dy >= (ra + rb) * (ra + rb):
                     continue
+                if n_neigh < cap:
+                    nbuf[n_neigh] = b
+                else:
+                    complete = False
                 n_neigh += 1
-                d = np.sqrt(d2)
-                along = (ra * ra - rb * rb + d2) / (2.0 * d)
-                h2 = ra * ra - along * along
-                if h2 <= 0.0:
-                    continue
-                h = np.sqrt(h2)
-                ux = dx / d
-                uy = dy / d
-                for side in (-1.0, 1.0):
-                    px = x[a] + along * ux - side * h * uy
-                    py = y[a] + along * uy + side * h * ux
-                    if px - rr < bx0 or py - rr < by0 or px + rr > box_x1 or py + rr > box_y1:
-                        continue
-                    score = (px - ox) * (px - ox) + (py - oy) * (py - oy)
-                    if score >= best:
-                        continue
-                    if domain_distance(px, py, dist, gx0, gy0, gh) < rr - domain_tol:
-                        continue
-                    if not _free(px, py, rr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who,
-                                 overlap_tol):
-                        continue
-                    best = score
-                    bx = px
-                    by = py
-                    found = True
+    n_list = min(n_neigh, cap)
+    if n_list > 0:  # long lists (around large discs): the cell grid is cheaper
+        complete = False
+    best = 1e300
+    bx = 0.0
+    by = 0.0
+    found = False
+    # 2. positions tangent to a and one neighbour
+    for q in range(n_list):
+        b = nbuf[q]
+        dx = x[b] - x[a]
+        dy = y[b] - y[a]
+        d2 = dx * dx + dy * dy
+        rb = r[b] + rr
+        if d2 <= (ra - rb) * (ra - rb):
+            continue
+        d = np.sqrt(d2)
+        along = (ra * ra - rb * rb + d2) / (2.0 * d)
+        h2 = ra * ra - along * along
+        if h2 <= 0.0:
+            continue
+        h = np.sqrt(h2)
+        ux = dx / d
+        uy = dy / d
+        for side in (-1.0, 1.0):
+            px = x[a] + along * ux - side * h * uy
+            py = y[a] + along * uy + side * h * ux
+            score = (px - ox) * (px - ox) + (py - oy) * (py - oy)
+            if score >= best:
+                continue
+            if _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head,
+                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):
+                best = score
+                bx = px
+                by = py
+                found = True
+    # 3. a lone seed, or a large disc whose free perimeter no neighbour reaches: positions
+    #    tangent to a alone, around it
     if n_neigh == 0 or (not found and r[a] > 2.0 * rr):
-        # a lone seed, or a large disc whose free perimeter no neighbour reaches: positions
-        # tangent to ``a`` alone, around it
         n_ang = 12 if n_neigh == 0 else min(64, max(12, int(np.pi * r[a] / rr)))
         for k in range(n_ang):
             ang = 2.0 * np.pi * k / n_ang
             px = x[a] + ra * np.cos(ang)
             py = y[a] + ra * np.sin(ang)
-            if px - rr < bx0 or py - rr < by0 or px + rr > box_x1 or py + rr > box_y1:
-                continue
-            if domain_distance(px, py, dist, gx0, gy0, gh) < rr - domain_tol:
-                continue
-            if not _free(px, py, rr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who, overlap_tol):
-                continue
             score = (px - ox) * (px - ox) + (py - oy) * (py - oy)
-            if score < best:
+            if score >= best:
+                continue
+            if _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head,
+                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):
                 best = score
                 bx = px
                 by = py
@@ -231,6 +270,7 @@ def advance_front(x, y, r, klass, ox, oy, n, queue, q_head, q_tail,
     box_y1 = by0 + ny * cs
     query = 0
     stamp[:] = -1
+    nbuf = np.empty(8192, np.int64)
     while q_head < q_tail and n < capacity:
         a = queue[q_head]
         while n < capacity:
@@ -265,7 +305,7 @@ def advance_front(x, y, r, klass, ox, oy, n, queue, q_head, q_tail,
                     found, px, py = _best_position(a, rr, x, y, r, ox[a], oy[a], bx0, by0, cs,
                                                    nx, ny, head, nxt, who, stamp, query, dist,
                                                    gx0, gy0, gh, domain_tol, overlap_tol,
-                                                   box_x1, box_y1)
+                                                   box_x1, box_y1, nbuf)
                     if not found:
                         continue
                     if sweep == 1 and defer[a] < max_defer and q_tail < queue.shape[0]:

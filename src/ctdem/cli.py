@@ -63,55 +63,6 @@ def main(argv=None) -> int:
 
 
 @verb
-def _add_analyze(subparsers):
-    parser = subparsers.add_parser(
-        "analyze", help="metrics of one simulation: sim.h5 -> metrics.json (+ CSV row)",
-        description="Strength, brittleness angle, FPZ width, energy, bonds and contacts of "
-                    "one Brazilian test. Writes METRICS.json and a one-row CSV beside it.")
-    parser.add_argument("sim", metavar="SIM.h5", help="simulation file (ctdem simulate)")
-    _add_config_option(parser)
-    parser.add_argument("-o", "--output", metavar="METRICS.json", required=True)
-    parser.set_defaults(run=_run_analyze)
-
-
-def _run_analyze(args):
-    from ctdem.analysis import analyze_file
-    from ctdem.config import load_config
-
-    analyze_file(args.sim, args.output, load_config(args.config))
-
-
-@verb
-def _add_report(subparsers):
-    parser = subparsers.add_parser(
-        "report", help="size-effect report: metrics.json... -> report.pdf, tables/, figures/",
-        description="The size-effect table and fit, the paper's figures for every diameter "
-                    "and a summary of the inputs, as report.pdf, tables/*.csv, figures/*.png.")
-    parser.add_argument("metrics", metavar="METRICS.json", nargs="+",
-                        help="one per specimen (ctdem analyze)")
-    _add_config_option(parser)
-    parser.add_argument("--sims", metavar="SIM.h5", nargs="+", default=None,
-                        help="simulation files in the order of METRICS (default: the sim_file "
-                             "each metrics.json names)")
-    parser.add_argument("--figure", metavar="PNG", action="append", default=[],
-                        help="an earlier stage's figure to include (repeatable)")
-    parser.add_argument("--table", metavar="CSV", action="append", default=[],
-                        help="a small CSV summarised on the inputs page, e.g. phase fractions "
-                             "(repeatable)")
-    parser.add_argument("-o", "--output", metavar="DIR", required=True,
-                        help="folder for report.pdf, tables/ and figures/")
-    parser.set_defaults(run=_run_report)
-
-
-def _run_report(args):
-    from ctdem.config import load_config
-    from ctdem.report import make_report
-
-    make_report(args.metrics, args.output, load_config(args.config), sims=args.sims,
-                extra_figures=args.figure, input_tables=args.table)
-
-
-@verb
 def _add_segment(subparsers):
     parser = subparsers.add_parser(
         "segment", help="CT slice -> phase map: IMAGE -> phases.h5 (+ overlay, CSVs)",
@@ -296,6 +247,55 @@ def _run_simulate(args):
     from ctdem.dem.run import simulate
 
     simulate(args.specimen, args.output, args.config, resume=args.resume, threads=args.threads)
+
+
+@verb
+def _add_analyze(subparsers):
+    parser = subparsers.add_parser(
+        "analyze", help="metrics of one simulation: sim.h5 -> metrics.json (+ CSV row)",
+        description="Strength, brittleness angle, FPZ width, energy, bonds and contacts of "
+                    "one Brazilian test. Writes METRICS.json and a one-row CSV beside it.")
+    parser.add_argument("sim", metavar="SIM.h5", help="simulation file (ctdem simulate)")
+    _add_config_option(parser)
+    parser.add_argument("-o", "--output", metavar="METRICS.json", required=True)
+    parser.set_defaults(run=_run_analyze)
+
+
+def _run_analyze(args):
+    from ctdem.analysis import analyze_file
+    from ctdem.config import load_config
+
+    analyze_file(args.sim, args.output, load_config(args.config))
+
+
+@verb
+def _add_report(subparsers):
+    parser = subparsers.add_parser(
+        "report", help="size-effect report: metrics.json... -> report.pdf, tables/, figures/",
+        description="The size-effect table and fit, the paper's figures for every diameter "
+                    "and a summary of the inputs, as report.pdf, tables/*.csv, figures/*.png.")
+    parser.add_argument("metrics", metavar="METRICS.json", nargs="+",
+                        help="one per specimen (ctdem analyze)")
+    _add_config_option(parser)
+    parser.add_argument("--sims", metavar="SIM.h5", nargs="+", default=None,
+                        help="simulation files in the order of METRICS (default: the sim_file "
+                             "each metrics.json names)")
+    parser.add_argument("--figure", metavar="PNG", action="append", default=[],
+                        help="an earlier stage's figure to include (repeatable)")
+    parser.add_argument("--table", metavar="CSV", action="append", default=[],
+                        help="a small CSV summarised on the inputs page, e.g. phase fractions "
+                             "(repeatable)")
+    parser.add_argument("-o", "--output", metavar="DIR", required=True,
+                        help="folder for report.pdf, tables/ and figures/")
+    parser.set_defaults(run=_run_report)
+
+
+def _run_report(args):
+    from ctdem.config import load_config
+    from ctdem.report import make_report
+
+    make_report(args.metrics, args.output, load_config(args.config), sims=args.sims,
+                extra_figures=args.figure, input_tables=args.table)
 
 
 if __name__ == "__main__":  # pragma: no cover

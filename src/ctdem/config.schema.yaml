@@ -597,7 +597,9 @@ properties:
         maximum: 1000
         default: 10.0
       fpz_bin_mm:
-        description: Grid step of the search for the FPZ centre and width (refined ten times finer), mm.
+        description: >
+          Step of the FPZ search after its coarse pass (then refined to a tenth) and the
+          smallest width it reports, mm.
         type: number
         exclusiveMinimum: 0
         maximum: 100
@@ -650,6 +652,12 @@ properties:
         description: >
           Optional CSV of measured strengths (columns D_mm, sigma_MPa) plotted against the
           simulated size effect; null for none.
+        type: [string, "null"]
+        default: null
+      speed_accuracy_csv:
+        description: >
+          Optional CSV of the speed/accuracy study of the numerical knobs (benchmarks/), shown
+          as a page of the report and copied to tables/speed_accuracy.csv; null for none.
         type: [string, "null"]
         default: null
       magnification:

@@ -261,8 +261,10 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
                   noise=noise, bias=bias, bias_kind=bias_kind, rings=rings, disc=disc,
                   supersample=s, dmin_mm=dmin_mm, dmax_mm=dmax_mm,
                   grading_exponent=grading_exponent)
-    logger.info("phantom %d x %d px: %d aggregates, fractions void %.3f aggregate %.3f", rows,
-                cols, present.size, (phase == 0).mean(), (phase == 2).mean())
+    inside = max(int((phase != 255).sum()), 1)
+    logger.info("phantom %d x %d px: %d aggregates; fractions of the specimen: void %.3f, "
+                "aggregate %.3f", rows, cols, present.size, (phase == 0).sum() / inside,
+                (phase == 2).sum() / inside)
     return Phantom(image=image.astype(np.float32), phase=phase, aggregate_label=truth_label,
                    pixel_size_mm=float(pixel_size_mm), n_aggregates=int(present.size),
                    parameters=params)

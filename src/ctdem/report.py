@@ -85,7 +85,8 @@ def load_specimens(metrics_paths, sims=None):
         given simulation that cannot be read.
     """
     if not metrics_paths:
-        raise InputError(None, "METRICS", "no metrics file given", "pass one metrics.json per specimen")
+        raise InputError(None, "METRICS", "no metrics file given",
+                         "pass one metrics.json per specimen")
     metrics = [load_metrics(p) for p in metrics_paths]
     if sims is not None and len(sims) != len(metrics):
         raise InputError(None, "--sims", f"{len(sims)} simulations for {len(metrics)} metrics",
@@ -101,7 +102,8 @@ def load_specimens(metrics_paths, sims=None):
             path = next((c for c in candidates if c.is_file()), None)
             sim = load_sim(path) if path is not None else None
             if sim is None:
-                log.warning("%s: simulation not found; its maps and series are left out", m["_path"])
+                log.warning("%s: simulation not found; its maps and series are left out",
+                            m["_path"])
         specs.append(rf.Specimen("", m, sim))
     specs.sort(key=lambda s: s.D_mm)
     for spec, label in zip(specs, _labels([s.D_mm for s in specs])):
@@ -126,6 +128,17 @@ def read_experiments(path):
         if not pd.api.types.is_numeric_dtype(table[col]) or not np.all(table[col] > 0):
             raise InputError(path, col, "not all positive numbers", "give D in mm and sigma in MPa")
     return table
+
+
+def _read_csv(path, field):
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, field, "file not found", f"give an existing CSV or set {field}: null")
+    try:
+        return pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputError(path, field, f"not a readable CSV ({exc.__class__.__name__})",
+                         "write a CSV with a header row") from None
 
 
 def _fit(specs, model):
@@ -281,9 +294,11 @@ residual term sigma_r (the large-size asymptote) from 4 diameters on (report.siz
 
 
 def _image_page(pdf, path, caption):
-    fig = plt.figure(figsize=PAGE)
-    ax = fig.add_axes([0.06, 0.2, 0.88, 0.74])
-    ax.imshow(mpimg.imread(path))
+    image = mpimg.imread(path)
+    wide = image.shape[1] > image.shape[0]
+    fig = plt.figure(figsize=PAGE[::-1] if wide else PAGE)  # landscape for a wide image
+    ax = fig.add_axes([0.04, 0.14, 0.92, 0.8] if wide else [0.06, 0.2, 0.88, 0.74])
+    ax.imshow(image)
     ax.axis("off")
     ax.set_title(Path(path).name, fontsize=10)
     rf.add_caption(fig, caption)
@@ -322,6 +337,9 @@ def make_report(metrics_paths, out_dir, config, sims=None, extra_figures=(), inp
     experiments = None
     if options.get("experiments_csv"):
         experiments = read_experiments(options["experiments_csv"])
+    speed = None
+    if options.get("speed_accuracy_csv"):
+        speed = _read_csv(options["speed_accuracy_csv"], "report.speed_accuracy_csv")
     for path in (*extra_figures, *input_tables):
         if not Path(path).is_file():
             raise InputError(path, None, "file not found", "check the path given to the report")
@@ -341,6 +359,8 @@ def make_report(metrics_paths, out_dir, config, sims=None, extra_figures=(), inp
               "energy": rt.energy_table(specs), "contacts": rt.contacts_table(specs),
               "numerics": rt.numerics_table(specs),
               "inputs": rt.inputs_table(sample, config, specs)}
+    if speed is not None:
+        tables["speed_accuracy"] = speed
     for spec in specs:
         tables[f"curves_{spec.label}"] = rt.curves_table(spec)
     written_tables = []
@@ -377,6 +397,9 @@ def make_report(metrics_paths, out_dir, config, sims=None, extra_figures=(), inp
             _text_pages(pdf, "Methods", METHODS.splitlines())
             _text_pages(pdf, "Speed and accuracy of the runs",
                         rt.numerics_table(specs).T.to_string(header=False).splitlines())
+            if speed is not None:
+                _text_pages(pdf, "Speed and accuracy of the numerical knobs (benchmarks)",
+                            speed.to_string(index=False).splitlines())
             for path in extra_figures:
                 caption = EXTRA_CAPTIONS.get(Path(path).stem, f"Figure of an earlier stage: "
                                              f"{Path(path).name}.")
@@ -386,7 +409,7 @@ def make_report(metrics_paths, out_dir, config, sims=None, extra_figures=(), inp
                 with atomic_path(png) as tmp:
                     fig.savefig(tmp, dpi=dpi, format="png")
                 written_figures.append(png)
-                pdf.savefig(fig)
+                pdf.savefig(fig, dpi=dpi)  # the resolution of the rasterized particle maps
                 plt.close(fig)
             info = pdf.infodict()
             info["Title"] = title

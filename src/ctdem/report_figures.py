@@ -25,7 +25,8 @@ __all__ = ["Specimen", "new_figure", "fig_sigma_vd", "fig_p_cmod", "fig_energy",
 
 CAPTION_WIDTH = 110
 ENERGY_LABELS = {"W": "W external work", "E": "E total internal",
-                 "elastic_normal": "E_e(n) normal elastic", "elastic_shear": "E_e(s) tangential elastic",
+                 "elastic_normal": "E_e(n) normal elastic",
+                 "elastic_shear": "E_e(s) tangential elastic",
                  "friction": "D_p plastic (friction)", "kinetic": "E_k kinetic",
                  "damping": "D_n numerical damping", "removed": "E_rc removed contacts",
                  "untracked": "untracked (YADE-compatible re-contacts)"}
@@ -97,7 +98,8 @@ def fig_sigma_vd(specs):
     ax.set_title("Splitting stress against v/D (paper Fig. 5)")
     caption = ("Nominal splitting stress sigma = 2P/(pi D L) against the normalised vertical "
                "displacement of the top loading body v/D, for every diameter D; dots mark the "
-               "peak (sigma_max). A curve bending back to smaller v/D after the peak is a snap-back.")
+               "peak (sigma_max). A curve bending back to smaller v/D after the peak is a "
+               "snap-back.")
     add_caption(fig, caption)
     return [("fig05_sigma_vD", fig, caption)]
 
@@ -211,9 +213,10 @@ def fig_energy_split(specs):
         ar_pk = (m.get("energy_absorbed_released_peak") or {}).get("ratio")
         ar_end = (m.get("energy_absorbed_released_end") or {}).get("ratio")
         caption = (f"Internal energy terms of {spec.label} in the fractured band |x| < "
-                   f"{_num(width, '.1f')}/2 mm around the vertical centre line (absorbed) and in the "
-                   f"rest of the specimen (released), normalised by 0.25 pi D^2, against v/D. "
-                   f"Absorbed/released = {_num(ar_pk, '.2f')} at the peak and {_num(ar_end, '.2f')} at the end.")
+                   f"{_num(width, '.1f')}/2 mm around the vertical centre line (absorbed) and "
+                   f"in the rest of the specimen (released), normalised by 0.25 pi D^2, against "
+                   f"v/D. Absorbed/released = {_num(ar_pk, '.2f')} at the peak and "
+                   f"{_num(ar_end, '.2f')} at the end.")
         add_caption(fig, caption)
         out.append((f"fig08_energy_band_{spec.label}", fig, caption))
     return out
@@ -239,7 +242,8 @@ def fig_broken_bonds(specs):
         if b:
             for kind, ls in (("matrix", "--"), ("itz", ":")):
                 n = sum(b[k] for k in b if k.startswith(kind))
-                axes[0].plot(vd, n, color=colour, ls=ls, label=f"{spec.label} {kind.upper() if kind == 'itz' else kind}")
+                name = "ITZ" if kind == "itz" else kind
+                axes[0].plot(vd, n, color=colour, ls=ls, label=f"{spec.label} {name}")
             for mode, ls in (("tension", "-"), ("shear", "--")):
                 n = sum(b[k] for k in b if k.endswith(mode))
                 axes[1].plot(vd, n, color=colour, ls=ls, label=f"{spec.label} {mode}")
@@ -306,7 +310,8 @@ def fig_crack_displacements(specs):
         any_data = True
         vd, wn, ws = (np.array(p, dtype=float) for p in zip(*pts))
         ax.plot(100 * vd, 1000 * wn, "o-", color=colour, label=rf"{spec.label} normal $\omega$")
-        ax.plot(100 * vd, 1000 * ws, "s--", color=colour, label=rf"{spec.label} tangential $\delta$")
+        ax.plot(100 * vd, 1000 * ws, "s--", color=colour,
+                label=rf"{spec.label} tangential $\delta$")
     ax.set_xlabel("normalised top displacement v/D [%]")
     ax.set_ylabel(r"crack displacement [$\mu$m]")
     ax.grid(alpha=0.3)
@@ -315,8 +320,9 @@ def fig_crack_displacements(specs):
     ax.set_title("Crack displacements at mid-height (paper Fig. 13)")
     caption = ("Normal (opening, omega) and tangential (sliding, delta) crack displacement at "
                "mid-height against v/D, at the start and the stored states in time order (0.8 "
-               "P_max before the peak, peak, 0.8 P_max after, end): the jumps of ux and uy across the localized zone found at "
-               "the FPZ state, from a least-squares fit over the mid-height strip.")
+               "P_max before the peak, peak, 0.8 P_max after, end): the jumps of ux and uy "
+               "across the localized zone found at the FPZ state, from a least-squares fit over "
+               "the mid-height strip.")
     add_caption(fig, caption)
     return [("fig13_crack_displacements", fig, caption)]
 

@@ -26,6 +26,7 @@ def _draw_particles(ax, x, y, r, phase, alpha=1.0, colours=None):
     coll = EllipseCollection(2 * r, 2 * r, np.zeros_like(r), units="xy", offsets=np.c_[x, y],
                              offset_transform=ax.transData, facecolors=face, edgecolors="none",
                              alpha=alpha)
+    coll.set_rasterized(True)  # a bitmap in the PDF: large specimens stay small and fast
     ax.add_collection(coll)
 
 
@@ -87,7 +88,7 @@ def fig_deformed(spec, magnification=None):
         if "bond_state" in shot.data and "i" in sim.bonds:
             broken = np.asarray(shot.data["bond_state"]) > 0
             seg = _bond_segments(x, y, sim.bonds["i"][broken], sim.bonds["j"][broken])
-            ax.add_collection(LineCollection(seg, colors="c", linewidths=1.4))
+            ax.add_collection(LineCollection(seg, colors="c", linewidths=1.4, rasterized=True))
         fpz = spec.metrics.get("fpz") or {}
         if name == spec.metrics.get("fpz_state") and fpz.get("width_mm") is not None:
             strip = (spec.metrics.get("analysis_options") or {}).get("fpz_strip_mm", 10.0)
@@ -99,7 +100,8 @@ def fig_deformed(spec, magnification=None):
     fw = spec.metrics.get("fpz_width_mm")
     caption = (f"Specimen {spec.label} at 0.8 P_max after the peak and at the end; the part of "
                f"the displacements that differs from the best-fit uniform deformation is "
-               f"magnified (factor in the titles), so cracks open visibly. Black: aggregates (rigid clusters), grey: "
+               f"magnified (factor in the titles), so cracks open visibly. Black: aggregates "
+               f"(rigid clusters), grey: "
                f"cement matrix, white: voids, blue: loading bodies, cyan lines: broken bonds, "
                f"cyan box: localized zone (FPZ) at mid-height, width "
                f"{'n/a' if fw is None else f'{fw:.2f} mm'} from the displacement jump.")
@@ -130,7 +132,8 @@ def fig_broken_map(spec):
         _draw_particles(ax, x, y, p["r"] * 1e3, p["phase"], colours=light)
         for mask, colour, label in groups:
             seg = _bond_segments(x, y, sim.bonds["i"][mask], sim.bonds["j"][mask])
-            ax.add_collection(LineCollection(seg, colors=colour, linewidths=2.0, label=label))
+            ax.add_collection(LineCollection(seg, colors=colour, linewidths=2.0, label=label,
+                                             rasterized=True))
         ax.legend(loc="upper right", fontsize=7)
         _frame(ax, spec.D_mm, title)
     fig.suptitle(f"Broken bonds, {spec.label} (paper Fig. 10)")
@@ -153,6 +156,7 @@ def fig_force_network(spec, fraction=0.5):
         return []
     phase = sim.particles["phase"]
     fig = new_figure(width=9.0, height=9.5, caption_lines=3)
+    fig.subplots_adjust(top=0.89, hspace=0.4)
     axes = fig.subplots(2, len(states), squeeze=False)
     for col, name in enumerate(states):
         shot = sim.snapshots[name]
@@ -173,7 +177,8 @@ def fig_force_network(spec, fraction=0.5):
             colours = np.where(strong[:, None], np.array([{"r": (0.85, 0.1, 0.1),
                                                            "b": (0.1, 0.2, 0.9)}[strong_colour]]),
                                np.array([(0.2, 0.65, 0.2)]))
-            ax.add_collection(LineCollection(seg, colors=colours, linewidths=widths))
+            ax.add_collection(LineCollection(seg, colors=colours, linewidths=widths,
+                                             rasterized=True))
             share = 100 * float(strong.mean()) if f.size else math.nan
             above = 100 * float(np.mean(f > f.mean())) if f.size else math.nan
             _frame(ax, spec.D_mm, f"{label}, {name}: max {top:.1f} N\n"

@@ -34,7 +34,8 @@ from skimage.filters import threshold_multiotsu
 from skimage.morphology import local_maxima, reconstruction
 from skimage.segmentation import watershed
 
-__all__ = ["thresholds", "dark_threshold", "NoAggregatePeak", "clean_mask", "split_grains", "size_filter", "equivalent_diameter"]
+__all__ = ["thresholds", "dark_threshold", "NoAggregatePeak", "clean_mask", "split_grains",
+           "size_filter", "equivalent_diameter"]
 
 logger = logging.getLogger(__name__)
 
@@ -226,7 +227,21 @@ def split_grains(mask: np.ndarray, split_depth_px: float, min_area_px: float) ->
         labels, _ = ndimage.label(mask, structure=_EIGHT)
         return labels.astype(np.int32)
     dist = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
-    markers = _h_maxima_markers(dist, split_depth_px)
+    # Seeds are found on a grid coarse enough that the smallest grain is still ~16 px across
+    # (the reconstruction costs O(N log N); a 2000 x 2000 slice at 0.03 mm needs no finer).
+    factor = max(1, int(np.sqrt(4.0 * min_area_px / np.pi) // 16))
+    if factor > 1:
+        rows, cols = mask.shape
+        small = cv2.resize(mask.astype(np.uint8), (max(cols // factor, 1), max(rows // factor, 1)),
+                           interpolation=cv2.INTER_AREA) > 0
+        coarse = cv2.distanceTransform(small.astype(np.uint8), cv2.DIST_L2,
+                                       cv2.DIST_MASK_PRECISE)
+        seeds = _h_maxima_markers(coarse, split_depth_px / factor)
+        markers = cv2.resize(seeds.astype(np.int32).astype(np.float32), (cols, rows),
+                             interpolation=cv2.INTER_NEAREST).astype(np.int32)
+        markers[~mask] = 0
+    else:
+        markers = _h_maxima_markers(dist, split_depth_px)
     labels = watershed(-dist, markers, mask=mask)
     # Components without a seed (thinner than the depth) keep their own label.
     orphans, n_orphans = ndimage.label(mask & (labels == 0), structure=_EIGHT)

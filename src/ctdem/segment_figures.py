@@ -104,6 +104,7 @@ def write_overlay(seg, path, raw=None, title="") -> None:
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png")
     plt.close(fig)
+    logger.debug("overlay written to %s (shown every %d px)", path, step)
 
 
 def _fractions(phase):

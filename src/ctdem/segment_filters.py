@@ -21,7 +21,8 @@ to the pixels of one phase only (the matrix, the largest and most uniform one), 
 grains do not pull it, and subtracted (additive model: the trend is an offset of the
 reconstructed attenuation, the same for every phase).  ``radial`` fits a polynomial of the
 distance to a centre (the centre is the stationary point of a fitted 2-D quadratic, or
-given); ``planar`` fits ``a + b x + c y``.  A robust second pass drops pixels more than
+given), held constant beyond the farthest fitted pixels so that it never extrapolates into
+air or corners; ``planar`` fits ``a + b x + c y``.  A robust second pass drops pixels more than
 3 scaled MADs from the first fit.
 """
 
@@ -139,8 +140,11 @@ def fit_bias(image: np.ndarray, mask: np.ndarray, mode: str = "radial", degree: 
             centre = ((centre_px[1] - cols / 2.0) / half, (centre_px[0] - rows / 2.0) / half)
         cx, cy = centre
 
+        r_fit = np.hypot(x - cx, y - cy)
+        r_max = float(np.percentile(r_fit, 99.5))  # no extrapolation beyond the fitted pixels
+
         def design(yy, xx):
-            rr = np.hypot(xx - cx, yy - cy)
+            rr = np.minimum(np.hypot(xx - cx, yy - cy), r_max)
             return np.stack([rr ** k for k in range(degree + 1)], axis=-1)
     else:
         raise ValueError(f"unknown bias mode {mode!r}")
@@ -150,7 +154,8 @@ def fit_bias(image: np.ndarray, mask: np.ndarray, mode: str = "radial", degree: 
     if mode == "planar":
         trend = (coef[0] + coef[1] * xx + coef[2] * yy).astype(np.float32)
     else:  # Horner in r, one (M, N) array at a time
-        rr = np.sqrt((xx - np.float32(cx)) ** 2 + (yy - np.float32(cy)) ** 2)
+        rr = np.minimum(np.sqrt((xx - np.float32(cx)) ** 2 + (yy - np.float32(cy)) ** 2),
+                        np.float32(r_max))
         trend = np.full((rows, cols), coef[-1], np.float32)
         for c in coef[-2::-1]:
             trend *= rr

@@ -7,8 +7,8 @@ as outside: macro-voids in concrete are millimetres across, the air around a spe
 rebar hole is centimetres.  A crop of material (no large dark region) is all specimen, so
 the detector never eats material; nor does a large dark patch of matrix (a strong bias on
 a slice without voids): a region counts as air only if its median lies in the lower half
-between the slice's darkest level (0.5th percentile) and the threshold.  ``circle`` and ``mask`` take the region from the
-configuration; ``none`` keeps the whole image.
+between the slice's darkest level (0.5th percentile) and the threshold.  ``circle`` and
+``mask`` take the region from the configuration; ``none`` keeps the whole image.
 """
 
 from __future__ import annotations

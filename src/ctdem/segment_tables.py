@@ -104,3 +104,4 @@ def write_tables(seg, fractions_path, aggregates_path) -> None:
     for path, table in tables:
         with atomic_path(path) as tmp:
             table.to_csv(tmp, index=False, float_format="%.6g")
+        logger.debug("wrote %s (%d rows)", path, len(table))

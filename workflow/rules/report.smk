@@ -12,6 +12,8 @@ rule report:
         assembly=f"{RESULTS}/pack/assembly.png",
         grading=f"{RESULTS}/pack/grading.png",
         phase_fractions=f"{RESULTS}/segment/phase_fractions.csv",
+        experiments=config["report"]["experiments_csv"] or [],
+        speed_accuracy=config["report"]["speed_accuracy_csv"] or [],
     output:
         pdf=report(
             f"{REPORT_DIR}/report.pdf",

@@ -9,7 +9,8 @@ Method (the same words are in the report and in the config schema):
    smeared jump: ``ux = a + b x + c y + J/2 * clip(2 (x - xc) / w, -1, 1)``.  The ramp
    centre ``xc`` and width ``w`` are searched coarse to fine (centres every D/100 and 24
    geometric widths from one bin to D/4, then ``bin`` steps around the best, then a
-   tenth of a bin); ``a, b, c, J`` are linear.  ``w`` is the FPZ width, ``J`` the crack opening across it.
+   tenth of a bin); ``a, b, c, J`` are linear.  ``w`` is the FPZ width, ``J`` the crack
+   opening across it.
 3. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
    variance left by the uniform part alone, and ``w`` stays below D/4 (the search bound);
    otherwise the width is NaN (no localized zone).
