@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ctdem.errors import InputError
 from ctdem.imageio import read_image
 from ctdem.phantom import make_phantom, write_phantom
 from ctdem.segment import run_segment, segment_image
@@ -36,7 +37,10 @@ def main():
     elapsed = time.perf_counter() - start
     print(f"phantom {args.size} x {args.size} uint16 written in {elapsed:.1f} s")
     image, _ = read_image(image_path)
-    segment_image(image[:200, :200], pixel_mm)  # imports and first-call costs out of the timing
+    try:  # imports and first-call costs out of the timing
+        segment_image(image[:600, :600], pixel_mm)
+    except InputError:
+        pass
     full, core = [], []
     for k in range(args.runs):
         start = time.perf_counter()

@@ -37,3 +37,28 @@ analysis:
 report:
   size_effect_model: auto         # Bazant's law; + residual term from 4 diameters on
   experiments_csv: null           # CSV of D_mm, sigma_MPa measured, plotted against the fit
+
+# Stage 4 (ctdem.dem): the paper's CT-series contact law (DIGEST.md) and the numerics of the
+# Brazilian test. CMOD control at 2 mm/s keeps the three sample discs to a few minutes each
+# on one core (halving it moved P_max of the 25 mm disc by 2.2 %, BENCHMARKS.md "solver").
+material:
+  stiffness_rule: pair            # kn = E_pair 2RaRb/(Ra+Rb): matrix 15 GPa, ITZ 12 GPa
+  matrix_E_GPa: 15.0
+  itz_E_GPa: 12.0
+  nu: 0.2
+  matrix_T_MPa: 25.0
+  matrix_C_MPa: 140.0
+  itz_T_MPa: 20.0
+  itz_C_MPa: 112.0
+  friction_deg: 18.0
+  density_kg_m3: 2600.0
+  bond_tolerance: null            # 1 + the packing's pack.bond_tolerance hint in the specimen
+dem:
+  control: cmod
+  cmod_rate_m_s: 0.002
+  servo_max_velocity_m_s: 0.02
+  damping: 0.08
+  dt_s: null                      # 0.8 x the global-stiffness critical step
+  dt_safety: 0.8
+  stop_fraction: 0.3
+  yade_compat: false

@@ -117,7 +117,7 @@ def test_same_bits_for_one_and_two_threads(tmp_path):
 
 @pytest.mark.slow
 def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
-    cfg = _config(tmp_path, max_steps=120000, checkpoint_every_steps=20000)
+    cfg = _config(tmp_path, max_steps=300000, checkpoint_every_steps=20000, stop_fraction=0.0)
     ref = tmp_path / "ref" / "sim.h5"
     cmd = [sys.executable, "-m", "ctdem.cli", "simulate", str(specimen), "--config", str(cfg),
            "--threads", "1"]
@@ -128,14 +128,14 @@ def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
     ckpt = checkpoint_path(out)
     deadline = time.monotonic() + 120
     while not ckpt.exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)
+        time.sleep(0.01)
+    time.sleep(0.2)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert ckpt.exists() and not out.exists()
     with h5py.File(ckpt) as h5:
         killed_at = int(h5["isc"][0])
-    assert 0 < killed_at < 120000
+    assert 0 < killed_at < 300000
     subprocess.run(cmd + ["-o", str(out), "--resume"], check=True, capture_output=True)
     a, b = _series(ref), _series(out)
     assert a.keys() == b.keys()

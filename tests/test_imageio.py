@@ -152,3 +152,15 @@ def test_bad_files_raise_input_error(tmp_path):
         read_image(tmp_path / "n.tif")
     with pytest.raises(InputError, match="2-D and has no slice 3"):
         read_image("data/sample/mortier_2d.pgm", 3)
+
+
+def test_pgm_header_variants_comments_one_line_and_digit_pixels(tmp_path):
+    # pixel bytes that look like digits and '#' must not be taken for header tokens
+    a = np.array([[49, 50, 51], [35, 10, 32]], np.uint8)
+    (tmp_path / "c1.pgm").write_bytes(b"P5\n# made by hand\n3 2\n255\n" + a.tobytes())
+    (tmp_path / "c2.pgm").write_bytes(b"P5 3 2 255\n" + a.tobytes())
+    vol = (np.arange(24, dtype=np.uint8) + 48).reshape(2, 3, 4)
+    (tmp_path / "c3.pgm").write_bytes(b"P5\n#pink\n4 3 2\n255\n" + vol.tobytes())
+    for name in ("c1.pgm", "c2.pgm"):
+        np.testing.assert_array_equal(read_image(tmp_path / name)[0], a)
+    np.testing.assert_array_equal(read_stack(tmp_path / "c3.pgm")[0], vol)

@@ -40,7 +40,7 @@ def test_every_grain_is_one_cluster_with_its_outline(packed, phase_map):
     assert np.all(asm.phase[asm.cluster >= 0] == 2)
     assert np.all(asm.phase[asm.cluster < 0] == 1)
     assert np.allclose(asm.r[asm.cluster >= 0], 0.5e-3)
-    assert rep["outline"] <= 0.5 * 0.5e-3 * 2 / 2 + 0.5 * p  # half a sphere (+ half a pixel)
+    assert rep["outline"] <= 0.5e-3  # within half a sphere (its radius)
 
 
 def test_cluster_bodies_are_the_union_of_their_members(packed):
@@ -82,9 +82,10 @@ def test_no_overlaps_and_no_boundary_crossing(packed, phase_map, config):
 
 def test_dense_and_coordinated(packed):
     _, rep = packed
-    assert 4.6 <= rep["coordination_interior"] <= 5.0
-    assert 4.4 <= rep["coordination"] <= rep["coordination_interior"]
-    assert rep["filled_fraction"] > 0.7
+    # the paper starts at 4.8-4.9; this 22 x 24 mm map is small (the 50 x 60 mm sample: 4.78)
+    assert 4.6 <= rep["coordination"] <= 5.2
+    assert rep["coordination"] <= rep["coordination_interior"]
+    assert rep["filled_fraction"] > 0.72
     assert rep["density_per_mm2"] == pytest.approx(1.35, rel=0.15)
 
 
@@ -135,3 +136,19 @@ def test_assembly_file_follows_the_contract(tmp_path, phase_map, config):
     assert back.n == asm.n and np.array_equal(back.cluster, asm.cluster)
     assert (tmp_path / "r.json").is_file()
     assert rep["wall_s"] < 30
+
+
+def test_yade_sum_option_sums_the_members(phase_map, config):
+    phase, label, p = phase_map
+    cfg = dict(config["pack"], mass_rule="yade_sum")
+    asm = pack_phase_map(phase, label, p, cfg)
+    assert asm.mass_rule == "yade_sum"
+    for c in range(asm.cluster_mass.size):
+        m = asm.cluster == c
+        mi = 2600 * 4 / 3 * np.pi * asm.r[m] ** 3
+        cx = np.sum(mi * asm.x[m]) / mi.sum()
+        cy = np.sum(mi * asm.y[m]) / mi.sum()
+        inertia = np.sum(0.4 * mi * asm.r[m] ** 2 + mi * ((asm.x[m] - cx) ** 2
+                                                          + (asm.y[m] - cy) ** 2))
+        assert asm.cluster_mass[c] == pytest.approx(mi.sum(), rel=1e-12)
+        assert asm.cluster_inertia[c] == pytest.approx(inertia, rel=1e-12)

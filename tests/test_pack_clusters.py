@@ -62,7 +62,8 @@ def test_grain_fill_follows_an_ellipse_outline():
     ex = (40 + 0.5 + a * np.cos(t)) * p
     ey = (80 - 40 - 0.5 + b * np.sin(t)) * p
     gap = np.min(np.hypot(ex[:, None] - x[None], ey[:, None] - y[None]), axis=1) - rc
-    assert np.max(np.abs(gap)) < 0.5 * 2 * rc / 2 + p  # within half a sphere (+ a pixel)
+    assert np.max(np.abs(gap)) <= rc  # within half a sphere (its radius)
+    assert np.percentile(np.abs(gap), 95) <= 0.5 * rc
     # every centre inside the grain, every sphere inside but for a pixel
     cols = (x / p - 0.5).round().astype(int)
     rows = (80 - y / p - 0.5).round().astype(int)

@@ -43,7 +43,7 @@ def test_each_truth_grain_gets_one_label(phantom_and_seg):
     both = (seg.aggregate_label > 0) & (ph.aggregate_label > 0)
     pairs, counts = np.unique(np.stack([ph.aggregate_label[both], seg.aggregate_label[both]]),
                               axis=1, return_counts=True)
-    major = pairs[:, counts > 0.1 * counts.max() * 0 + 25]  # overlaps of more than 25 px
+    major = pairs[:, counts > 25]  # overlaps of more than 25 px
     _, per_truth = np.unique(major[0], return_counts=True)
     assert (per_truth > 1).sum() <= 0.05 * ph.n_aggregates  # oversplit grains
 
@@ -257,3 +257,17 @@ def test_config_file_sets_the_size_filters(tmp_path):
     assert main(["segment", SAMPLE, "--pixel-size-mm", "0.2", "--config", str(bad),
                  "-o", str(tmp_path / "x.h5")]) == 2
     assert not (tmp_path / "x.h5").exists()
+
+
+def test_16_bit_narrow_range_with_outlier_pixels():
+    # real 16-bit CT: the phases span a few thousand grey levels, with dead and hot pixels
+    ph = make_phantom(size_mm=(30.0, 30.0), pixel_size_mm=0.2, seed=8)
+    image = np.rint(20000 + 4000 * ph.image).astype(np.uint16)
+    rng = np.random.default_rng(0)
+    hot = rng.integers(0, image.size, 40)
+    image.flat[hot[:20]] = 65535
+    image.flat[hot[20:]] = 0
+    seg = segment_image(image, 0.2)
+    assert 20000 < seg.thresholds[0] < seg.thresholds[1] < 24000
+    assert iou(seg.phase == 2, ph.phase == 2) >= 0.95
+    assert iou(seg.phase == 0, ph.phase == 0) >= 0.85

@@ -68,7 +68,8 @@ def domain_distance(px, py, dist, gx0, gy0, gh):  # pragma: no cover
 
 
 @njit(cache=True)
-def _free(px, py, pr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who, overlap_tol):  # pragma: no cover
+def _free(px, py, pr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who,
+          overlap_tol):  # pragma: no cover
     """True when a disc (px, py, pr) overlaps no registered disc by more than overlap_tol."""
     i0 = max(int((px - pr - bx0) / cs), 0)
     i1 = min(int((px + pr - bx0) / cs), nx - 1)
@@ -158,7 +159,7 @@ def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who,
                     complete = False
                 n_neigh += 1
     n_list = min(n_neigh, cap)
-    if n_list > 0:  # long lists (around large discs): the cell grid is cheaper
+    if n_list > 48:  # long lists (around large discs): the cell grid is cheaper
         complete = False
     best = 1e300
     bx = 0.0

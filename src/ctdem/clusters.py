@@ -2,7 +2,9 @@
 
 A grain (one label of ``/aggregate_label``) becomes concentric rings of overlapping spheres
 whose centres run along the iso-lines of the distance to the outline (one radius deep, then
-every 1.6 radii), so the union's surface follows the outline closely and the inside is full.
+every 1.6 radii), so the union's surface follows the outline closely and the inside is full;
+parts thinner than a sphere get spheres on their medial axis, and no grain pixel centre is
+left more than half a pixel outside the union.
 
 Mass rules (physics-spec.md section 4.3): ``union`` integrates the union of the member
 spheres (3-D spheres with centres in one plane, overlaps counted once); ``yade_sum`` sums
@@ -15,7 +17,7 @@ import logging
 
 import numpy as np
 from scipy import ndimage
-from skimage import measure
+from skimage import measure, morphology
 
 from ctdem._kernels_pack import union_moments
 
@@ -33,7 +35,7 @@ def _inside_distance(mask, pixel_size):
     return np.where(mask, edt - 0.5 * pixel_size, 0.0)
 
 
-def grain_spheres(mask, pixel_size, radius, origin=(0.0, 0.0)):
+def grain_spheres(mask, pixel_size, radius, origin=(0.0, 0.0), fill=True, obstacles=None):
     """Centres of spheres of one radius that fill a grain.
 
     Parameters
@@ -46,6 +48,11 @@ def grain_spheres(mask, pixel_size, radius, origin=(0.0, 0.0)):
         Sphere radius in m.
     origin : (float, float)
         Coordinates (m) of the lower-left corner of ``mask``'s pixel (M-1, 0).
+    fill : bool
+        Add the spheres of thin parts and uncovered pixels (else only the rings).
+    obstacles : (ndarray, ndarray), optional
+        Centres of spheres of the same radius of other clusters: the added spheres do not
+        overlap them (the rings never reach across the outline).
 
     Returns
     -------
@@ -82,17 +89,38 @@ def grain_spheres(mask, pixel_size, radius, origin=(0.0, 0.0)):
             xs.append(x)
             ys.append(y)
         depth += 1.6 * radius
-    # the deepest point, when the innermost ring leaves it uncovered
-    row, col = np.unravel_index(np.argmax(inside), inside.shape)
-    px, py = to_xy(np.array([row]), np.array([col]))
+    # parts thinner than a sphere, and any pixel left more than one radius from every centre:
+    # more spheres, medial-axis pixels first (deepest first), then the other grain pixels
+    if not fill:
+        return (np.concatenate(xs), np.concatenate(ys)) if xs else (np.empty(0), np.empty(0))
+    skeleton = morphology.skeletonize(inside > 0)
+    grain = inside > 0
+    keys = np.where(skeleton, 1.0, 0.0) + inside / (inside.max() + 1e-300) * 0.5
+    rows, cols = np.nonzero(grain)
+    order = np.argsort(-keys[rows, cols], kind="stable")
+    qx, qy = to_xy(rows[order], cols[order])
+    dmin = np.full(qx.size, np.inf)
     if xs:
         ax, ay = np.concatenate(xs), np.concatenate(ys)
-        if np.min((ax - px[0]) ** 2 + (ay - py[0]) ** 2) > radius**2:
-            xs.append(px)
-            ys.append(py)
-    else:  # a grain thinner than one sphere
-        xs.append(px)
-        ys.append(py)
+        for k in range(0, ax.size, 256):
+            d2 = (qx[:, None] - ax[None, k:k + 256]) ** 2 + (qy[:, None] - ay[None, k:k + 256]) ** 2
+            dmin = np.minimum(dmin, d2.min(axis=1))
+    if obstacles is not None and len(obstacles[0]):
+        ox, oy = np.asarray(obstacles[0]), np.asarray(obstacles[1])
+        blocked = np.zeros(qx.size, bool)
+        for k in range(0, ox.size, 256):
+            d2 = (qx[:, None] - ox[None, k:k + 256]) ** 2 + (qy[:, None] - oy[None, k:k + 256]) ** 2
+            blocked |= d2.min(axis=1) < (2 * radius) ** 2 * (1 - 1e-9)
+        dmin[blocked] = -1.0
+    extra_x, extra_y = [], []
+    reach2 = (radius + 0.5 * pixel_size) ** 2  # a pixel centre within half a pixel is covered
+    for q in range(qx.size):
+        if dmin[q] > reach2:
+            extra_x.append(qx[q])
+            extra_y.append(qy[q])
+            dmin = np.minimum(dmin, (qx - qx[q]) ** 2 + (qy - qy[q]) ** 2)
+    xs.append(np.array(extra_x))
+    ys.append(np.array(extra_y))
     return np.concatenate(xs), np.concatenate(ys)
 
 

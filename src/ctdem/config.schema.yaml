@@ -192,7 +192,7 @@ properties:
         type: number
         minimum: 0
         maximum: 1
-        default: 0.25
+        default: 0.18
       boundary_tolerance_mm:
         description: How far a matrix sphere may cross an aggregate, void or outside boundary.
         type: number
@@ -223,16 +223,16 @@ properties:
           bond_tolerance:
             description: >
               pack.bond_tolerance for the random mesostructure, whose small spheres around
-              large aggregates touch more neighbours (0.16 gives the paper's coordination).
+              large aggregates touch more neighbours (0.10 gives the paper's coordination).
             type: number
             minimum: 0
             maximum: 1
-            default: 0.16
+            default: 0.10
           grading:
             description: >
               Sieve curve of all spheres (area shares, linear in d inside a class). Default:
-              the paper's 50 % aggregates 2-12 mm with a 0.1-2 mm matrix on a linear sieve
-              curve, which gives the paper's sphere counts (the paper's literal 20 % in
+              the paper's classes, 50 % aggregates 2-12 mm, with the fine class cut to 0.2 %
+              so that the packing has the paper's sphere counts (the paper's literal 20 % in
               0.1-0.125 mm would need about 6 times as many spheres; see README).
             type: array
             minItems: 1
@@ -245,8 +245,8 @@ properties:
                 d_max_mm: {type: number, exclusiveMinimum: 0, description: Largest diameter of the class.}
                 percent: {type: number, minimum: 0, maximum: 100, description: Share of the solid area.}
             default:
-              - {d_min_mm: 0.1, d_max_mm: 0.125, percent: 0.7}
-              - {d_min_mm: 0.125, d_max_mm: 2.0, percent: 49.3}
+              - {d_min_mm: 0.1, d_max_mm: 0.125, percent: 0.2}
+              - {d_min_mm: 0.125, d_max_mm: 2.0, percent: 49.8}
               - {d_min_mm: 2.0, d_max_mm: 12.0, percent: 50.0}
 
   specimen:
@@ -392,11 +392,14 @@ properties:
         maximum: 100000
         default: 2600.0
       bond_tolerance:
-        description: Pairs with centre distance <= bond_tolerance (Ra + Rb) are bonded before step 0.
-        type: number
+        description: >
+          Pairs with centre distance <= bond_tolerance (Ra + Rb) are bonded before step 0 (1 -
+          overlapping or touching pairs only); null - 1 + the specimen's bond_tolerance attribute
+          (the packing's contact hint, pack.bond_tolerance), or 1 when the file has none.
+        type: [number, "null"]
         minimum: 0.5
         maximum: 2.0
-        default: 1.0
+        default: null
       loading_stiffness_factor:
         description: E of the loading bodies / matrix E; null takes the specimen file's /loading attribute.
         type: [number, "null"]
@@ -428,7 +431,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.005
+        default: 0.002
       cmod_gain_per_s:
         description: Gain of the CMOD servo, top speed = gain x (target CMOD - CMOD).
         type: number
@@ -436,11 +439,11 @@ properties:
         maximum: 1.0e+9
         default: 20000.0
       servo_max_velocity_m_s:
-        description: Largest top speed (either way) the CMOD servo may command.
+        description: Largest top speed (either way) the CMOD servo may command (keeps it quasi-static while a loader seeks contact).
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.1
+        default: 0.02
       damping:
         description: Local non-viscous damping alpha_d (paper 0.08).
         type: number
@@ -460,9 +463,12 @@ properties:
         maximum: 1
         default: 0.8
       dt_include_kr:
-        description: Include YADE's kr rotational stiffness term in the critical-step estimate (as YADE).
+        description: >
+          Add YADE's kr = 2 ra rb ks rotational term to the critical-step estimate, as YADE's
+          GlobalStiffnessTimeStepper does although no contact moment acts (1.6x smaller dt in the
+          bulk, ~20x for a sphere on a 125 mm rod). false - the stiffness of the forces integrated.
         type: boolean
-        default: true
+        default: false
       skin_factor:
         description: Neighbour-list skin as a fraction of the mean specimen radius.
         type: number

@@ -128,17 +128,36 @@ def _clusters_from_labels(phase, label, pixel_size, radius):
     if (phase == PHASE_AGGREGATE).any() and not (grains > 0).any():
         grains, _ = ndimage.label(phase == PHASE_AGGREGATE)
     n_rows = phase.shape[0]
-    xs, ys, cs = [], [], []
     ids = np.unique(grains[grains > 0])
     slices = ndimage.find_objects(grains)
-    k = 0
+    crops = []
     for gid in ids:
         sl = slices[gid - 1]
         if sl is None:
             continue
-        mask = grains[sl] == gid
         origin = (sl[1].start * pixel_size, (n_rows - sl[0].stop) * pixel_size)
-        x, y = grain_spheres(mask, pixel_size, radius, origin)
+        crops.append((grains[sl] == gid, origin))
+    # pass 1: the rings of every grain (never across an outline); pass 2: the spheres of thin
+    # parts, kept off the other grains' spheres
+    rings = [grain_spheres(mask, pixel_size, radius, origin, fill=False) for mask, origin in crops]
+    final = list(rings)  # grain g's spheres: final once built, its rings before
+    xs, ys, cs = [], [], []
+    k = 0
+    for g, (mask, origin) in enumerate(crops):
+        x0, y0 = origin
+        x1 = x0 + mask.shape[1] * pixel_size
+        y1 = y0 + mask.shape[0] * pixel_size
+        near_x, near_y = [], []
+        for h, (px, py) in enumerate(final):
+            if h == g:
+                continue
+            sel = (px > x0 - 2 * radius) & (px < x1 + 2 * radius)
+            sel &= (py > y0 - 2 * radius) & (py < y1 + 2 * radius)
+            near_x.append(px[sel])
+            near_y.append(py[sel])
+        obstacles = (np.concatenate(near_x), np.concatenate(near_y)) if near_x else None
+        x, y = grain_spheres(mask, pixel_size, radius, origin, obstacles=obstacles)
+        final[g] = (x, y)
         if x.size == 0:
             continue
         xs.append(x)
@@ -293,7 +312,8 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
         ``particles``, ``clusters``; ``coordination`` = mean number of contacts (within the
         bond tolerance, members of one cluster excluded) per free sphere;
         ``coordination_all`` = 2 contacts / all spheres; ``coordination_interior``, the
-        first without the free spheres within 4 largest radii of the field's edge; ``overlap_max``, ``overlap_mean``
+        first without the free spheres within 4 largest radii of the field's edge;
+        ``overlap_max``, ``overlap_mean``
         (over the smaller radius, touching pairs of different bodies); ``grading``
         (requested and achieved area share per class); ``filled_fraction`` (free-sphere
         area over ``free_area``); ``boundary_crossing_max_m``.
@@ -465,7 +485,8 @@ def outline_deviation(asm: Assembly, phase, label, pixel_size) -> float:
     """Largest distance (m) between a grain's outline and its cluster's surface.
 
     Sampled at the outer edge midpoints of every boundary pixel of every grain that became
-    a cluster: the signed distance to the union of the cluster's spheres is taken there.
+    a cluster (edges towards non-grain pixels): the signed distance to the union of the
+    cluster spheres is taken there.
     """
     grains = np.where(phase == PHASE_AGGREGATE, label, 0)
     if asm.cluster_mass.size == 0 or not (grains > 0).any():
@@ -478,7 +499,7 @@ def outline_deviation(asm: Assembly, phase, label, pixel_size) -> float:
     padded = np.pad(grains, 1)
     for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
         neighbour = padded[1 + dr:1 + dr + grains.shape[0], 1 + dc:1 + dc + grains.shape[1]]
-        rows, cols = np.nonzero(edge & (neighbour != grains))
+        rows, cols = np.nonzero(edge & (neighbour == 0))  # edges to other grains are inside
         if rows.size == 0:
             continue
         qx = (cols + 0.5 + 0.5 * dc) * pixel_size

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -56,7 +57,7 @@ def assembly_figure(asm, path, phase=None, pixel_size=None):
     if phase is not None:
         n_rows, n_cols = phase.shape
         shade = np.select([phase == 0, phase == 2, phase == 255], [0, 2, 3], 1)
-        cmap = ListedColormap(["#3b6fb6", "#f5f5f5", "#f2dcb3", "#202020"])
+        cmap = ListedColormap(["#000000", "#f5f5f5", "#f2dcb3", "#7f7f7f"])
         ax.imshow(shade, cmap=cmap, vmin=0, vmax=3, interpolation="nearest",
                   extent=(0, n_cols * pixel_size * 1e3, 0, n_rows * pixel_size * 1e3))
     _draw(ax, asm)
@@ -72,7 +73,7 @@ def assembly_figure(asm, path, phase=None, pixel_size=None):
     ax.set_ylabel("y (mm)")
     n_free = int((asm.cluster < 0).sum())
     ax.set_title(f"assembly: {asm.n} spheres, {asm.cluster_mass.size} clusters, "
-                 f"{n_free} free (blue = macro-void)", fontsize=9)
+                 f"{n_free} free; black: macro-voids, tan: grain pixels", fontsize=9)
     fig.tight_layout()
     _save(fig, path)
 
@@ -117,6 +118,10 @@ def grading_figure(report, path):
         ax.plot(edges, req, "k-o", label="requested")
         ax.plot(edges, ach, "r--s", label="achieved")
         ax.set_xscale("log")
+        ax.set_xticks(edges)
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.tick_params(axis="x", labelrotation=45)
     ax.set_xlabel("diameter d (mm)")
     ax.set_ylabel("passing, share of solid area (%)")
     ax.set_ylim(0, 100)

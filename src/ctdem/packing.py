@@ -63,7 +63,7 @@ def _cell_size(streams, min_size):
 
 def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
                fixed_x=None, fixed_y=None, fixed_r=None, solid_fraction=0.85,
-               domain_tol=0.0, overlap_tol=0.0, excess=0.02, hard_excess=0.04,
+               domain_tol=0.0, overlap_tol=None, excess=0.02, hard_excess=0.04,
                max_rounds=400):
     """Fill a domain with discs of a grading.
 
@@ -81,8 +81,9 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
         Expected filled fraction, to size the radius streams (more are drawn than needed).
     domain_tol : float
         How far (m) a disc may cross the domain boundary.
-    overlap_tol : float
-        Overlap (m) tolerated between discs when testing a position (rounding only).
+    overlap_tol : float, optional
+        Overlap (m) tolerated between discs when testing a position, for round-off only:
+        a new disc is exactly tangent to two others.  Default 1e-9 of the smallest diameter.
     excess : float
         Relative surplus of area a class may reach before it is used only to fill a gap
         no other class fits.
@@ -102,6 +103,8 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
     fy = np.ascontiguousarray(fixed_y if fixed_y is not None else [], float)
     fr = np.ascontiguousarray(fixed_r if fixed_r is not None else [], float)
     x0, y0, x1, y1 = domain.box
+    if overlap_tol is None:
+        overlap_tol = 1e-9 * float(grading.d_min.min())
     px, py, pd = domain.points()
     free_area = np.count_nonzero(pd > 0) * domain.gh**2
     streams = grading.draw(free_area * solid_fraction, rng)

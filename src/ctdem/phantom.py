@@ -75,6 +75,10 @@ def _polygon(rng, radius, n_min=6, n_max=11):
     return np.stack([c * x - s * y, s * x + c * y], axis=1)
 
 
+def _disc(radius_px):
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius_px + 1, 2 * radius_px + 1))
+
+
 def _fill(shape, vertices, value, target):
     pts = np.round(vertices * 16).astype(np.int32)  # 4 fractional bits
     cv2.fillPoly(target, [pts], value, lineType=cv2.LINE_8, shift=4)
@@ -142,6 +146,15 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
         code[~specimen] = 255
     area_mm2 = specimen.sum() / fine ** 2
 
+    margin = int(np.ceil(0.5 * fine)) + 1  # the largest gap used below, in fine pixels
+    blocked = {}  # gap (fine px) -> pixels where a new object's interior may not go
+
+    def blocked_by(gap):
+        if gap not in blocked:
+            taken = ((occupied > 0) | ~specimen).astype(np.uint8)
+            blocked[gap] = (cv2.dilate(taken, _disc(gap)) if gap else taken) > 0
+        return blocked[gap]
+
     def place(diameter_mm, gap_mm, draw_code, lab=0, polygon=True, tries=60):
         for _ in range(tries):
             r_fine = 0.5 * diameter_mm * fine
@@ -164,15 +177,15 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
             r0, r1 = int(cy - ext[1]) - 2, int(cy + ext[1]) + 3
             c0, c1 = int(cx - ext[0]) - 2, int(cx + ext[0]) + 3
             gap = int(np.ceil(gap_mm * fine))
-            box = (slice(max(r0 - gap, 0), r1 + gap), slice(max(c0 - gap, 0), c1 + gap))
+            box = (slice(max(r0 - margin, 0), r1 + margin), slice(max(c0 - margin, 0), c1 + margin))
             local = np.zeros((box[0].stop - box[0].start, box[1].stop - box[1].start), np.uint8)
             _fill(local.shape, verts_abs - [box[1].start, box[0].start], 1, local)
             if local.shape != occupied[box].shape:
                 continue
-            grown = cv2.dilate(local, cv2.getStructuringElement(
-                cv2.MORPH_ELLIPSE, (2 * gap + 1, 2 * gap + 1))) if gap else local
-            if (occupied[box][grown > 0] > 0).any() or (~specimen[box][grown > 0]).any():
+            if blocked_by(gap)[box][local > 0].any():
                 continue
+            for g, mask in blocked.items():  # keep every gap's no-go map up to date
+                mask[box] |= (cv2.dilate(local, _disc(g)) if g else local) > 0
             inside = local > 0
             occupied[box][inside] = 1
             code[box][inside] = draw_code

@@ -19,6 +19,8 @@ The steps, each in its own module:
 
 from __future__ import annotations
 
+import copy
+import functools
 import logging
 import time
 from dataclasses import dataclass, field
@@ -84,6 +86,11 @@ class Segmentation:
 
 
 def _defaults() -> dict:
+    return copy.deepcopy(_schema_defaults())
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_defaults() -> dict:
     from ctdem.config import defaults
 
     return defaults()["segment"]
@@ -187,6 +194,7 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     phase[labels > 0] = PHASE_AGGREGATE
     phase[outside] = PHASE_OUTSIDE
     labels[outside] = 0
+    labels = size_filter(labels, 1)  # renumber 1..N should a grain have gone outside
     n = int(labels.max())
     if n == 0:
         raise InputError(source, None, "no aggregate found (no bright grain of equivalent "

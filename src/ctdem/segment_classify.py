@@ -55,9 +55,10 @@ def thresholds(values: np.ndarray, bins: int = 256, method: str = "otsu_midpoint
     method : {"otsu_midpoint", "otsu"}
         See the module notes.  When the void class shows no peak of its own, separated from
         the matrix peak by a valley below half its height (few or no voids), the classes are
-        matrix | aggregate by two-class Otsu, and the void | matrix threshold is the foot of
-        the matrix peak (where the smoothed histogram falls below 2 % of the peak, or its
-        valley), not a split of the matrix.
+        matrix | aggregate by two-class Otsu, and the void | matrix threshold is the lower of
+        the matrix peak's foot (where the smoothed histogram falls below 2 % of the peak, or
+        its valley) and the midpoint between the darkest pixels (0.5th percentile) and the
+        matrix peak: never a split of the matrix.
     require_peaks : bool
         Raise :class:`NoAggregatePeak` when the aggregate class has no peak of its own.
 
@@ -95,7 +96,13 @@ def thresholds(values: np.ndarray, bins: int = 256, method: str = "otsu_midpoint
         k2 = int(np.searchsorted(centres, t2))
         m1, m2 = _peak(smooth, 0, k2), _peak(smooth, k2, bins)
         m0 = None
-        t1 = float(centres[_foot(smooth, m1)]) if m1 is not None else float(edges[0])
+        if m1 is not None:
+            # the lower of the matrix peak's foot and the half-height between the darkest
+            # pixels (0.5th percentile: air, if there is any) and the matrix
+            darkest = float(np.percentile(values, 0.5))
+            t1 = min(float(centres[_foot(smooth, m1)]), 0.5 * (darkest + float(centres[m1])))
+        else:
+            t1 = float(edges[0])
     if require_peaks and m2 is None:
         raise NoAggregatePeak("the histogram has no aggregate peak brighter than the matrix")
     if method == "otsu_midpoint" and m1 is not None:
@@ -152,13 +159,15 @@ class NoAggregatePeak(ValueError):
 def _peak(smooth, start, stop):
     """Index of the highest bin in [start, stop) if it is a peak of its own, else None.
 
-    A peak stands 10 % above both ends of its range; a maximum that does not is the flank of
-    a neighbouring class.
+    A peak stands 10 % above the lowest point on each side of it within the range, and by
+    more than three Poisson standard deviations of the higher of those two; a maximum that
+    does not is the flank of a neighbouring class or counting noise.
     """
     if stop - start < 3:
         return None
     k = start + int(np.argmax(smooth[start:stop]))
-    if smooth[k] <= 1.1 * max(smooth[start], smooth[stop - 1]):
+    valley = max(smooth[start:k + 1].min(), smooth[k:stop].min())
+    if smooth[k] <= 1.1 * valley or smooth[k] - valley <= 3.0 * np.sqrt(valley + 1.0):
         return None
     return k
 

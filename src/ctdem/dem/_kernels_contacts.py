@@ -169,7 +169,10 @@ def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
 
 @njit(cache=True)
 def build_csr(n, ci, cj):  # pragma: no cover
-    """Per particle, the interactions it takes part in, in ascending interaction index."""
+    """Per particle, the interactions it takes part in, in ascending interaction index.
+
+    An entry is ``k`` when the particle is body 2 (``cj[k]``) and ``-k - 1`` when it is body 1.
+    """
     start = np.zeros(n + 1, dtype=np.int64)
     for k in range(ci.shape[0]):
         start[ci[k] + 1] += 1
@@ -179,7 +182,7 @@ def build_csr(n, ci, cj):  # pragma: no cover
     fill = start[:-1].copy()
     lst = np.empty(start[n], dtype=np.int64)
     for k in range(ci.shape[0]):
-        lst[fill[ci[k]]] = k
+        lst[fill[ci[k]]] = -k - 1
         fill[ci[k]] += 1
         lst[fill[cj[k]]] = k
         fill[cj[k]] += 1

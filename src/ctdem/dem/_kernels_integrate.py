@@ -36,13 +36,23 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
     n = x.shape[0]
     lo = (n * c) // nchunk
     hi = (n * (c + 1)) // nchunk
+    # chunk sums in locals (same order, same bits as summing into acc)
+    damp_b = 0.0
+    damp_r = 0.0
+    ke_b = 0.0
+    ke_r = 0.0
+    work = 0.0
+    ptop = 0.0
+    pbot = 0.0
+    md = 0.0
     for p in range(lo, hi):
         sfx = 0.0
         sfy = 0.0
         stq = 0.0
         for e in range(p_start[p], p_start[p + 1]):
             k = p_list[e]
-            if ci[k] == p:
+            if k < 0:  # p is body 1 of interaction -k-1
+                k = -k - 1
                 sfx -= ofx[k]
                 sfy -= ofy[k]
                 stq += oti[k]
@@ -54,7 +64,7 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
         fy[p] = sfy
         tq[p] = stq
         kd = kind[p]
-        reg = 0 if abs(x[p]) < band_half else 1
+        band = abs(x[p]) < band_half
         if kd == 0:
             mp = m[p]
             ip = inertia[p]
@@ -71,14 +81,19 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
             vy1 = vy0 + dt * (ay * gy)
             w1 = w0 + dt * (aw * gw)
             if yade_compat:
-                acc[c, 8 + reg] += lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy)
-                                               + abs(w0) * abs(stq))
+                dd = lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy) + abs(w0) * abs(stq))
             else:
                 # work of the damping force -F (1 - g) over the step, at v_avg
-                acc[c, 8 + reg] += dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
-                                         + (1.0 - gy) * sfy * 0.5 * (vy0 + vy1)
-                                         + (1.0 - gw) * stq * 0.5 * (w0 + w1))
-            acc[c, 10 + reg] += 0.5 * mp * (vx0 * vx1 + vy0 * vy1) + 0.5 * ip * (w0 * w1)
+                dd = dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
+                           + (1.0 - gy) * sfy * 0.5 * (vy0 + vy1)
+                           + (1.0 - gw) * stq * 0.5 * (w0 + w1))
+            ek = 0.5 * mp * (vx0 * vx1 + vy0 * vy1) + 0.5 * ip * (w0 * w1)
+            if band:
+                damp_b += dd
+                ke_b += ek
+            else:
+                damp_r += dd
+                ke_r += ek
             vx[p] = vx1
             vy[p] = vy1
             w[p] = w1
@@ -87,22 +102,34 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
             th[p] += w1 * dt
         elif kd == 2:
             vyo = vy[p]
-            acc[c, 13] += sfy
+            ptop += sfy
             if yade_compat:
-                acc[c, 8 + reg] += lam * dt * (abs(vx[p]) * abs(sfx) + abs(vyo) * abs(sfy))
+                dd = lam * dt * (abs(vx[p]) * abs(sfx) + abs(vyo) * abs(sfy))
+                if band:
+                    damp_b += dd
+                else:
+                    damp_r += dd
             vy1 = -v_top_new
             # the loader pushes on the specimen with -F
-            acc[c, 12] += -sfy * 0.5 * (vyo + vy1) * dt - sfx * vx[p] * dt
+            work += -sfy * 0.5 * (vyo + vy1) * dt - sfx * vx[p] * dt
             vy[p] = vy1
             x[p] += vx[p] * dt
             y[p] += vy1 * dt
         elif kd == 3:
-            acc[c, 15] -= sfy
+            pbot -= sfy
         ddx = x[p] - xref[p]
         ddy = y[p] - yref[p]
-        dd = ddx * ddx + ddy * ddy
-        if dd > acc[c, 14]:
-            acc[c, 14] = dd
+        d2 = ddx * ddx + ddy * ddy
+        if d2 > md:
+            md = d2
+    acc[c, 8] = damp_b
+    acc[c, 9] = damp_r
+    acc[c, 10] = ke_b
+    acc[c, 11] = ke_r
+    acc[c, 12] = work
+    acc[c, 13] = ptop
+    acc[c, 14] = md
+    acc[c, 15] = pbot
 
 
 @njit(cache=True)

@@ -71,6 +71,8 @@ def write_checkpoint(path, state, recorder, extra: dict, inputs=(), parameters=N
             rec.attrs["p_max"] = recorder.p_max
             rec.attrs["ladder_level"] = recorder.ladder_level
             rec.attrs["below"] = recorder.below
+            rec.attrs["peak_cmod"] = recorder.peak_cmod
+            rec.attrs["peak_v"] = recorder.peak_v
             h5.attrs["extra"] = json.dumps(extra)
     log.info("checkpoint at step %d: %s", state.step, path)
 
@@ -106,6 +108,8 @@ def read_checkpoint(path, state, recorder) -> dict:
         recorder.p_max = float(rec.attrs["p_max"])
         recorder.ladder_level = float(rec.attrs["ladder_level"])
         recorder.below = int(rec.attrs["below"])
+        recorder.peak_cmod = float(rec.attrs["peak_cmod"])
+        recorder.peak_v = float(rec.attrs["peak_v"])
         extra = json.loads(h5.attrs["extra"])
     state.acc = np.zeros_like(state.acc)
     return extra

@@ -52,6 +52,8 @@ class Recorder:
         self.ladder = []  # (P, snapshot), P increasing
         self.ladder_level = 0.0
         self.below = 0  # consecutive rows below the stop fraction after the peak
+        self.peak_cmod = 0.0
+        self.peak_v = 0.0
 
     def record(self, state) -> dict:
         """Append a row for the current state; update snapshots; return the row."""
@@ -80,12 +82,15 @@ class Recorder:
             for term in TERMS:
                 self.energy[region][term].append(terms[term])
         row["energy"] = led["whole"]
-        self._snapshots(state, row["P"])
+        self._snapshots(state, row)
         return row
 
-    def _snapshots(self, state, P):
+    def _snapshots(self, state, row):
+        P = row["P"]
         if P > self.p_max:
             self.p_max = P
+            self.peak_cmod = row["cmod"]
+            self.peak_v = row["v_top"]
             self.snaps["peak"] = snapshot(state)
             self.snaps.pop("post80", None)
             if P >= self.ladder_level:

@@ -50,7 +50,10 @@ def _setup(scene, config):
     dem, material = config["dem"], config["material"]
     spec_r = scene.r[scene.kind < 2]
     skin = dem["skin_factor"] * float(np.mean(spec_r))
-    state = SimState(scene, bond_tolerance=material["bond_tolerance"], skin=skin)
+    tolerance = material["bond_tolerance"]
+    if tolerance is None:
+        tolerance = scene.bond_factor_hint
+    state = SimState(scene, bond_tolerance=tolerance, skin=skin)
     prm = state.prm
     prm[PRM["damping"]] = dem["damping"]
     prm[PRM["band_half"]] = 0.5e-3 * dem["band_width_mm"]
@@ -138,7 +141,15 @@ def _stop(state, rec, row, dem):
         return "displacement limit"
     if dem["max_cmod_mm"] and row["cmod"] >= 1e-3 * dem["max_cmod_mm"]:
         return "CMOD limit"
-    if rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < dem["stop_fraction"] * rec.p_max:
+    # past the peak means the crack opened: CMOD at least twice its peak value (or, without
+    # a gauge, the top moved on by its peak displacement); a loader that crushed the sphere
+    # under it and lost contact for a while (YADE's rod-loaded discs) does not end the test
+    if state.scene.cmod_left.size:
+        opened = row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
+    else:
+        opened = row["v_top"] >= 2.0 * rec.peak_v
+    if (rec.p_max > 0 and row["broken_bonds"] > 0 and opened
+            and row["P"] < dem["stop_fraction"] * rec.p_max):
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
             return f"P below {dem['stop_fraction']:.2f} P_max after the peak"

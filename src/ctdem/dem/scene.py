@@ -124,6 +124,7 @@ class Scene:
     thickness_m: float = 1e-3
     loading_kind: str = "rod"
     source: str = "arrays"
+    bond_factor_hint: float = 1.0  # 1 + the specimen file's bond_tolerance attribute
 
     @property
     def n(self) -> int:
@@ -276,7 +277,7 @@ def load_specimen(path, material: dict) -> Scene:
         file_rho = read_attrs(path, "clusters").get("density_kg_m3",
                                                      root.get("density_kg_m3"))
     mats = materials_from_config(material, float(load_attrs.get("stiffness_factor", 10.0)))
-    return build_scene(
+    scene = build_scene(
         data["particles/x"], data["particles/y"], data["particles/r"], data["particles/phase"],
         cluster, materials=mats, cluster_mass=cl.get("clusters/mass"),
         cluster_inertia=cl.get("clusters/inertia"), cluster_x=cl.get("clusters/x"),
@@ -285,3 +286,5 @@ def load_specimen(path, material: dict) -> Scene:
         cmod_left=data["cmod/left"], cmod_right=data["cmod/right"],
         diameter_m=root["diameter_m"], thickness_m=root["thickness_m"],
         loading_kind=load_attrs.get("kind", "rod"), source=str(path))
+    scene.bond_factor_hint = 1.0 + float(root.get("bond_tolerance", 0.0))
+    return scene

@@ -14,7 +14,8 @@ import math
 import numpy as np
 
 from ctdem.dem import contacts
-from ctdem.dem._kernels_step import advance as _advance
+from ctdem.dem._kernels_step import advance as _advance_serial
+from ctdem.dem._kernels_step import advance_parallel as _advance_parallel
 from ctdem.dem.scene import KIND_MEMBER
 
 __all__ = ["SimState", "SC", "PRM", "NCHUNK"]
@@ -116,7 +117,8 @@ class SimState:
     def advance(self, nsteps: int) -> tuple[int, bool]:
         """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt)."""
         p, c, it, s = self.p, self.c, self.inter, self.scene
-        done, flag = _advance(
+        kernel = _advance_parallel if self.prm[PRM["parallel"]] != 0.0 else _advance_serial
+        done, flag = kernel(
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
             it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],

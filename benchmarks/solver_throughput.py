@@ -1,0 +1,80 @@
+"""Solver throughput: particle-steps per second on lattice discs of ~1k, 20k and 170k spheres.
+
+Bonded lattice discs (ctdem.dem.synthetic.lattice_disc, 0.5 mm spheres, rod loading under
+velocity control, the default law, damping and energy ledger) are stepped for a fixed
+number of steps after a warm-up; the wall time and the process CPU time are reported (on a
+shared machine the CPU time is the fairer single-thread figure), median of --repeat runs,
+with 1 and 2 threads (the parallel kernels for 2 threads, the serial ones for 1).  A
+scene with rigid clusters is timed beside the plain one to show what clusters cost.
+
+    python benchmarks/solver_throughput.py [--sizes 1k 20k 170k] [--repeat 3] [--json FILE]
+"""
+
+import argparse
+import json
+import statistics
+import time
+
+import numba
+
+from ctdem.config import validate_config
+from ctdem.dem.run import _setup
+from ctdem.dem.scene import materials_from_config
+from ctdem.dem.synthetic import lattice_disc
+
+SIZES = {"1k": (0.035, 1000), "20k": (0.15, 300), "170k": (0.44, 40)}  # D (m), steps
+
+
+def bench(D, steps, threads, repeat, clusters=0):
+    numba.set_num_threads(threads)
+    cfg = validate_config({"dem": {"control": "velocity",
+                                   "parallel_min_particles": 0 if threads > 1 else 10 ** 9}})
+    scene = lattice_disc(D, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02,
+                         clusters=clusters)
+    state = _setup(scene, cfg)
+    state.run(20)
+    walls, cpus = [], []
+    for _ in range(repeat):
+        w0, c0 = time.perf_counter(), time.process_time()
+        state.run(steps)
+        walls.append(time.perf_counter() - w0)
+        cpus.append(time.process_time() - c0)
+    wall = statistics.median(walls)
+    cpu = statistics.median(cpus)
+    return {"particles": scene.n, "clusters": scene.n_clusters, "threads": threads,
+            "steps": steps, "wall_s": wall, "cpu_s": cpu,
+            "psteps_per_s_wall": scene.n * steps / wall,
+            "psteps_per_s_cpu": scene.n * steps / cpu}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", nargs="+", default=list(SIZES))
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--json", default=None)
+    args = parser.parse_args()
+    rows = []
+    for size in args.sizes:
+        D, steps = SIZES[size]
+        for threads in (1, 2):
+            if threads > numba.config.NUMBA_NUM_THREADS:
+                continue
+            rows.append(dict(bench(D, steps, threads, args.repeat), size=size))
+            print(json.dumps(rows[-1]), flush=True)
+        if size == "20k":
+            rows.append(dict(bench(D, steps, 1, args.repeat, clusters=60), size="20k+clusters"))
+            print(json.dumps(rows[-1]), flush=True)
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump(rows, handle, indent=1)
+    print("| size | particles | clusters | threads | steps | wall s | Mpsteps/s (wall) | "
+          "Mpsteps/s (CPU) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['size']} | {r['particles']} | {r['clusters']} | {r['threads']} | {r['steps']} "
+              f"| {r['wall_s']:.2f} | {r['psteps_per_s_wall'] / 1e6:.2f} | "
+              f"{r['psteps_per_s_cpu'] / 1e6:.2f} |")
+
+
+if __name__ == "__main__":
+    main()

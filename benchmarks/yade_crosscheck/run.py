@@ -1,0 +1,161 @@
+"""Cross-check of ctdem's solver against YADE on the same packing (not part of CI).
+
+Reads /work/shared/reference/yade-d07-seed2 (a 50 mm disc of 949 spheres exported from YADE,
+its bonds and YADE's P-v curve), runs it with ``stiffness_rule: yade``, ``yade_compat: true``,
+YADE's dt, damping and loading speed, and compares: bond table (u0, kn, ks, strengths), the
+elastic branch, the first local failure and the global peak.  Writes result.json, result.md
+and curve.png beside this script.
+
+    python benchmarks/yade_crosscheck/run.py [--reference DIR] [--threads N]
+"""
+
+import argparse
+import json
+import logging
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import pandas as pd
+
+from ctdem.config import validate_config
+from ctdem.dem.run import run_scene
+from ctdem.dem.scene import build_scene, materials_from_config
+
+HERE = Path(__file__).resolve().parent
+CONFIG = {
+    "material": {"stiffness_rule": "yade", "matrix_E_GPa": 15.0, "itz_E_GPa": 15.0, "nu": 0.2,
+                 "matrix_T_MPa": 25.0, "matrix_C_MPa": 140.0, "itz_T_MPa": 25.0,
+                 "itz_C_MPa": 140.0, "friction_deg": 18.0, "density_kg_m3": 2600.0,
+                 "bond_tolerance": 1.0, "loading_stiffness_factor": 10.0},
+    "dem": {"control": "velocity", "velocity_m_s": 0.0125, "damping": 0.08, "dt_s": 7.317e-8,
+            "dt_include_kr": False, "yade_compat": True, "max_displacement_mm": 0.332,
+            "stop_fraction": 0.0, "output_every_steps": 100, "progress_every_steps": 50000,
+            "checkpoint_every_steps": 10 ** 9},
+}
+
+
+def load(ref):
+    spec = pd.read_csv(ref / "specimen.csv")
+    cfg = validate_config(CONFIG)
+    phase = spec["phase"].map({"matrix": 1, "aggregate": 2, "load_top": 3,
+                               "load_bottom": 3}).to_numpy()
+    top = np.flatnonzero(spec["phase"] == "load_top")
+    bottom = np.flatnonzero(spec["phase"] == "load_bottom")
+    # YADE measured P on the top sphere; no CMOD gauge in this check
+    scene = build_scene(spec["x_m"], spec["y_m"], spec["r_m"], phase, spec["cluster"],
+                        materials=materials_from_config(cfg["material"]), top=top,
+                        bottom=bottom, diameter_m=0.05, thickness_m=1e-3, source="specimen.csv")
+    return scene, cfg
+
+
+def compare_bonds(sim_path, ref):
+    import h5py
+
+    yb = pd.read_csv(ref / "yade_bonds.csv")
+    with h5py.File(sim_path) as h5:
+        ours = pd.DataFrame({k: h5[f"bonds/{k}"][()] for k in
+                             ("i", "j", "u0", "kn", "ks", "tensile_strength", "shear_cohesion")})
+    m = ours.merge(yb, on=["i", "j"], how="outer", indicator=True)
+    both = m["_merge"] == "both"
+    rel = lambda a, b: float(np.max(np.abs(m.loc[both, a] / m.loc[both, b] - 1)))  # noqa: E731
+    return {"ours": int(len(ours)), "yade": int(len(yb)), "common": int(both.sum()),
+            "max_rel_diff_kn": rel("kn", "kn_N_per_m"), "max_rel_diff_ks": rel("ks", "ks_N_per_m"),
+            "max_rel_diff_u0": rel("u0", "u0_m"),
+            "max_rel_diff_T": rel("tensile_strength", "tensile_strength_N"),
+            "max_rel_diff_C": rel("shear_cohesion", "shear_cohesion_N")}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--reference", default="/work/shared/reference/yade-d07-seed2")
+    parser.add_argument("--threads", type=int, default=1)
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s: %(message)s")
+    numba.set_num_threads(args.threads)
+    ref = Path(args.reference)
+    scene, cfg = load(ref)
+    out = HERE / "sim.h5"
+    t0 = time.monotonic()
+    res = run_scene(scene, cfg, out)
+    wall = time.monotonic() - t0
+    import h5py
+
+    with h5py.File(out) as h5:
+        v = h5["series/v_top"][()]
+        P = h5["series/P"][()]
+        broken = h5["series/broken_bonds"][()]
+        steps = int(h5["series/step"][-1])
+        e = {k: h5[f"series/energy/{k}"][()] for k in ("W", "residual")}
+    yade = pd.read_csv(ref / "yade_curve.csv")
+    ipk = int(np.argmax(P))
+    ypk = int(yade["P_N"].idxmax())
+    first = int(np.argmax(broken > 0))
+    yfirst = int(np.argmax(yade["broken_bonds"].to_numpy() > 0))
+    # first local failure: the highest P before the first drop of P by half
+    def first_failure(vv, pp):
+        run_max = np.maximum.accumulate(pp)
+        drop = np.flatnonzero((pp < 0.5 * run_max) & (run_max > 5.0))
+        k = drop[0] if drop.size else len(pp) - 1
+        j = int(np.argmax(pp[:k + 1]))
+        return float(pp[j]), float(vv[j])
+    ff = first_failure(v, P)
+    yff = first_failure(yade["v_m"].to_numpy(), yade["P_N"].to_numpy())
+    # elastic branch: P at the same displacements before the first break
+    vmax = min(v[first], yade["v_m"].iloc[yfirst]) * 0.9
+    grid = np.linspace(0.1 * vmax, vmax, 20)
+    ours_el = np.interp(grid, v, P)
+    yade_el = np.interp(grid, yade["v_m"], yade["P_N"])
+    result = {
+        "P_max_N": float(P[ipk]), "v_peak_mm": float(1e3 * v[ipk]),
+        "yade_P_max_N": float(yade["P_N"].iloc[ypk]),
+        "yade_v_peak_mm": float(1e3 * yade["v_m"].iloc[ypk]),
+        "P_max_rel_diff": float(P[ipk] / yade["P_N"].iloc[ypk] - 1),
+        "first_failure_P_N": ff[0], "first_failure_v_mm": 1e3 * ff[1],
+        "yade_first_failure_P_N": yff[0], "yade_first_failure_v_mm": 1e3 * yff[1],
+        "first_break_v_mm": float(1e3 * v[first]),
+        "yade_first_break_v_mm": float(1e3 * yade["v_m"].iloc[yfirst]),
+        "elastic_branch_max_rel_diff": float(np.max(np.abs(ours_el / yade_el - 1))),
+        "broken_at_peak": int(broken[ipk]), "yade_broken_at_peak": int(yade["broken_bonds"].iloc[ypk]),
+        "broken_end": int(broken[-1]), "yade_broken_end": int(yade["broken_bonds"].iloc[-1]),
+        "residual_over_W_at_peak": float(e["residual"][ipk] / e["W"][ipk]),
+        "steps": steps, "wall_s": wall, "particle_steps_per_s": 949 * steps / wall,
+        "bonds": compare_bonds(out, ref), "threads": args.threads, "stop": res["reason"],
+    }
+    (HERE / "result.json").write_text(json.dumps(result, indent=2))
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(1e3 * yade["v_m"], yade["P_N"], label="YADE 2023.02a", lw=1)
+        ax.plot(1e3 * v, P, label="ctdem (yade_compat)", lw=1)
+        ax.set_xlabel("top displacement v (mm)")
+        ax.set_ylabel("P (N)")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(HERE / "curve.png", dpi=120)
+    except Exception as exc:  # pragma: no cover - the figure is optional
+        logging.warning("no figure: %s", exc)
+    lines = ["# YADE cross-check result", "", f"Command: `python benchmarks/yade_crosscheck/run.py "
+             f"--threads {args.threads}`", "", "| quantity | ctdem | YADE |", "|---|---|---|"]
+    for key in ("P_max_N", "v_peak_mm", "first_failure_P_N", "first_failure_v_mm",
+                "first_break_v_mm", "broken_at_peak", "broken_end"):
+        lines.append(f"| {key} | {result[key]:.4g} | {result['yade_' + key]:.4g} |")
+    lines += ["", f"P_max relative difference: {100 * result['P_max_rel_diff']:+.2f} %",
+              f"Elastic branch (before the first break), max relative difference: "
+              f"{100 * result['elastic_branch_max_rel_diff']:.3f} %",
+              f"Bonds: {json.dumps(result['bonds'])}",
+              f"Energy residual / W at the peak: {100 * result['residual_over_W_at_peak']:.2f} % "
+              "(yade_compat books damping on the driven loader, as YADE)",
+              f"Wall: {wall:.0f} s for {steps} steps ({result['particle_steps_per_s']:.3g} "
+              "particle-steps/s, shared 2-core VM)"]
+    (HERE / "result.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
