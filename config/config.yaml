@@ -39,8 +39,8 @@ report:
   experiments_csv: null           # CSV of D_mm, sigma_MPa measured, plotted against the fit
 
 # Stage 4 (ctdem.dem): the paper's CT-series contact law (DIGEST.md) and the numerics of the
-# Brazilian test. CMOD control at 2 mm/s keeps the three sample discs to a few minutes each
-# on one core (halving it moved P_max of the 25 mm disc by 2.2 %, BENCHMARKS.md "solver").
+# Brazilian test. CMOD control at 1 mm/s: the three sample discs take under a minute together
+# on 2 cores, and halving the rate moves P_max of the 25 mm disc by 0.03 % (BENCHMARKS.md solver).
 material:
   stiffness_rule: pair            # kn = E_pair 2RaRb/(Ra+Rb): matrix 15 GPa, ITZ 12 GPa
   matrix_E_GPa: 15.0
@@ -55,8 +55,8 @@ material:
   bond_tolerance: null            # 1 + the packing's pack.bond_tolerance hint in the specimen
 dem:
   control: cmod
-  cmod_rate_m_s: 0.002
-  servo_max_velocity_m_s: 0.02
+  cmod_rate_m_s: 0.001
+  servo_max_velocity_m_s: 0.01
   damping: 0.08
   dt_s: null                      # 0.8 x the global-stiffness critical step
   dt_safety: 0.8

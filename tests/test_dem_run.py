@@ -141,3 +141,34 @@ def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
     assert a.keys() == b.keys()
     for name in a:
         assert np.array_equal(a[name], b[name]), name
+
+
+def test_growing_residual_stops_with_a_checkpoint(tmp_path):
+    from ctdem.errors import InputError
+
+    cfg = validate_config({"dem": {**FAST, "max_steps": 20000, "residual_limit": 1e-12}})
+    out = tmp_path / "sim.h5"
+    with pytest.raises(InputError, match="energy residual"):
+        run_scene(_disc(seed=4), cfg, out)
+    assert checkpoint_path(out).exists() and not out.exists()
+
+
+@pytest.mark.slow
+def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
+    cfg = validate_config({"dem": {"control": "cmod", "cmod_rate_m_s": 0.002,
+                                   "servo_max_velocity_m_s": 0.02, "output_every_steps": 100,
+                                   "progress_every_steps": 10 ** 6}})
+    out = tmp_path / "sim.h5"
+    res = run_scene(_disc(D=0.016, seed=5), cfg, out)
+    with h5py.File(out) as h5:
+        t = h5["series/t"][()]
+        cmod = h5["series/cmod"][()]
+        v = h5["series/v_top"][()]
+        P = h5["series/P"][()]
+    assert res["reason"].startswith("P below")
+    k = int(np.argmax(P))
+    # before the peak CMOD tracks rate x t (lag = rate / gain per unit dCMOD/dv, small)
+    sel = (t > 0.3 * t[k]) & (t < t[k])
+    assert np.max(np.abs(cmod[sel] - 0.002 * t[sel])) < 0.25 * 0.002 * t[k]
+    # after it the crack runs ahead of the target: the servo stops pushing or backs off
+    assert np.min(np.diff(v[k:])) <= 0.0

@@ -125,3 +125,24 @@ def test_random_pack_cli(tmp_path, capsys):
     assert np.all(asm.phase[2 * asm.r >= 2e-3] == 2) and np.all(asm.phase[2 * asm.r < 2e-3] == 1)
     code, err = run(["pack", "--random", "-o", out], capsys)
     assert code == 2 and "--diameter-mm" in err
+
+
+def test_random_rectangle(tmp_path, capsys):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("pack:\n  random:\n    shape: rectangle\n    height_mm: 8\n    grading:\n"
+                   "      - {d_min_mm: 0.3, d_max_mm: 1.0, percent: 50}\n"
+                   "      - {d_min_mm: 1.0, d_max_mm: 3.0, percent: 50}\n")
+    out = tmp_path / "r.h5"
+    code, _ = run(["pack", "--random", "--diameter-mm", 16, "--config", cfg, "-o", out], capsys)
+    assert code == 0
+    from ctdem.pack import read_assembly
+    asm = read_assembly(out)
+    assert np.all(np.abs(asm.x) + asm.r <= 8e-3 + 1e-12)
+    assert np.all(np.abs(asm.y) + asm.r <= 4e-3 + 1e-12)
+    filled = np.sum(np.pi * asm.r**2) / (16e-3 * 8e-3)
+    assert filled > 0.7  # a small box: the walls cost density
+    # a disc of 8 mm fits the 16 x 8 mm field, one of 10 mm does not
+    spec = tmp_path / "s.h5"
+    assert run(["cut", out, "--diameter-mm", 8, "-o", spec], capsys)[0] == 0
+    code, err = run(["cut", out, "--diameter-mm", 10, "-o", tmp_path / "t.h5"], capsys)
+    assert code == 2 and "does not fit the 16 x 8 mm field" in err

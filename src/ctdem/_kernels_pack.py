@@ -91,11 +91,16 @@ def _free(px, py, pr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who,
 
 @njit(cache=True)
 def _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head, nxt, who,
-           overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):  # pragma: no cover
-    """True when a disc at (px, py) of radius rr is in the box and domain and overlaps nothing."""
+           overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1,
+           max_depth):  # pragma: no cover
+    """True when a disc at (px, py) of radius rr is in the box and domain and overlaps nothing.
+
+    Its centre must also lie within ``max_depth`` of the domain boundary.
+    """
     if px - rr < bx0 or py - rr < by0 or px + rr > box_x1 or py + rr > box_y1:
         return False
-    if domain_distance(px, py, dist, gx0, gy0, gh) < rr - domain_tol:
+    depth = domain_distance(px, py, dist, gx0, gy0, gh)
+    if depth < rr - domain_tol or depth > max_depth:
         return False
     if not complete:
         return _free(px, py, rr, x, y, r, bx0, by0, cs, nx, ny, head, nxt, who, overlap_tol)
@@ -112,7 +117,7 @@ def _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, he
 @njit(cache=True)
 def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who, stamp, query,
                    dist, gx0, gy0, gh, domain_tol, overlap_tol, box_x1, box_y1,
-                   nbuf):  # pragma: no cover
+                   nbuf, max_depth):  # pragma: no cover
     """The valid position of a disc of radius rr tangent to disc ``a`` and one neighbour.
 
     Among all positions tangent to ``a`` and to a neighbour ``b``, free of overlap and
@@ -189,7 +194,8 @@ def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who,
             if score >= best:
                 continue
             if _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head,
-                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):
+                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1,
+                      max_depth):
                 best = score
                 bx = px
                 by = py
@@ -206,7 +212,8 @@ def _best_position(a, rr, x, y, r, ox, oy, bx0, by0, cs, nx, ny, head, nxt, who,
             if score >= best:
                 continue
             if _valid(px, py, rr, x, y, r, nbuf, n_list, complete, bx0, by0, cs, nx, ny, head,
-                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1):
+                      nxt, who, overlap_tol, dist, gx0, gy0, gh, domain_tol, box_x1, box_y1,
+                      max_depth):
                 best = score
                 bx = px
                 by = py
@@ -219,7 +226,7 @@ def advance_front(x, y, r, klass, ox, oy, n, queue, q_head, q_tail,
                   streams, stream_start, stream_end, stream_ptr, target_share, placed_area,
                   bx0, by0, cs, nx, ny, head, nxt, who, n_entries, stamp,
                   dist, gx0, gy0, gh, domain_tol, overlap_tol, excess, hard_excess, defer,
-                  max_defer):  # pragma: no cover
+                  max_defer, max_depth):  # pragma: no cover
     """Grow the packing from the discs in ``queue[q_head:q_tail]`` until the front closes.
 
     Each active disc ``a`` (first in, first out) receives new discs tangent to itself and a
@@ -257,6 +264,8 @@ def advance_front(x, y, r, klass, ox, oy, n, queue, q_head, q_tail,
         times (``defer`` counts it per disc; the queue needs room for the re-queues).
     hard_excess : float
         A class above ``(1 + hard_excess)`` times its share is never used.
+    max_depth : float
+        New discs only go where their centre is at most this far inside the domain (m).
 
     Returns
     -------
@@ -306,7 +315,7 @@ def advance_front(x, y, r, klass, ox, oy, n, queue, q_head, q_tail,
                     found, px, py = _best_position(a, rr, x, y, r, ox[a], oy[a], bx0, by0, cs,
                                                    nx, ny, head, nxt, who, stamp, query, dist,
                                                    gx0, gy0, gh, domain_tol, overlap_tol,
-                                                   box_x1, box_y1, nbuf)
+                                                   box_x1, box_y1, nbuf, max_depth)
                     if not found:
                         continue
                     if sweep == 1 and defer[a] < max_defer and q_tail < queue.shape[0]:

@@ -427,11 +427,11 @@ properties:
         maximum: 100
         default: 0.02
       cmod_rate_m_s:
-        description: Rate of CMOD growth under CMOD control.
+        description: Rate of CMOD growth under CMOD control (quasi-static on the sample discs, BENCHMARKS.md solver).
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.002
+        default: 0.001
       cmod_gain_per_s:
         description: Gain of the CMOD servo, top speed = gain x (target CMOD - CMOD).
         type: number
@@ -443,7 +443,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.02
+        default: 0.01
       damping:
         description: Local non-viscous damping alpha_d (paper 0.08).
         type: number

@@ -58,6 +58,7 @@ class Assembly:
 
     @property
     def n(self) -> int:
+        """Number of spheres."""
         return int(self.x.size)
 
 
@@ -99,10 +100,6 @@ def read_phases(path):
     if not (phase == PHASE_MATRIX).any():
         raise InputError(path, "/phase", "no matrix pixels", "check the segmentation")
     return phase.astype(np.uint8), label, float(size)
-
-
-def _config_grading(cfg_list, source, field_name) -> Grading:
-    return parse_grading(cfg_list, source, field_name)
 
 
 # --- packing from a phase map -------------------------------------------------------------
@@ -201,7 +198,7 @@ def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases
     -------
     Assembly
     """
-    grading = _config_grading(pack_cfg["matrix_grading"], source, "pack.matrix_grading")
+    grading = parse_grading(pack_cfg["matrix_grading"], source, "pack.matrix_grading")
     rng = np.random.default_rng(pack_cfg["seed"] if seed is None else seed)
     rc = 0.5e-3 * pack_cfg["cluster_sphere_diameter_mm"]
     cx, cy, ccl = _clusters_from_labels(phase, label, pixel_size, rc)
@@ -269,7 +266,7 @@ def pack_random(diameter, pack_cfg, seed=None, source="config"):
     aggregates (phase 2, cluster -1); the others matrix; no voids.
     """
     rcfg = pack_cfg["random"]
-    grading = _config_grading(rcfg["grading"], source, "pack.random.grading")
+    grading = parse_grading(rcfg["grading"], source, "pack.random.grading")
     rng = np.random.default_rng(pack_cfg["seed"] if seed is None else seed)
     height = 1e-3 * rcfg["height_mm"] if rcfg["shape"] == "rectangle" else None
     domain = random_domain(diameter, height)
@@ -382,6 +379,7 @@ def assembly_datasets(asm: Assembly) -> dict:
 
 
 def assembly_attrs(asm: Assembly) -> dict:
+    """Root and ``/clusters`` attributes of an assembly file (docs/file-formats.md)."""
     attrs = {"density_kg_m3": asm.density, "thickness_m": asm.thickness,
              "clusters/density_kg_m3": asm.density, "clusters/mass_rule": asm.mass_rule}
     for key, value in asm.attrs.items():
@@ -416,6 +414,17 @@ def read_assembly(path) -> Assembly:
                     float(attrs["density_kg_m3"]), float(attrs["thickness_m"]), rule, extra)
 
 
+def _check_report(report, source):
+    """Warn when the packing missed its grading (a class that does not fit the domain)."""
+    err = report.get("grading_error_max", 0.0)
+    if err > 0.05:
+        log.warning("%s: a grading class is %.0f %% off its request (%s); the domain may be "
+                    "too small or narrow for the largest class", source, 100 * err,
+                    ", ".join(f"{g['d_min_mm']:g}-{g['d_max_mm']:g} mm "
+                              f"{g['achieved_percent']:.1f} % of {g['requested_percent']:.1f}"
+                              for g in report.get("grading", [])))
+
+
 def _write_report(path, report):
     if path is None:
         return
@@ -436,6 +445,7 @@ def run_pack(phases_path, out_path, config, report_path=None, figure_dir=None, s
                             matrix_area)
     report["wall_s"] = wall
     report["outline_deviation_max_m"] = outline_deviation(asm, phase, label, pixel_size)
+    _check_report(report, phases_path)
     log.info("packed %d spheres (%d clusters) in %.1f s; coordination %.2f; filled %.3f",
              asm.n, report["clusters"], wall, report["coordination"],
              report["filled_fraction"])
@@ -469,6 +479,7 @@ def run_pack_random(diameter, out_path, config, seed=None, report_path=None, fig
                                                         if rcfg["shape"] == "rectangle"
                                                         else None), area)
     report["wall_s"] = wall
+    _check_report(report, source)
     log.info("random mesostructure D = %.0f mm: %d spheres in %.1f s; coordination %.2f",
              diameter * 1e3, asm.n, wall, report["coordination"])
     write_assembly(out_path, asm, parameters={"pack": pack_cfg, "diameter_m": diameter,

@@ -21,7 +21,7 @@ log = logging.getLogger(__name__)
 
 MATRIX = "#b9b9b9"
 LOAD = "#d62728"
-VOID = "#ffffff"
+VOID_SPECIMEN = "#cfe0f3"
 _CLUSTER_COLOURS = plt.get_cmap("tab20")(np.arange(20))
 
 
@@ -72,8 +72,14 @@ def assembly_figure(asm, path, phase=None, pixel_size=None):
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     n_free = int((asm.cluster < 0).sum())
+    if phase is not None:
+        key = "grey: matrix, colours: clusters, black: macro-voids, tan: grain pixels"
+    else:
+        key = "grey: matrix, brown: aggregates"
+        if asm.attrs.get("random_shape") == "disc" and field is not None:
+            ax.add_patch(plt.Circle((0, 0), field[2], fill=False, edgecolor="k", linewidth=0.6))
     ax.set_title(f"assembly: {asm.n} spheres, {asm.cluster_mass.size} clusters, "
-                 f"{n_free} free; black: macro-voids, tan: grain pixels", fontsize=9)
+                 f"{n_free} free; {key}", fontsize=8)
     fig.tight_layout()
     _save(fig, path)
 
@@ -84,6 +90,8 @@ def specimen_figure(spec, path):
     fig, ax = plt.subplots(figsize=(7, 7))
     R = spec.diameter / 2 * 1e3
     body = asm.phase != 3
+    ax.add_patch(plt.Circle((0, 0), R, facecolor=VOID_SPECIMEN, edgecolor="k", linewidth=0.5,
+                            label="no sphere (macro-voids, pores)"))
     _draw(ax, asm, body)
     # loading bodies: draw only their part near the disc (a rod is a huge sphere)
     for ids in (spec.top, spec.bottom):

@@ -64,7 +64,7 @@ def _cell_size(streams, min_size):
 def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
                fixed_x=None, fixed_y=None, fixed_r=None, solid_fraction=0.85,
                domain_tol=0.0, overlap_tol=None, excess=0.02, hard_excess=0.04,
-               max_rounds=400):
+               edge_fill=True, edge_excess=0.045, largest_boost=0.04, max_rounds=400):
     """Fill a domain with discs of a grading.
 
     Parameters
@@ -89,6 +89,14 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
         no other class fits.
     hard_excess : float
         Relative surplus of area no class may pass.
+    edge_fill : bool
+        After the front has closed, fill the band along the walls (two diameters of the
+        second largest class) with the classes that fit there, up to ``edge_excess``.
+    edge_excess : float
+        Relative surplus of area a class may reach in that last fill.
+    largest_boost : float
+        With ``edge_fill``, the front aims at a share of the largest class this much larger
+        (relative), as that class is the one that cannot follow into the wall band.
     max_rounds : int
         Most seeding rounds.
 
@@ -133,6 +141,12 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
     stream_start = (stream_end - [s.size for s in streams]).astype(np.int64)
     stream_ptr = stream_start.copy()
     share = np.ascontiguousarray(grading.share, float)
+    # the largest class runs short along the walls, where its spheres do not fit: ask the
+    # front for a little more of it, and let the edge fill make up the others
+    main_share = share.copy()
+    if edge_fill and share.size > 1:
+        main_share[np.argmax(grading.d_max)] *= 1.0 + largest_boost
+        main_share /= main_share.sum()
     placed_area = np.zeros(len(grading))
     max_defer = 10
     queue = np.empty((max_defer + 2) * capacity, np.int64)
@@ -151,7 +165,7 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
         placed = 0
         q_tail = 0
         for sx, sy, room in seeds:
-            c = _next_class(share, placed_area, stream_ptr, stream_end, stream_all, room)
+            c = _next_class(main_share, placed_area, stream_ptr, stream_end, stream_all, room)
             if c < 0 or n >= capacity:
                 continue
             rr = stream_all[stream_ptr[c]]
@@ -171,9 +185,9 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
         tic = time.perf_counter()
         n, _, _, nxt, who, n_entries = K.advance_front(
             x, y, r, klass, ox, oy, n, queue, 0, q_tail, stream_all, stream_start, stream_end,
-            stream_ptr, share, placed_area, x0, y0, cs, nx, ny, head, nxt, who, n_entries,
+            stream_ptr, main_share, placed_area, x0, y0, cs, nx, ny, head, nxt, who, n_entries,
             stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol, excess,
-            hard_excess, defer, max_defer)
+            hard_excess, defer, max_defer, np.inf)
         log.debug("round %d: %d seeds, %d discs, front %.2f s", round_, placed, n - n_fixed,
                   time.perf_counter() - tic)
         if np.any(stream_ptr >= stream_end):
@@ -181,6 +195,22 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
             break
     else:
         log.warning("seeding stopped after %d rounds", max_rounds)
+    if edge_fill and n > 0:
+        # the front closes short of curved walls where the grading's shares stop it: fill
+        # that band (two diameters of the second largest class) with whatever fits
+        sizes = np.sort(grading.d_max)
+        band = 2.0 * float(sizes[-2] if sizes.size > 1 else sizes[-1])
+        depth = np.array([K.domain_distance(x[k], y[k], dist, domain.gx0, domain.gy0, domain.gh)
+                          for k in range(n)])
+        edge = np.flatnonzero(depth - r[:n] < band)
+        queue[:edge.size] = edge
+        before = n
+        n, _, _, nxt, who, n_entries = K.advance_front(
+            x, y, r, klass, ox, oy, n, queue, 0, edge.size, stream_all, stream_start,
+            stream_end, stream_ptr, share, placed_area, x0, y0, cs, nx, ny, head, nxt, who,
+            n_entries, stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol,
+            edge_excess, edge_excess, defer, 0, band)
+        log.debug("edge fill: %d discs within %.2g mm of the walls", n - before, band * 1e3)
     log.debug("front packing: %d discs in %d seeding rounds", n - n_fixed, round_ + 1)
     sl = slice(n_fixed, n)
     return x[sl].copy(), y[sl].copy(), r[sl].copy(), klass[sl].copy()

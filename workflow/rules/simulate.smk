@@ -9,7 +9,7 @@ rule simulate:
     log:
         f"logs/simulate/{SAMPLE['name']}_D{{d}}.log",
     benchmark:
-        f"benchmarks/simulate/{SAMPLE['name']}_D{{d}}.tsv"
+        f"logs/simulate/{SAMPLE['name']}_D{{d}}.benchmark.tsv"
     params:
         config={"material": config["material"], "dem": config["dem"]},
     wildcard_constraints:

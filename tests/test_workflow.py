@@ -1,0 +1,35 @@
+"""The real Snakemake workflow, end to end, on a tiny configuration of the sample slice."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.slow
+def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
+    results = tmp_path / "results"
+    command = [
+        sys.executable, "-m", "snakemake", "-j2", "--directory", str(ROOT),
+        "--configfile", str(ROOT / ".test/config/config.yaml"),
+        "--config", f"results_dir={results}",
+        "--quiet", "rules",
+    ]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=1500)
+    assert done.returncode == 0, done.stderr[-3000:]
+    sample = results / "mortar"
+    for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "specimen_D20.h5",
+                 "D20/sim.h5", "D20/metrics.json"):
+        assert (sample / name).is_file(), name
+    metrics = json.loads((sample / "D20/metrics.json").read_text())
+    assert metrics["D_mm"] == pytest.approx(20.0)
+    assert metrics["particles"] > 100
+    assert metrics["sigma_max_MPa"] > 0.0
+    pdf = results / "report.pdf"
+    assert pdf.stat().st_size > 10_000
+    pdfium = pytest.importorskip("pypdfium2")
+    assert len(pdfium.PdfDocument(str(pdf))) >= 5
