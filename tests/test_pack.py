@@ -19,7 +19,9 @@ def config():
 
 @pytest.fixture(scope="session")
 def phase_map():
-    return ellipse_map(rows=120, cols=110, n_grains=7, n_voids=2)
+    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=2)
+    phase[:, :6][label[:, :6] == 0] = 255  # a strip outside the specimen
+    return phase, label, p
 
 
 @pytest.fixture(scope="session")
@@ -78,6 +80,7 @@ def test_no_overlaps_and_no_boundary_crossing(packed, phase_map, config):
     cols = np.floor(px / p).astype(int)
     rows = phase.shape[0] - 1 - np.floor(py / p).astype(int)
     assert np.all(phase[rows, cols] == 1)
+    assert np.all(asm.x[free] - asm.r[free] >= 6 * p - tol - 1e-12)  # none in the outside strip
 
 
 def test_dense_and_coordinated(packed):

@@ -115,6 +115,8 @@ def test_yade_reference_csv_imports_with_its_loading_spheres(tmp_path):
     run_import(REFERENCE_CSV, tmp_path / "ref.h5", defaults())
     with h5py.File(tmp_path / "ref.h5") as h5:
         assert h5["particles/r"].shape == (951,)
+        assert h5.attrs["bond_tolerance"] == 0.0  # YADE bonds touching spheres only
+        assert h5["loading/top"][()].tolist() == [949]
 
 
 def test_import_with_clusters_and_generated_plates(tmp_path):

@@ -548,6 +548,54 @@ properties:
         minimum: 0
         maximum: 1000000000
         default: 4000
+      preset:
+        description: >
+          Numerical preset (fast, balanced, accurate; src/ctdem/dem/presets.yaml, chosen by
+          benchmarks/trade from the measured speed/accuracy table): its dem keys replace the
+          ones given here. null - no preset. `ctdem simulate --preset NAME` sets it.
+        type: [string, "null"]
+        enum: [null, fast, balanced, accurate]
+        default: null
+      guard:
+        description: Checks before and after a run (ctdem.dem.guard).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          max_inertial_number:
+            description: >
+              Largest inertial number I = (rate / D) d_mean sqrt(rho / T) of a quasi-static
+              test; above it a warning is logged and sim.h5 says quasi_static = false.
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0e-4
+          rate_guard:
+            description: >
+              Raise a loading rate so slow that the estimated test would exceed dem.max_steps
+              (never beyond max_inertial_number; then the run is refused). Off by default:
+              a changed rate changes the physics, so it is never silent (logged, and stored
+              as rate_guard_factor in sim.h5); off, a run that would exceed max_steps is
+              only warned about.
+            type: boolean
+            default: false
+          min_particles_across:
+            description: Smallest disc accepted, in mean particle diameters across D.
+            type: number
+            minimum: 0
+            default: 5
+          memory_limit_gb:
+            description: >
+              Refuse a run whose predicted memory is above this (GiB); null - the memory
+              available when the run starts.
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: null
+          convergence_check:
+            description: >
+              Rerun the specimen at half the loading rate and write the change in sigma_max
+              to <sim>.convergence.json (doubles the cost; `ctdem simulate --convergence-check`).
+            type: boolean
+            default: false
 
   analysis:
     description: Stage 5, metrics from a simulation (ctdem.analysis).

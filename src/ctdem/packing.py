@@ -5,8 +5,10 @@ discs may not cross (a void, an aggregate outline, the outside), sampled on a re
 and interpolated bilinearly.  Discs given beforehand (aggregate cluster members) are
 obstacles and tangency partners.  A front grows from seeds: each active disc receives new
 discs tangent to itself and a neighbour, at the free position nearest to the front's origin,
-until none fits (Feng, Han & Owen 2003, simplified to a first-in-first-out front).  Regions
-the front never reached get new seeds until no gap big enough for the largest class is left.
+until none fits (Feng, Han & Owen 2003, simplified to a first-in-first-out front).  The size
+of each new disc keeps every class at its area share all along (``_kernels_pack``).  Regions
+the front never reached get new seeds until no gap big enough for the largest class is left;
+a last pass fills the band along the walls, where the largest class does not fit.
 Cost is O(N): every disc is placed once, each placement looks only at its cell neighbours.
 """
 
@@ -235,8 +237,9 @@ def _next_class(share, placed_area, ptr, end, stream, room):
 def _seeds(qx, qy, qd, x, y, r, r_big, x0, y0, cs, nx, ny):
     """Seed points in regions no disc has reached: the deepest first, far apart.
 
-    A point qualifies when no disc surface is within ``r_big`` of it and it lies at least
-    ``r_big``... or as deep as its region allows, inside the domain.
+    A point qualifies when no disc surface is within ``r_big`` (the largest radius) of it;
+    its room is the smaller of that gap and its depth inside the domain.  Returns up to 64
+    ``(x, y, room)``, at least 40 ``r_big`` apart, the roomiest (then deepest) first.
     """
     if x.size:
         gaps = K.surface_gaps(qx, qy, x, y, r, r_big, x0, y0, cs, nx, ny)

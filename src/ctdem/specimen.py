@@ -296,7 +296,9 @@ def import_csv(path, config, loading=None) -> Specimen:
 
     The disc is centred on (0, 0) by the middle of its bounding box when it is off by more
     than 1e-3 D; D is twice the largest ``|centre| + r``.  Without loading rows the
-    loading bodies are generated (``loading``, default ``specimen.loading``).
+    loading bodies are generated (``loading``, default ``specimen.loading``).  The stored
+    ``bond_tolerance`` hint is 0: bonds where spheres touch or overlap, as YADE makes them
+    by default (the solver's ``material.bond_tolerance`` overrides it).
     """
     x, y, r, names, cluster = read_packing_csv(path)
     pack_cfg, spec_cfg = config["pack"], config["specimen"]
@@ -325,8 +327,7 @@ def import_csv(path, config, loading=None) -> Specimen:
     cl = cluster[order]
     asm = Assembly(x[order], y[order], r[order], phase[order], cl.astype(np.int32),
                    np.empty(0), np.empty(0), np.empty(0), np.empty(0), density, thickness,
-                   pack_cfg["mass_rule"], {"mesostructure": "import",
-                                           "bond_tolerance": float(pack_cfg["bond_tolerance"])})
+                   pack_cfg["mass_rule"], {"mesostructure": "import", "bond_tolerance": 0.0})
     n_body = int(body.sum())
     if is_top.any():
         asm = _subset(asm, np.arange(asm.n))

@@ -22,9 +22,10 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from ctdem.dem import loading
+from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
+from ctdem.dem.presets import apply_preset
 from ctdem.dem.record import SERIES, Recorder
 from ctdem.dem.state import PRM, SC, SimState
 from ctdem.dem.timestep import check_dt, critical_dt
@@ -189,11 +190,14 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
         Bad parameters, a time step above the critical one, or a run that became unstable
         (after writing a checkpoint).
     """
-    dem = config["dem"]
+    config = apply_preset(config)
     output = Path(output)
     ckpt = checkpoint_path(output)
     params = {"material": config["material"], "dem": config["dem"]}
+    guard_info = guard.before_run(scene, config)  # size, memory, inertial number
     state = _setup(scene, config)
+    config = guard.apply_rate_guard(state, config, guard_info)
+    dem = config["dem"]
     rec = Recorder()
     wall_before = 0.0
     if resume and ckpt.is_file():
@@ -266,6 +270,7 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
              rec.p_max, wall)
     _write_sim(output, state, rec, config, inputs, params, wall, reason)
+    guard.annotate(output, guard_info, scene, config)
     return {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
             "wall_s": wall}
 

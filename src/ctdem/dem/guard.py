@@ -1,0 +1,380 @@
+"""Guards around a run: what is checked before the first step and said after the last.
+
+Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
+
+- **size**: a disc must hold at least ``dem.guard.min_particles_across`` mean specimen
+  particle diameters across D and a CMOD gauge sphere on each side, else
+  :class:`~ctdem.errors.InputError`;
+- **memory**: the memory the run will use is predicted from the particle count
+  (:func:`predict_memory_bytes`) and compared with ``dem.guard.memory_limit_gb`` (or the
+  memory available); a run that would not fit is refused before anything is allocated;
+- **inertial number**: ``I = (rate / D) d_mean sqrt(rho / T)`` (the strain rate of the disc
+  times the particle size, over the speed of a stress wave that carries the tensile strength
+  T of the matrix) is computed from the nominal loading rate; above
+  ``dem.guard.max_inertial_number`` a warning is logged and the result is marked not
+  quasi-static;
+- **rate guard**: the number of steps the test will take is estimated from the strain at
+  the peak of a disc of this material (``u_peak ~ PEAK_STRAIN_FACTOR D T / E``) and the rate;
+  when it exceeds ``dem.max_steps`` the rate is raised until the test fits (never beyond the
+  inertial-number limit: then the run is refused), so a very slow rate still finishes
+  (switched on by ``dem.guard.rate_guard``; off, the run is only warned about).
+
+After the run (:func:`annotate`): ``inertial_number``, ``inertial_number_peak`` (from the
+measured top speed before the peak), ``kinetic_share_peak`` (kinetic energy over external
+work at the peak), ``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes``
+are written as attributes of sim.h5, so the result itself says whether it is quasi-static.
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import math
+import os
+
+import h5py
+import numpy as np
+
+from ctdem.errors import InputError
+
+__all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
+           "available_memory_bytes", "estimate_steps", "before_run", "annotate",
+           "GuardInfo", "check_size", "apply_rate_guard"]
+
+log = logging.getLogger(__name__)
+
+#: The peak displacement of the top body (velocity control) or the CMOD at the peak (CMOD
+#: control) over ``D T / E_matrix``: an upper bound taken from the discs of the test suite
+#: and of the sample (BENCHMARKS.md "trade"), used only to size the rate guard.
+PEAK_STRAIN_FACTOR = {"velocity": 2.0, "cmod": 0.5}
+#: A whole test (to the stop criterion) over the steps to the peak, an upper bound.
+END_OVER_PEAK = 3.0
+#: The rate guard aims at this fraction of dem.max_steps less (room for the estimate).
+RATE_GUARD_MARGIN = 1.25
+#: Kinetic energy above this share of the external work at the peak: not quasi-static.
+KINETIC_SHARE_LIMIT = 0.01
+
+#: Bytes of one particle: 11 state fields, scene arrays (x, y, r, m, I, kind, mat, phase,
+#: cluster), list pointers and the cell grid, all int64/float64.
+BYTES_PER_PARTICLE = 8 * 32
+#: Bytes of one interaction (about 24 float64/int64 arrays of the list) and of one bond
+#: (10 arrays), times the interactions and bonds per particle of a dense 2-D packing with
+#: its skin (at most 4 and 3.5).
+BYTES_PER_INTERACTION = 8 * 26
+BYTES_PER_BOND = 8 * 11
+INTERACTIONS_PER_PARTICLE = 4.0
+BONDS_PER_PARTICLE = 3.5
+#: Snapshots (peak, 0.8 P_max before and after, end) keep ~8 particle and ~5 contact arrays.
+SNAPSHOTS = 4
+#: Numba and NumPy working copies made while the list is rebuilt.
+WORKING_FACTOR = 1.5
+#: The interpreter, NumPy, Numba and the compiled kernels.
+BASE_BYTES = 300 * 2**20
+
+
+class GuardInfo(dict):
+    """What :func:`before_run` found (a dict: ``inertial_number``, ``rate_guard_factor``,
+    ``memory_predicted_bytes``, ``quasi_static_nominal``)."""
+
+
+def _guard(dem):
+    return dem.get("guard") or {}
+
+
+def _rate(dem):
+    return dem["velocity_m_s"] if dem["control"] == "velocity" else dem["cmod_rate_m_s"]
+
+
+def _spec(scene):
+    return scene.kind < 2
+
+
+def inertial_number(rate_m_s, diameter_m, d_mean_m, density_kg_m3, strength_pa) -> float:
+    """Inertial number of a Brazilian test, ``I = (rate / D) d sqrt(rho / T)``.
+
+    Parameters
+    ----------
+    rate_m_s : float
+        Loading rate (top speed, or CMOD rate under CMOD control).
+    diameter_m : float
+        Disc diameter D.
+    d_mean_m : float
+        Mean particle diameter d.
+    density_kg_m3 : float
+    strength_pa : float
+        Tensile strength T of the matrix bonds (the stress that matters at the peak).
+
+    Returns
+    -------
+    float
+        Dimensionless; ``I << 1`` is quasi-static.
+
+    Examples
+    --------
+    >>> round(inertial_number(0.02, 0.025, 1e-3, 2600.0, 25e6), 9)
+    8.158e-06
+    """
+    if not (diameter_m > 0 and d_mean_m > 0 and density_kg_m3 > 0 and strength_pa > 0):
+        return math.inf
+    return float(rate_m_s) / diameter_m * d_mean_m * math.sqrt(density_kg_m3 / strength_pa)
+
+
+def _scene_inertial(scene, dem, material, rate=None):
+    spec = _spec(scene)
+    d_mean = 2.0 * float(np.mean(scene.r[spec]))
+    rate = _rate(dem) if rate is None else rate
+    return inertial_number(rate, _diameter(scene), d_mean, material["density_kg_m3"],
+                           material["matrix_T_MPa"] * 1e6)
+
+
+def _diameter(scene):
+    if scene.diameter_m > 0:
+        return float(scene.diameter_m)
+    spec = _spec(scene)
+    return float(np.ptp(scene.y[spec]) + 2 * np.max(scene.r[spec]))
+
+
+def predict_memory_bytes(n_particles, *, n_rows=2000, n_clusters=0) -> int:
+    """Memory a run of ``n_particles`` will use at most (bytes), before it starts.
+
+    Parameters
+    ----------
+    n_particles : int
+        Particles of the scene (loading bodies included).
+    n_rows : int
+        Rows of the time series that will be kept (about 50 values each).
+    n_clusters : int
+        Rigid clusters.
+
+    Returns
+    -------
+    int
+    """
+    n = int(n_particles)
+    per = (BYTES_PER_PARTICLE + INTERACTIONS_PER_PARTICLE * BYTES_PER_INTERACTION
+           + BONDS_PER_PARTICLE * BYTES_PER_BOND)
+    snaps = SNAPSHOTS * 8 * (8 * n + 5 * INTERACTIONS_PER_PARTICLE * n)
+    series = 8 * 50 * int(n_rows)
+    return int(BASE_BYTES + WORKING_FACTOR * per * n + snaps + series + 8 * 16 * n_clusters)
+
+
+def largest_particles(memory_bytes, *, n_rows=2000) -> int:
+    """The most particles whose predicted memory (:func:`predict_memory_bytes`) fits.
+
+    Parameters
+    ----------
+    memory_bytes : int
+        Memory that may be used.
+    n_rows : int
+        Rows of the time series.
+
+    Returns
+    -------
+    int
+        0 when not even the interpreter's share fits.
+    """
+    lo, hi = 0, 1
+    while predict_memory_bytes(hi, n_rows=n_rows) <= memory_bytes:
+        hi *= 2
+        if hi > 2**50:
+            break
+    if predict_memory_bytes(0, n_rows=n_rows) > memory_bytes:
+        return 0
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if predict_memory_bytes(mid, n_rows=n_rows) <= memory_bytes:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def available_memory_bytes() -> int:
+    """Physical memory available now (``MemAvailable`` of /proc/meminfo, or total RAM)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 2**62
+
+
+def estimate_steps(scene, dem, material, dt, rate=None) -> float:
+    """Steps a test will take at most (to the stop criterion), from the peak strain.
+
+    ``steps = END_OVER_PEAK * PEAK_STRAIN_FACTOR[control] * D * T / E / (rate * dt)``.
+    """
+    rate = _rate(dem) if rate is None else rate
+    strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
+    u_peak = PEAK_STRAIN_FACTOR[dem["control"]] * _diameter(scene) * strain
+    return END_OVER_PEAK * u_peak / (rate * dt)
+
+
+def check_size(scene, minimum) -> float:
+    """Refuse a specimen too small to be a Brazilian test; return particles across D.
+
+    Raises
+    ------
+    InputError
+        Fewer than ``minimum`` mean particle diameters across D, or no CMOD gauge sphere on
+        one side when the specimen has a gauge.
+    """
+    spec = _spec(scene)
+    if not np.any(spec):
+        raise InputError(scene.source, "particles", "the specimen has no particles",
+                         "check the specimen file")
+    across = _diameter(scene) / (2.0 * float(np.mean(scene.r[spec])))
+    if across < minimum:
+        raise InputError(scene.source, "diameter_m",
+                         f"specimen too small: {across:.1f} particle diameters across D, "
+                         f"at least {minimum:g} needed",
+                         "cut a larger disc or use finer particles "
+                         "(or lower dem.guard.min_particles_across)")
+    return across
+
+
+def before_run(scene, config):
+    """Check size and memory, warn about the inertial number (before anything is allocated).
+
+    Parameters
+    ----------
+    scene : Scene
+    config : dict
+        Validated configuration; not changed.
+
+    Returns
+    -------
+    GuardInfo
+
+    Raises
+    ------
+    InputError
+        Specimen too small or predicted memory above the limit.
+    """
+    dem, material = config["dem"], config["material"]
+    g = _guard(dem)
+    info = GuardInfo(rate_guard_factor=1.0)
+    if g.get("min_particles_across"):
+        info["particles_across"] = check_size(scene, g["min_particles_across"])
+    need = predict_memory_bytes(scene.n, n_rows=min(dem["max_steps"] // dem["output_every_steps"]
+                                                     + 1, 10**6), n_clusters=scene.n_clusters)
+    limit = g.get("memory_limit_gb")
+    limit_b = available_memory_bytes() if limit is None else int(limit * 2**30)
+    info["memory_predicted_bytes"] = need
+    info["memory_limit_bytes"] = limit_b
+    if need > limit_b:
+        raise InputError(scene.source, "dem.guard.memory_limit_gb",
+                         f"the run needs about {need / 2**30:.2f} GiB, {limit_b / 2**30:.2f} GiB "
+                         f"available ({scene.n} particles; at most "
+                         f"{largest_particles(limit_b)} fit)",
+                         "cut a smaller disc, coarsen the matrix or run on a larger machine")
+    log.info("memory predicted %.1f MiB (limit %.0f MiB)", need / 2**20, limit_b / 2**20)
+    i_max = g.get("max_inertial_number", math.inf)
+    inertial = _scene_inertial(scene, dem, material)
+    info["inertial_number"] = inertial
+    info["max_inertial_number"] = i_max
+    info["quasi_static_nominal"] = bool(inertial <= i_max)
+    if not info["quasi_static_nominal"]:
+        log.warning("inertial number %.3g is above %.3g (dem.guard.max_inertial_number): the "
+                    "loading rate is too high for a quasi-static test; the result will be "
+                    "marked quasi_static = false", inertial, i_max)
+    return info
+
+
+def apply_rate_guard(state, config, info):
+    """The rate guard: raise a rate too slow for ``dem.max_steps`` and reconfigure loading.
+
+    Parameters
+    ----------
+    state : SimState
+        Set up (its ``dt`` is the step of the run).
+    config : dict
+    info : GuardInfo
+        From :func:`before_run`; updated.
+
+    Returns
+    -------
+    dict
+        ``config``, or a copy with the raised rate (``state``'s loading follows it).
+
+    Raises
+    ------
+    InputError
+        When the rate that fits would exceed ``dem.guard.max_inertial_number``.
+    """
+    from ctdem.dem import loading
+
+    scene, dem, material = state.scene, config["dem"], config["material"]
+    g = _guard(dem)
+    i_max = info.get("max_inertial_number", math.inf)
+    inertial = info["inertial_number"]
+    dt_estimate = state.dt
+    steps = estimate_steps(scene, dem, material, dt_estimate) if dt_estimate else 0.0
+    info["steps_estimated"] = steps
+    if steps > dem["max_steps"] and not g.get("rate_guard"):
+        log.warning("the test may take up to %.3g steps > dem.max_steps %d and stop before "
+                    "its end; raise dem.max_steps or switch on dem.guard.rate_guard",
+                    steps, dem["max_steps"])
+    if g.get("rate_guard") and dt_estimate:
+        if steps > dem["max_steps"]:
+            factor = RATE_GUARD_MARGIN * steps / dem["max_steps"]
+            if inertial * factor > i_max:
+                raise InputError(None, "dem.max_steps",
+                                 f"the test needs about {steps:.3g} steps at this rate and "
+                                 f"dem.max_steps is {dem['max_steps']}; the rate that fits "
+                                 f"would give inertial number {inertial * factor:.3g} > "
+                                 f"{i_max:g}", "raise dem.max_steps")
+            config = copy.deepcopy(config)
+            d = config["dem"]
+            key = "velocity_m_s" if d["control"] == "velocity" else "cmod_rate_m_s"
+            d[key] = d[key] * factor
+            d["servo_max_velocity_m_s"] = max(d["servo_max_velocity_m_s"],
+                                              dem["servo_max_velocity_m_s"] * factor)
+            info["rate_guard_factor"] = factor
+            inertial *= factor
+            loading.configure(state, d)
+            info["inertial_number"] = inertial
+            log.warning("rate guard: the test would take about %.3g steps > dem.max_steps %d; "
+                        "loading rate raised %.3gx to %.4g m/s (inertial number %.3g)",
+                        steps, dem["max_steps"], factor, d[key], inertial)
+            info["quasi_static_nominal"] = bool(inertial <= i_max)
+    return config
+
+
+def annotate(output, info, scene, config):
+    """Write the guard's attributes into sim.h5 and return them.
+
+    ``inertial_number_peak`` is computed from the mean top speed over the rows before the
+    peak, ``kinetic_share_peak`` = kinetic energy / W at the peak.
+    """
+    dem, material = config["dem"], config["material"]
+    with h5py.File(output, "r+") as h5:
+        s = h5["series"]
+        P = s["P"][()]
+        t = s["t"][()]
+        v = s["v_top"][()]
+        ipk = int(np.argmax(P)) if P.size else 0
+        rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
+            else _rate(dem)
+        i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
+        W = float(s["energy/W"][ipk]) if P.size else 0.0
+        ke = float(s["energy/kinetic"][ipk]) if P.size else 0.0
+        share = ke / W if W > 0 else 0.0
+        i_max = info.get("max_inertial_number", math.inf)
+        qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
+                  and share <= KINETIC_SHARE_LIMIT)
+        attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
+                 "inertial_number_peak": i_peak, "kinetic_share_peak": share,
+                 "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
+                 "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
+        for key, value in attrs.items():
+            h5.attrs[key] = value
+    if not qs:
+        log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
+                    "energy %.2g of W at the peak", attrs["inertial_number"], i_peak, i_max, share)
+    return attrs
