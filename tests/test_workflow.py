@@ -23,7 +23,7 @@ def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     assert done.returncode == 0, done.stderr[-3000:]
     sample = results / "mortar"
     for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "specimen_D20.h5",
-                 "D20/sim.h5", "D20/metrics.json"):
+                 "D20/sim.h5", "D20/metrics.json", "D30/metrics.json"):
         assert (sample / name).is_file(), name
     metrics = json.loads((sample / "D20/metrics.json").read_text())
     assert metrics["D_mm"] == pytest.approx(20.0)

@@ -38,6 +38,8 @@ ap.add_argument("--dump-x", type=float, default=0.004, help="|x| window of dumpe
 ap.add_argument("--dump-y", type=float, default=0.004, help="distance below the top (m)")
 ap.add_argument("--out", default="/tmp/yade_ref")
 ap.add_argument("--damping", type=float, default=0.08)
+ap.add_argument("--reverse-bonds", action="store_true",
+                help="create the bonds in reverse order (round-off-level perturbation)")
 ap.add_argument("--blocked", default="zXY")
 ap.add_argument("--young", type=float, default=15e9)
 args = ap.parse_args(sys.argv[1:])
@@ -79,7 +81,7 @@ O.dt = 0.5 * utils.PWaveTimeStep()
 
 # bonds: the pairs of yade_bonds.csv, made before step 0, unp = initial overlap
 pairs = [(int(r["i"]), int(r["j"])) for r in csv.DictReader(open(args.reference + "/yade_bonds.csv"))]
-for i, j in pairs:
+for i, j in (pairs[::-1] if args.reverse_bonds else pairs):
     inter = utils.createInteraction(i, j)
     inter.phys.unp = inter.geom.penetrationDepth
 nbonds = len(pairs)

@@ -17,7 +17,8 @@ build, 15 force of the specimen on the bottom body (-y).
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["integrate_serial", "integrate_parallel", "integrate_clusters"]
+__all__ = ["integrate_serial", "integrate_gathered", "integrate_parallel",
+           "integrate_clusters"]
 
 
 @njit(cache=True, inline="always")
@@ -32,7 +33,8 @@ def _sgn(v):
 @njit(cache=True)
 def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
                      x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                     dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+                     dt, lam, band_half, v_top_new, yade_compat, acc,
+                     gathered=False):  # pragma: no cover
     n = x.shape[0]
     lo = (n * c) // nchunk
     hi = (n * (c + 1)) // nchunk
@@ -46,23 +48,28 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
     pbot = 0.0
     md = 0.0
     for p in range(lo, hi):
-        sfx = 0.0
-        sfy = 0.0
-        stq = 0.0
-        for e in range(p_start[p], p_start[p + 1]):
-            k = p_list[e]
-            if k < 0:  # p is body 1 of interaction -k-1
-                k = -k - 1
-                sfx -= ofx[k]
-                sfy -= ofy[k]
-                stq += oti[k]
-            else:
-                sfx += ofx[k]
-                sfy += ofy[k]
-                stq += otj[k]
-        fx[p] = sfx
-        fy[p] = sfy
-        tq[p] = stq
+        if gathered:  # the serial law already summed into fx, fy, tq (same order)
+            sfx = fx[p]
+            sfy = fy[p]
+            stq = tq[p]
+        else:
+            sfx = 0.0
+            sfy = 0.0
+            stq = 0.0
+            for e in range(p_start[p], p_start[p + 1]):
+                k = p_list[e]
+                if k < 0:  # p is body 1 of interaction -k-1
+                    k = -k - 1
+                    sfx -= ofx[k]
+                    sfy -= ofy[k]
+                    stq += oti[k]
+                else:
+                    sfx += ofx[k]
+                    sfy += ofy[k]
+                    stq += otj[k]
+            fx[p] = sfx
+            fy[p] = sfy
+            tq[p] = stq
         kd = kind[p]
         band = abs(x[p]) < band_half
         if kd == 0:
@@ -141,6 +148,17 @@ def integrate_serial(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
         _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
                          x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
                          dt, lam, band_half, v_top_new, yade_compat, acc)
+
+
+@njit(cache=True)
+def integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                       dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+    """Integrate every particle on one thread from forces already in ``fx, fy, tq``."""
+    dummy_i = np.zeros(1, dtype=np.int64)
+    for c in range(nchunk):
+        _integrate_chunk(c, nchunk, kind, dummy_i, dummy_i, dummy_i, fx, fx, fx, fx,
+                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                         dt, lam, band_half, v_top_new, yade_compat, acc, True)
 
 
 @njit(cache=True, parallel=True)

@@ -17,7 +17,7 @@ Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest)
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["law_serial", "law_parallel"]
+__all__ = ["law_serial", "law_parallel", "law_scatter"]
 
 
 @njit(cache=True, inline="always")
@@ -29,7 +29,7 @@ def _region(xc, band_half):
 @njit(cache=True)
 def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
                cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-               dt, step, band_half, yade_compat, acc):  # pragma: no cover
+               dt, step, band_half, yade_compat, acc, scatter, fx, fy, tq):  # pragma: no cover
     nc = ci.shape[0]
     lo = (nc * c) // nchunk
     hi = (nc * (c + 1)) // nchunk
@@ -45,10 +45,11 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         fresh = False
         if state[k] == 0:
             if rsum * rsum - d2 < 0.0:
-                ofx[k] = 0.0
-                ofy[k] = 0.0
-                oti[k] = 0.0
-                otj[k] = 0.0
+                if not scatter:
+                    ofx[k] = 0.0
+                    ofy[k] = 0.0
+                    oti[k] = 0.0
+                    otj[k] = 0.0
                 continue
             # a new frictional contact (never a bond): fresh, unp = 0
             state[k] = 1
@@ -91,10 +92,11 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             fsy[k] = 0.0
             cnx[k] = nx
             cny[k] = ny
-            ofx[k] = 0.0
-            ofy[k] = 0.0
-            oti[k] = 0.0
-            otj[k] = 0.0
+            if not scatter:
+                ofx[k] = 0.0
+                ofy[k] = 0.0
+                oti[k] = 0.0
+                otj[k] = 0.0
             continue
         nforce = fnt
         # carry the stored shear force into the new tangent plane (first order)
@@ -160,13 +162,39 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         # force on body 2; body 1 gets the opposite; torques with arms r - un/2
         f2x = nforce * nx + sx
         f2y = nforce * ny + sy
-        ofx[k] = f2x
-        ofy[k] = f2y
         a1 = ri - 0.5 * un
         a2 = rj - 0.5 * un
         cross1 = nx * (-f2y) - ny * (-f2x)
-        oti[k] = a1 * cross1
-        otj[k] = a2 * cross1
+        if scatter:
+            # serial only: add to the particles in ascending k, the order of the CSR gather
+            # (a zero contribution never changes a sum that started at +0.0: same bits)
+            fx[i] -= f2x
+            fy[i] -= f2y
+            tq[i] += a1 * cross1
+            fx[j] += f2x
+            fy[j] += f2y
+            tq[j] += a2 * cross1
+        else:
+            ofx[k] = f2x
+            ofy[k] = f2y
+            oti[k] = a1 * cross1
+            otj[k] = a2 * cross1
+
+
+@njit(cache=True)
+def law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+                cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
+                dt, step, band_half, yade_compat, acc, fx, fy, tq):  # pragma: no cover
+    """Evaluate every interaction on one thread, adding forces and torques to ``fx, fy, tq``.
+
+    ``fx, fy, tq`` must hold zeros on entry.  The per-particle sums follow ascending
+    interaction index, as the gather of :func:`~ctdem.dem._kernels_integrate._integrate_chunk`
+    does, so the bits equal :func:`law_serial` followed by the gather.
+    """
+    for c in range(nchunk):
+        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+                   cnx, cny, fx, fx, fx, fx, x, y, vx, vy, w, r, b_step, b_mode,
+                   dt, step, band_half, yade_compat, acc, True, fx, fy, tq)
 
 
 @njit(cache=True)
@@ -177,7 +205,7 @@ def law_serial(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx
     for c in range(nchunk):
         _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
                    cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-                   dt, step, band_half, yade_compat, acc)
+                   dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
 
 
 @njit(cache=True, parallel=True)
@@ -188,4 +216,4 @@ def law_parallel(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, f
     for c in prange(nchunk):
         _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
                    cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-                   dt, step, band_half, yade_compat, acc)
+                   dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)

@@ -15,8 +15,8 @@ from numba import njit
 
 from numba import prange
 
-from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_serial
-from ctdem.dem._kernels_law import _law_chunk, law_serial
+from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_gathered
+from ctdem.dem._kernels_law import _law_chunk, law_scatter
 
 __all__ = ["advance", "advance_parallel"]
 
@@ -42,9 +42,14 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         dt = sc[1]
         step = isc[0]
         acc[:, :] = 0.0
-        law_serial(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
-                   fsy, cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step,
-                   b_mode, dt, step, band_half, yade_compat, acc)
+        fx[:] = 0.0
+        fy[:] = 0.0
+        tq[:] = 0.0
+        # one thread: the law adds to the particles directly (no per-interaction outputs,
+        # no gather), in the gather's order, so the bits equal the parallel kernels'
+        law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
+                    fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+                    b_mode, dt, step, band_half, yade_compat, acc, fx, fy, tq)
         # loading control: the top body's downward speed for this step
         cmod = 0.0
         if nl > 0 and nr > 0:
@@ -65,9 +70,8 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         else:
             v = prm[3]
         sc[2] = v
-        integrate_serial(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
-                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                         dt, lam, band_half, v, yade_compat, acc)
+        integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
+                           xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
         if ncl > 0:
             integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm,
@@ -136,7 +140,7 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
         for c in prange(nchunk):
             _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
                        fsy, cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step,
-                       b_mode, dt, step, band_half, yade_compat, acc)
+                       b_mode, dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
         # loading control: the top body's downward speed for this step
         cmod = 0.0
         if nl > 0 and nr > 0:
