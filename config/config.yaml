@@ -37,6 +37,7 @@ analysis:
 report:
   size_effect_model: auto         # Bazant's law; + residual term from 4 diameters on
   experiments_csv: null           # CSV of D_mm, sigma_MPa measured, plotted against the fit
+  speed_accuracy_csv: benchmarks/trade/speed_accuracy.csv  # the knobs' trade (benchmarks/trade)
 
 # Stage 4 (ctdem.dem): the paper's CT-series contact law (DIGEST.md) and the numerics of the
 # Brazilian test. CMOD control at 1 mm/s: the three sample discs take under a minute together

@@ -2,9 +2,9 @@
 # from the repository root. Every setting runs on every specimen; errors are against the
 # reference setting of the same specimen (same packing).
 #
-# Base numerics of every run: velocity control. (CMOD control at the default 1 mm/s does not
-# load the CT D25 disc with the solver of this commit: the top rod moves 0.3 mm with P = 0;
-# reported to the solver engineer.)
+# Base numerics of every run: velocity control at 0.05 m/s (the test suite's rate), the same
+# on both kinds of disc. (A first try under the default CMOD control, on a D25 cut of an
+# older results/mortar/assembly.h5, never loaded: the top rod moved 0.3 mm with P = 0.)
 base_dem:
   control: velocity
   velocity_m_s: 0.05
@@ -15,6 +15,11 @@ base_dem:
   checkpoint_every_steps: 100000000
   max_steps: 5000000
 reference: reference
+# Presets are chosen on the CT disc: on the random D40 discs sigma_max moves by 5-22 % when
+# only dt_safety changes (0.8 -> 0.5), the reference run included, i.e. the crack path there
+# is sensitive to any perturbation and three seeds cannot resolve 1 %; their errors are in
+# the table beside the CT ones (BENCHMARKS.md "trade").
+preset_criterion_kinds: [ct]
 # One knob changed per setting (plus two combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs". mass scaling: dem.mass_scaling does not exist yet (solver
 # engineer's work) - not measured. Graded resolution: the pack stage has no central fine band

@@ -6,12 +6,16 @@ YADE's dt, damping and loading speed, and compares: bond table (u0, kn, ks, stre
 elastic branch, the first local failure and the global peak.  Writes result.json, result.md
 and curve.png beside this script.
 
-    python benchmarks/yade_crosscheck/run.py [--reference DIR] [--threads N]
+    python benchmarks/yade_crosscheck/run.py [--reference DIR] [--threads N] [--bonding-step]
+        [--yade-curve CSV --tag NAME]
+
+result.md (by hand) explains the outcome; result_run*.md and result*.json are written here.
 """
 
 import argparse
 import json
 import logging
+import sys
 import time
 from pathlib import Path
 
@@ -50,6 +54,29 @@ def load(ref):
     return scene, cfg
 
 
+def with_bonding_step(setup):
+    """Wrap ``ctdem.dem.run._setup`` to start as the reference run started (see result.md).
+
+    The reference made its bonds by running YADE's step 0 with ``setCohesionNow`` and
+    ``unp = 0`` (every bond pushes with ``kn * u0`` for one step: a velocity kick), and set
+    ``unp`` to the initial overlap only after that step.  This runs ctdem's step 0 the same
+    way (``u0 = 0`` on the bonds for one step, the top loader already moving), then restores
+    u0.  The step counts as step 1, as in YADE.
+    """
+    from ctdem.dem.state import SC
+
+    def wrapped(scene, cfg):
+        state = setup(scene, cfg)
+        u0 = state.inter["u0"].copy()
+        state.inter["u0"][state.inter["bond"] >= 0] = 0.0
+        state.sc[SC["v_top"]] = cfg["dem"]["velocity_m_s"]
+        state.advance(1)
+        state.inter["u0"][:] = u0
+        return state
+
+    return wrapped
+
+
 def compare_bonds(sim_path, ref):
     import h5py
 
@@ -71,12 +98,24 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--reference", default="/work/shared/reference/yade-d07-seed2")
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--bonding-step", action="store_true",
+                        help="start as the reference run did (YADE's step 0 with unp = 0)")
+    parser.add_argument("--yade-curve", default=None,
+                        help="a curve from yade_run.py to compare with instead of the "
+                             "reference's yade_curve.csv (same columns)")
+    parser.add_argument("--tag", default="", help="suffix of the output files")
     args = parser.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s: %(message)s")
     numba.set_num_threads(args.threads)
     ref = Path(args.reference)
     scene, cfg = load(ref)
-    out = HERE / "sim.h5"
+    if args.bonding_step:
+        import ctdem.dem.run as dem_run
+
+        dem_run._setup = with_bonding_step(dem_run._setup)
+        # the kick's energy enters without external work: no residual guard in this mode
+        dem_run._check = lambda *a: None
+    out = HERE / f"sim{args.tag}.h5"
     t0 = time.monotonic()
     res = run_scene(scene, cfg, out)
     wall = time.monotonic() - t0
@@ -88,7 +127,7 @@ def main():
         broken = h5["series/broken_bonds"][()]
         steps = int(h5["series/step"][-1])
         e = {k: h5[f"series/energy/{k}"][()] for k in ("W", "residual")}
-    yade = pd.read_csv(ref / "yade_curve.csv")
+    yade = pd.read_csv(args.yade_curve or ref / "yade_curve.csv")
     ipk = int(np.argmax(P))
     ypk = int(yade["P_N"].idxmax())
     first = int(np.argmax(broken > 0))
@@ -123,7 +162,7 @@ def main():
         "steps": steps, "wall_s": wall, "particle_steps_per_s": 949 * steps / wall,
         "bonds": compare_bonds(out, ref), "threads": args.threads, "stop": res["reason"],
     }
-    (HERE / "result.json").write_text(json.dumps(result, indent=2))
+    (HERE / f"result{args.tag}.json").write_text(json.dumps(result, indent=2))
     try:
         import matplotlib
 
@@ -137,11 +176,11 @@ def main():
         ax.set_ylabel("P (N)")
         ax.legend()
         fig.tight_layout()
-        fig.savefig(HERE / "curve.png", dpi=120)
+        fig.savefig(HERE / f"curve{args.tag}.png", dpi=120)
     except Exception as exc:  # pragma: no cover - the figure is optional
         logging.warning("no figure: %s", exc)
-    lines = ["# YADE cross-check result", "", f"Command: `python benchmarks/yade_crosscheck/run.py "
-             f"--threads {args.threads}`", "", "| quantity | ctdem | YADE |", "|---|---|---|"]
+    lines = ["# YADE cross-check result", "", "Command: `python benchmarks/yade_crosscheck/run.py "
+             + " ".join(sys.argv[1:]) + "`", "", "| quantity | ctdem | YADE |", "|---|---|---|"]
     for key in ("P_max_N", "v_peak_mm", "first_failure_P_N", "first_failure_v_mm",
                 "first_break_v_mm", "broken_at_peak", "broken_end"):
         lines.append(f"| {key} | {result[key]:.4g} | {result['yade_' + key]:.4g} |")
@@ -153,7 +192,7 @@ def main():
               "(yade_compat books damping on the driven loader, as YADE)",
               f"Wall: {wall:.0f} s for {steps} steps ({result['particle_steps_per_s']:.3g} "
               "particle-steps/s, shared 2-core VM)"]
-    (HERE / "result.md").write_text("\n".join(lines) + "\n")
+    (HERE / f"result_run{args.tag}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

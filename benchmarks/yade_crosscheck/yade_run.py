@@ -38,6 +38,8 @@ ap.add_argument("--dump-x", type=float, default=0.004, help="|x| window of dumpe
 ap.add_argument("--dump-y", type=float, default=0.004, help="distance below the top (m)")
 ap.add_argument("--out", default="/tmp/yade_ref")
 ap.add_argument("--damping", type=float, default=0.08)
+ap.add_argument("--bond-by-step", action="store_true",
+                help="hypothesis test: make the bonds by running step 0 with unp = 0, then set unp")
 ap.add_argument("--reverse-bonds", action="store_true",
                 help="create the bonds in reverse order (round-off-level perturbation)")
 ap.add_argument("--blocked", default="zXY")
@@ -81,12 +83,19 @@ O.dt = 0.5 * utils.PWaveTimeStep()
 
 # bonds: the pairs of yade_bonds.csv, made before step 0, unp = initial overlap
 pairs = [(int(r["i"]), int(r["j"])) for r in csv.DictReader(open(args.reference + "/yade_bonds.csv"))]
-for i, j in (pairs[::-1] if args.reverse_bonds else pairs):
-    inter = utils.createInteraction(i, j)
-    inter.phys.unp = inter.geom.penetrationDepth
+if args.bond_by_step:
+    O.bodies[top].state.vel = (0, -0.0125, 0)
+    O.step()
+    for inter in O.interactions:
+        if inter.isReal and not inter.phys.cohesionBroken:
+            inter.phys.unp = inter.geom.penetrationDepth
+else:
+    for i, j in (pairs[::-1] if args.reverse_bonds else pairs):
+        inter = utils.createInteraction(i, j)
+        inter.phys.unp = inter.geom.penetrationDepth
 nbonds = len(pairs)
+y0 = O.bodies[top].state.pos[1] + (O.iter * O.dt * 0.0125 if args.bond_by_step else 0.0)
 O.bodies[top].state.vel = (0, -0.0125, 0)
-y0 = O.bodies[top].state.pos[1]
 
 ranges = []
 for part in filter(None, args.dump.split(",")):

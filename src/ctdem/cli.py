@@ -239,6 +239,12 @@ def _add_simulate(subparsers):
                         help="continue from SIM.ckpt.h5 if it exists (bit-identical)")
     parser.add_argument("--threads", type=int, default=None, metavar="N",
                         help="Numba threads (default: all cores)")
+    parser.add_argument("--preset", default=None, metavar="NAME",
+                        help="numerical preset fast, balanced or accurate (measured in "
+                             "benchmarks/trade; sets dem.preset, its keys replace the config's)")
+    parser.add_argument("--convergence-check", action="store_true",
+                        help="also rerun at half the loading rate and write the change in "
+                             "sigma_max to SIM.convergence.json (doubles the cost)")
     _add_config_option(parser)
     parser.set_defaults(run=_run_simulate)
 
@@ -246,7 +252,13 @@ def _add_simulate(subparsers):
 def _run_simulate(args):
     from ctdem.dem.run import simulate
 
-    simulate(args.specimen, args.output, args.config, resume=args.resume, threads=args.threads)
+    dem = {}
+    if args.preset is not None:
+        dem["preset"] = args.preset
+    if args.convergence_check:
+        dem["guard"] = {"convergence_check": True}
+    simulate(args.specimen, args.output, args.config, resume=args.resume, threads=args.threads,
+             overrides={"dem": dem} if dem else None)
 
 
 @verb

@@ -317,6 +317,42 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.8
+      min_cluster_members:
+        description: >
+          Cluster fragments the cut leaves with fewer member spheres are dropped with their
+          members (1 keeps all). Not turned into free spheres: members overlap by up to half
+          their diameter and would make a stiff, strongly bonded knot; such a fragment is
+          below the smallest aggregate and lies at the disc's edge (ctdem cut only).
+        type: integer
+        minimum: 1
+        default: 5
+      min_bonds:
+        description: >
+          After the cut, bodies (free spheres, clusters) with fewer bonds (pairs within the
+          bond tolerance) to the rest are removed, repeatedly, and only the largest connected
+          part is kept: a body on one bond is a hinge, an island flies off (0 keeps all;
+          ctdem cut only).
+        type: integer
+        minimum: 0
+        default: 2
+      rod_seat_spheres:
+        description: >
+          Rod loading, ctdem cut only: the poles are trimmed (the sphere the rod touches
+          removed, repeatedly, at most rod_seat_max_depth_mm deep) so that the rod sits on a
+          firm sphere and bears on this many spheres after the least travel; 1 = no trimming.
+        type: integer
+        minimum: 1
+        default: 3
+      rod_seat_gap_mm:
+        description: The pole trimming stops when the rod bears on rod_seat_spheres spheres within this travel.
+        type: number
+        minimum: 0
+        default: 0.02
+      rod_seat_max_depth_mm:
+        description: How far the rod may sink into the cut disc through the pole trimming.
+        type: number
+        minimum: 0
+        default: 1.0
       thickness_mm:
         description: Out-of-plane length L; null = the assembly's (for `ctdem import`, the mean sphere diameter).
         type: [number, "null"]
@@ -456,6 +492,15 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: null
+      mass_scaling:
+        description: >
+          Density scaling factor f >= 1 applied to every mass and inertia (particles and
+          clusters): the critical step grows by sqrt(f), inertial effects by f. Logged and
+          stored as the sim.h5 attribute mass_scaling. 1 = physical masses.
+        type: number
+        minimum: 1
+        maximum: 1000000
+        default: 1.0
       dt_safety:
         description: Time step as a fraction of the global-stiffness critical step.
         type: number

@@ -306,10 +306,14 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
     Returns
     -------
     dict
-        ``particles``, ``clusters``; ``coordination`` = mean number of contacts (within the
-        bond tolerance, members of one cluster excluded) per free sphere;
-        ``coordination_all`` = 2 contacts / all spheres; ``coordination_interior``, the
-        first without the free spheres within 4 largest radii of the field's edge;
+        ``particles``, ``clusters``; ``coordination`` = 2 contacts / bodies, the mean
+        number of contacts per particle that moves as one (a free sphere or a rigid
+        cluster), contacts counted within the bond tolerance between spheres of different
+        bodies -- the definition of the solver's ``/series/coordination``
+        (docs/file-formats.md); ``coordination_free`` = mean contacts per free sphere;
+        ``coordination_all`` = 2 contacts / all spheres (cluster members counted one by
+        one); ``coordination_interior``, the first without the bodies (free spheres,
+        cluster centroids) within 4 largest radii of the field's edge;
         ``overlap_max``, ``overlap_mean``
         (over the smaller radius, touching pairs of different bodies); ``grading``
         (requested and achieved area share per class); ``filled_fraction`` (free-sphere
@@ -321,6 +325,11 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
     i, j, gap = i[other], j[other], gap[other]
     free = asm.cluster < 0
     count = np.bincount(i, minlength=asm.n) + np.bincount(j, minlength=asm.n)
+    n_clusters = int(asm.cluster_mass.size)
+    # contacts per body: a free sphere is body k, cluster c is body n + c
+    body = np.where(free, np.arange(asm.n), asm.n + asm.cluster.astype(np.int64))
+    body_count = np.bincount(body[i], minlength=asm.n + n_clusters) + np.bincount(
+        body[j], minlength=asm.n + n_clusters)
     rmin = np.minimum(asm.r[i], asm.r[j])
     ov = np.clip(-gap, 0, None) / rmin
     touching = gap <= 1e-9 * rmin
@@ -331,7 +340,8 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
         "clusters": int(asm.cluster_mass.size),
         "bond_tolerance": factor - 1.0,
         "contacts": int(i.size),
-        "coordination": float(count[free].mean()) if free.any() else 0.0,
+        "coordination": float(2 * i.size / max(int(free.sum()) + n_clusters, 1)),
+        "coordination_free": float(count[free].mean()) if free.any() else 0.0,
         "coordination_all": float(2 * i.size / max(asm.n, 1)),
         "overlap_max": float(ov.max()) if ov.size else 0.0,
         "overlap_mean": float(ov[touching].mean()) if touching.any() else 0.0,
@@ -345,8 +355,15 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
         inner &= (asm.y > f[1] + margin) & (asm.y < f[3] - margin)
         if asm.attrs.get("random_shape") == "disc":
             inner = free & (np.hypot(asm.x, asm.y) < f[2] - margin)
+        bx, by = asm.cluster_x, asm.cluster_y
+        inner_cl = (bx > f[0] + margin) & (bx < f[2] - margin)
+        inner_cl &= (by > f[1] + margin) & (by < f[3] - margin)
+        if asm.attrs.get("random_shape") == "disc":
+            inner_cl = np.hypot(bx, by) < f[2] - margin
         if inner.any():
-            out["coordination_interior"] = float(count[inner].mean())
+            inner_bodies = np.concatenate([body_count[:asm.n][inner],
+                                           body_count[asm.n:][inner_cl]])
+            out["coordination_interior"] = float(inner_bodies.mean())
     if grading is not None:
         ach = achieved_shares(asm.r[free], grading)
         out["grading"] = [

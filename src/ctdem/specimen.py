@@ -3,7 +3,11 @@
 ``cut``: a disc of diameter D is cut from an assembly (through the aggregate clusters, as
 the paper cut 50 mm from 150 mm): spheres that are not wholly inside are dropped, each
 cluster keeps what remains as one rigid body with its mass and inertia recomputed.
-The disc is moved to centre (0, 0).
+The disc is moved to centre (0, 0).  Then :func:`clean_disc` drops what the cut leaves
+loose: cluster fragments of fewer than ``min_cluster_members`` members (dropped, not made
+free spheres), bodies held by fewer than ``min_bonds`` bonds (hinges), and every part not
+connected to the main body; with rod loading :func:`seat_rods` trims each pole so that
+the rod sits on a firm sphere and bears on a few spheres after little travel.
 
 Loading bodies (phase 3, never overlapping the disc: each is placed just touching it):
 ``rod``, one large stiff sphere at the top and at the bottom (paper Sect. 4); ``plates``,
@@ -20,15 +24,17 @@ import logging
 
 import numpy as np
 import pandas as pd
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ctdem import io
 from ctdem.clusters import cluster_properties
 from ctdem.errors import InputError
 from ctdem.pack import (PHASE_AGGREGATE, PHASE_LOAD, PHASE_MATRIX, Assembly, assembly_attrs,
-                        assembly_datasets, read_assembly)
+                        assembly_datasets, contacts, read_assembly)
 
-__all__ = ["Specimen", "cut_disc", "add_loading", "cmod_gauge", "import_csv", "write_specimen",
-           "run_cut", "run_import"]
+__all__ = ["Specimen", "cut_disc", "clean_disc", "seat_rods", "rod_contacts", "add_loading",
+           "cmod_gauge", "import_csv", "write_specimen", "run_cut", "run_import"]
 
 log = logging.getLogger(__name__)
 
@@ -51,6 +57,7 @@ class Specimen:
         self.cmod_right = np.asarray(cmod_right, np.int64)
         self.cmod_kind = cmod_kind
         self.gauge_length = float(gauge_length)
+        self.cut_report = None  # what ctdem cut removed and how the rods sit (run_cut)
 
 
 def _subset(asm: Assembly, keep, shift=(0.0, 0.0)) -> Assembly:
@@ -107,6 +114,117 @@ def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5") -> Asse
     return _subset(asm, keep, (cx, cy))
 
 
+def _body_graph(asm: Assembly, tolerance):
+    """Bonds between bodies (free spheres and clusters) of the specimen's spheres.
+
+    Returns
+    -------
+    node : (N,) int64 ndarray
+        Body of each sphere: the sphere's own id when free, ``N + cluster`` for a member.
+    ni, nj : (B,) int64 ndarray
+        Bodies of each pair within ``(1 + tolerance)(r_i + r_j)`` that is not inside one
+        cluster (the pairs the solver bonds).
+    i, j : (B,) int64 ndarray
+        The spheres of those pairs.
+    """
+    n = asm.n
+    i, j, _ = contacts(asm.x, asm.y, asm.r, 1.0 + tolerance)
+    same = (asm.cluster[i] >= 0) & (asm.cluster[i] == asm.cluster[j])
+    i, j = i[~same], j[~same]
+    node = np.where(asm.cluster >= 0, n + asm.cluster.astype(np.int64), np.arange(n))
+    return node, node[i], node[j], i, j
+
+
+def _connected_keep(asm: Assembly, tolerance, min_bonds):
+    """Spheres of the main body: the largest connected part once weakly held bodies go.
+
+    A body (free sphere or rigid cluster) with fewer than ``min_bonds`` bonds to the rest
+    is a hinge or a loose particle (bonds carry no moment); it is removed, and removal is
+    repeated until every body left has ``min_bonds`` bonds; of what remains, the connected
+    part with the most spheres is kept.
+    """
+    n = asm.n
+    if n == 0:
+        return np.zeros(0, bool)
+    node, ni, nj, _, _ = _body_graph(asm, tolerance)
+    n_nodes = n + int(asm.cluster_mass.size)
+    alive = np.zeros(n_nodes, bool)
+    alive[node] = True
+    while True:
+        live = alive[ni] & alive[nj]
+        deg = (np.bincount(ni[live], minlength=n_nodes)
+               + np.bincount(nj[live], minlength=n_nodes))
+        weak = alive & (deg < min_bonds)
+        if not weak.any():
+            break
+        alive &= ~weak
+    if not alive.any():
+        return np.zeros(n, bool)
+    live = alive[ni] & alive[nj]
+    graph = coo_matrix((np.ones(int(live.sum())), (ni[live], nj[live])),
+                       shape=(n_nodes, n_nodes))
+    _, label = connected_components(graph, directed=False)
+    sizes = np.bincount(label[node][alive[node]], minlength=label.max() + 1)
+    return alive[node] & (label[node] == int(np.argmax(sizes)))
+
+
+def clean_disc(asm: Assembly, min_cluster_members=5, min_bonds=2, tolerance=None):
+    """Remove what a cut leaves loose: small cluster fragments, weakly held and isolated parts.
+
+    Parameters
+    ----------
+    asm : Assembly
+        A cut disc (no loading bodies).
+    min_cluster_members : int
+        A cluster the cut left with fewer members is dropped with its members (not turned
+        into free spheres: its members overlap by up to half their diameter, which as
+        matrix spheres would make a stiff, strongly bonded knot; a fragment this small is
+        below the segment's smallest aggregate and lies at the disc's edge, so dropping it
+        only notches the outline).  1 keeps every fragment.
+    min_bonds : int
+        Bodies (free spheres, clusters) with fewer bonds to the rest are removed,
+        repeatedly (see :func:`_connected_keep`); then only the largest connected part
+        is kept.  Bonds are the pairs within the bond tolerance outside one cluster, the
+        pairs the solver bonds.  0 keeps everything connected or not.
+    tolerance : float, optional
+        Bond tolerance (default the assembly's ``bond_tolerance`` attribute, else 0).
+
+    Returns
+    -------
+    disc : Assembly
+        The cleaned disc, clusters renumbered and their bodies recomputed.
+    stats : dict
+        ``fragments_dropped``, ``fragment_spheres_dropped``, ``loose_spheres_dropped``.
+
+    Raises
+    ------
+    InputError
+        ``min_cluster_members`` < 1 or ``min_bonds`` < 0.
+    """
+    if int(min_cluster_members) < 1:
+        raise InputError(None, "specimen.min_cluster_members",
+                         f"must be >= 1, got {min_cluster_members}", "give 1 to keep all")
+    if int(min_bonds) < 0:
+        raise InputError(None, "specimen.min_bonds", f"must be >= 0, got {min_bonds}",
+                         "give 0 to keep every particle")
+    if tolerance is None:
+        tolerance = float(asm.attrs.get("bond_tolerance", 0.0))
+    members = np.bincount(asm.cluster[asm.cluster >= 0], minlength=asm.cluster_mass.size)
+    small = np.flatnonzero(members < int(min_cluster_members))
+    keep = ~np.isin(asm.cluster, small)
+    stats = {"fragments_dropped": int(small.size),
+             "fragment_spheres_dropped": int((~keep).sum())}
+    disc = _subset(asm, keep) if small.size else asm
+    if min_bonds > 0 and disc.n:
+        keep = _connected_keep(disc, tolerance, int(min_bonds))
+        stats["loose_spheres_dropped"] = int((~keep).sum())
+        if not keep.all():
+            disc = _subset(disc, keep)
+    else:
+        stats["loose_spheres_dropped"] = 0
+    return disc, stats
+
+
 def _touching_height(x, y, r, xs, rs, top=True):
     """Height of a row of spheres (centres xs, radii rs) that just touches the disc."""
     best = -np.inf
@@ -155,6 +273,113 @@ def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_widt
                    asm.cluster_mass, asm.cluster_inertia, asm.cluster_x, asm.cluster_y,
                    asm.density, asm.thickness, asm.mass_rule, dict(asm.attrs))
     return out, np.arange(n, n + k), np.arange(n + k, n + 2 * k)
+
+
+def rod_contacts(asm: Assembly, loaders, gap=1e-9):
+    """Specimen spheres within ``gap`` (m) of any of the loading spheres ``loaders``."""
+    body = np.flatnonzero(asm.phase != PHASE_LOAD)
+    near = np.zeros(body.size, bool)
+    for k in np.atleast_1d(loaders):
+        g = (np.hypot(asm.x[body] - asm.x[k], asm.y[body] - asm.y[k]) - asm.r[body]
+             - asm.r[k])
+        near |= g <= gap
+    return int(np.count_nonzero(near))
+
+
+def _rod_gaps(asm: Assembly, rod_radius, top=True):
+    """Gaps (m) of every sphere to a rod of ``rod_radius`` on the centre line touching the disc."""
+    y_rod = _touching_height(asm.x, asm.y, asm.r, np.zeros(1), np.array([rod_radius]), top)
+    return np.hypot(asm.x, asm.y - y_rod) - asm.r - rod_radius, y_rod
+
+
+def seat_rods(asm: Assembly, rod_radius, spheres=3, gap=20e-6, max_depth=1e-3,
+              half_width=None, min_cluster_members=5, min_bonds=2, min_seat_bonds=3,
+              tolerance=None):
+    """Trim the poles of a disc so that each rod sits on a firm seat of several spheres.
+
+    A rod placed just touching a rough disc touches one sphere, often a small one sticking
+    out on two bonds, and the next spheres lie 0.05-0.4 mm away: the load would go through
+    that sphere until it is crushed into the disc.  At each pole the sphere the rod touches
+    is removed, repeatedly (each time followed by :func:`clean_disc`), and of the states
+    met while the rod sinks by at most ``max_depth`` the one is kept where the rod touches a
+    firm sphere (a cluster member, or a free sphere with ``min_seat_bonds`` bonds and a
+    radius of at least the median free radius: a small sphere's bonds, T min(R)^2, are the
+    weakest of the disc) within
+    ``half_width`` of the centre line and bears on ``spheres`` spheres within that width
+    after the least travel counted from the untrimmed pole (depth trimmed plus the gap of
+    the ``spheres``-th nearest sphere); the search stops when that is at most ``gap``.
+    The untrimmed disc is kept when it is firm and no trimmed state is better.
+
+    Parameters
+    ----------
+    asm : Assembly
+        A cleaned disc without loading bodies.
+    rod_radius : float
+        m.
+    spheres : int
+        Spheres the seat should hold; 1 or less returns the disc unchanged.
+    gap, max_depth : float
+        m, as above.
+    half_width : float, optional
+        m; default D/12 (half the paper's plate width b = D/6), D from the spheres.
+    min_cluster_members, min_bonds, tolerance
+        Passed to :func:`clean_disc`.
+    min_seat_bonds : int
+        Bonds a free sphere needs to be a seat.
+
+    Returns
+    -------
+    disc : Assembly
+    seat : dict
+        Per pole (``top``, ``bottom``): ``removed`` spheres, ``depth_m`` (how far the rod
+        sank), ``travel_m`` (gap of the ``spheres``-th nearest sphere), ``touching``
+        (spheres within ``gap`` of the rod).
+    """
+    if tolerance is None:
+        tolerance = float(asm.attrs.get("bond_tolerance", 0.0))
+    if half_width is None:
+        half_width = float(np.max(np.hypot(asm.x, asm.y) + asm.r)) / 6
+    free = asm.cluster < 0
+    r_median = float(np.median(asm.r[free])) if free.any() else 0.0
+    seat = {}
+    for pole, top in (("top", True), ("bottom", False)):
+        def score(state):
+            g, y_rod = _rod_gaps(state, rod_radius, top)
+            k = int(np.argmin(g))
+            if state.cluster[k] >= 0:
+                firm = True
+            else:
+                _, _, _, i, j = _body_graph(state, tolerance)
+                firm = (int(np.count_nonzero(i == k) + np.count_nonzero(j == k)) >= min_seat_bonds
+                        and state.r[k] >= r_median)
+            firm = firm and abs(state.x[k]) <= half_width
+            near = np.sort(g[np.abs(state.x) <= half_width])
+            travel = float(near[min(max(spheres, 1), near.size) - 1]) if near.size else np.inf
+            return firm, travel, y_rod, k, int(np.count_nonzero(near <= gap))
+
+        firm, travel, y0, k, touching = score(asm)
+        best = (asm, 0, travel if firm else np.inf, 0.0, touching)
+        state, removed = asm, 0
+        while spheres > 1 and best[2] + best[3] > gap:
+            keep = np.ones(state.n, bool)
+            keep[k] = False
+            before = state.n
+            state, _ = clean_disc(_subset(state, keep), min_cluster_members, min_bonds,
+                                  tolerance)
+            removed += before - state.n
+            if state.n == 0:
+                break
+            firm, travel, y_rod, k, touching = score(state)
+            depth = abs(y0 - y_rod)
+            if depth > max_depth:
+                break
+            if firm and travel + depth < best[2] + best[3]:
+                best = (state, removed, travel, depth, touching)
+        asm = best[0]
+        seat[pole] = {"removed": best[1], "depth_m": best[3],
+                      "travel_m": float(best[2]) if np.isfinite(best[2]) else None,
+                      "touching": best[4]}
+    return asm, seat
 
 
 def cmod_gauge(asm: Assembly, diameter, kind="areas", gauge_length=None, area=(5e-3, 15e-3),
@@ -209,6 +434,19 @@ def write_specimen(path, spec: Specimen, inputs=(), parameters=None):
     attrs.update({"diameter_m": spec.diameter, "loading/kind": spec.loading_kind,
                   "loading/stiffness_factor": spec.stiffness_factor,
                   "cmod/kind": spec.cmod_kind, "cmod/gauge_length_m": spec.gauge_length})
+    rep = spec.cut_report
+    if rep:
+        attrs.update({"cut_fragments_dropped": rep["fragments_dropped"],
+                      "cut_fragment_spheres_dropped": rep["fragment_spheres_dropped"],
+                      "cut_loose_spheres_dropped": rep["loose_spheres_dropped"],
+                      "loading/top_contacts": rep["contacts_top"],
+                      "loading/bottom_contacts": rep["contacts_bottom"]})
+        for pole, key in (("top", "loading/top_seat"), ("bottom", "loading/bottom_seat")):
+            if pole in rep["seat"]:
+                q = rep["seat"][pole]
+                attrs[key + "_removed"] = q["removed"]
+                attrs[key + "_depth_m"] = q["depth_m"]
+                attrs[key + "_travel_m"] = np.nan if q["travel_m"] is None else q["travel_m"]
     return io.write_h5(path, datasets, attrs, inputs=inputs, parameters=parameters)
 
 
@@ -224,10 +462,37 @@ def run_cut(assembly_path, out_path, diameter, config, center=None, figure_path=
     disc = cut_disc(asm, diameter, center, source=str(assembly_path))
     if spec_cfg.get("thickness_mm"):
         disc.thickness = 1e-3 * spec_cfg["thickness_mm"]
+    min_members = int(spec_cfg.get("min_cluster_members", 5))
+    min_bonds = int(spec_cfg.get("min_bonds", 2))
+    n_cut = disc.n
+    disc, clean = clean_disc(disc, min_members, min_bonds)
+    if disc.n == 0:
+        raise InputError(assembly_path, "specimen.min_bonds",
+                         "no sphere of the disc has enough bonds to stay",
+                         "give a larger diameter or a smaller specimen.min_bonds")
+    seat = {}
+    if spec_cfg["loading"] == "rod":
+        rod = spec_cfg.get("rod_radius_mm")
+        disc, seat = seat_rods(disc, 1e-3 * rod if rod else 5.0 * diameter,
+                               int(spec_cfg.get("rod_seat_spheres", 3)),
+                               1e-3 * float(spec_cfg.get("rod_seat_gap_mm", 0.02)),
+                               1e-3 * float(spec_cfg.get("rod_seat_max_depth_mm", 1.0)),
+                               0.5 * spec_cfg.get("plate_width_fraction", 1 / 6) * diameter,
+                               min_members, min_bonds)
     spec = make_specimen(disc, diameter, spec_cfg)
+    spec.cut_report = dict(clean, spheres_cut=n_cut, spheres_kept=disc.n,
+                           seat=seat, contacts_top=rod_contacts(spec.asm, spec.top),
+                           contacts_bottom=rod_contacts(spec.asm, spec.bottom))
     log.info("cut D = %.0f mm: %d spheres, %d clusters, %s loading, CMOD gauge %.1f mm",
              diameter * 1e3, int((spec.asm.phase != PHASE_LOAD).sum()),
              spec.asm.cluster_mass.size, spec.loading_kind, spec.gauge_length * 1e3)
+    log.info("cut D = %.0f mm: of %d spheres in the disc dropped %d in %d cluster fragments "
+             "(< %d members), %d loosely held (< %d bonds) or off the main body; "
+             "pole seats %s; loaders touch %d (top) and %d (bottom) spheres",
+             diameter * 1e3, n_cut, clean["fragment_spheres_dropped"],
+             clean["fragments_dropped"], min_members, clean["loose_spheres_dropped"],
+             min_bonds, seat, spec.cut_report["contacts_top"],
+             spec.cut_report["contacts_bottom"])
     write_specimen(out_path, spec, inputs=[assembly_path],
                    parameters={"specimen": spec_cfg, "diameter_m": diameter,
                                "center_m": center})

@@ -14,4 +14,4 @@ from tradelib import run_setting  # noqa: E402
 
 numba.set_num_threads(1)
 run_setting(snakemake.input.specimen, snakemake.wildcards.setting,  # noqa: F821
-            snakemake.params.study, snakemake.output.sim, snakemake.output.metrics)  # noqa: F821
+            snakemake.params.dem, snakemake.output.sim, snakemake.output.metrics)  # noqa: F821

@@ -66,9 +66,9 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         nx = dx * inv_d
         ny = dy * inv_d
         un = rsum - d
-        b = bond[k]
         fnt = kn[k] * (un - u0[k])
         if -fnt > an[k]:
+            b = bond[k]  # read at events only
             intact = b >= 0 and b_mode[b] == 0
             # energy held at the end of the previous step is what the contact loses
             e_prev = 0.5 * fn[k] * fn[k] / kn[k]
@@ -118,6 +118,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             cap = 0.0
         fs2 = sx * sx + sy * sy
         if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
+            b = bond[k]  # read at events only
             intact = b >= 0 and b_mode[b] == 0
             fs = np.sqrt(fs2)
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)

@@ -6,8 +6,8 @@ on a CT disc and on random discs (three seeds), writes the table ``trade.csv``, 
 table's hash, the criteria and each preset's measured cost and error):
 
 - ``accurate``: the cheapest setting whose sigma_max is within 1 % of the reference run on
-  every specimen;
-- ``balanced``: the cheapest within 3 %;
+  every specimen, all its runs quasi-static (:mod:`ctdem.dem.guard`);
+- ``balanced``: the cheapest within 3 %, all its runs quasi-static;
 - ``fast``: the cheapest within 10 %; the table says whether it costs a tenth of
   ``accurate`` or less (``fast_meets_tenth``).
 
@@ -39,6 +39,9 @@ log = logging.getLogger(__name__)
 PRESETS_FILE = Path(__file__).with_name("presets.yaml")
 #: largest relative error in sigma_max of each preset
 TOLERANCES = {"accurate": 0.01, "balanced": 0.03, "fast": 0.10}
+#: presets whose runs must all be quasi-static by the guard's own flag (sim.h5
+#: ``quasi_static``): an accurate or balanced preset must not trigger the inertia warning
+QUASI_STATIC = ("accurate", "balanced")
 
 
 def load_presets(path=None) -> dict:
@@ -105,6 +108,7 @@ def select_presets(rows, tolerances=None) -> dict:
     rows : list of dict
         One row per (setting, specimen) with ``setting``, ``specimen``, ``dem`` (the dem
         keys of the setting, a dict), ``selectable`` (bool: a pure dem setting, no repacking),
+        ``quasi_static`` (bool, default True),
         ``speedup`` (reference wall time / this wall time) and ``err_sigma_max`` (relative,
         signed).
     tolerances : dict, optional
@@ -133,13 +137,16 @@ def select_presets(rows, tolerances=None) -> dict:
         if any(not math.isfinite(e) for e in errs):
             continue
         summary[setting] = {"setting": setting, "dem": dict(group[0]["dem"]),
+                            "quasi_static": all(bool(r.get("quasi_static", True))
+                                                for r in group),
                             "speedup": _mean([r["speedup"] for r in group]),
                             "max_err_sigma_max": max(errs),
                             "wall_s_mean": _mean([r["wall_s"] for r in group]),
                             "specimens": len(group)}
     out = {}
     for name, tol in sorted(tolerances.items(), key=lambda kv: kv[1]):
-        ok = [s for s in summary.values() if s["max_err_sigma_max"] <= tol]
+        ok = [s for s in summary.values() if s["max_err_sigma_max"] <= tol
+              and (s["quasi_static"] or name not in QUASI_STATIC)]
         if not ok:
             raise InputError(None, "trade table", f"no setting within {tol:.0%} for {name}",
                              "add slower settings to the trade study")
@@ -154,12 +161,13 @@ def write_presets(chosen: dict, table_path, path=None) -> Path:
     digest = hashlib.sha256(Path(table_path).read_bytes()).hexdigest()
     doc = {"source": str(table_path), "table_sha256": digest,
            "criteria": {k: f"max |error sigma_max| <= {v:.0%}, cheapest"
+                        + (", quasi-static" if k in QUASI_STATIC else "")
                         for k, v in TOLERANCES.items()},
            "fast_meets_tenth": chosen["fast_meets_tenth"], "presets": {}}
     for name in TOLERANCES:
         c = chosen[name]
         doc["presets"][name] = {
-            "setting": c["setting"], "dem": c["dem"],
+            "setting": c["setting"], "dem": dict(c["dem"]),
             "measured": {"speedup_vs_reference": round(c["speedup"], 3),
                          "max_err_sigma_max": round(c["max_err_sigma_max"], 5),
                          "wall_s_mean": round(c["wall_s_mean"], 2), "specimens": c["specimens"]}}

@@ -69,7 +69,9 @@ class Recorder:
             "v_top": top_displacement(state), "P": float(state.sc[16]),
             "P_bottom": float(state.sc[17]), "cmod": cmod_now(state),
             "broken_bonds": int(np.count_nonzero(mode)),
-            "coordination": 2.0 * int(np.count_nonzero(both)) / max(int(spec.sum()), 1),
+            # per body (docs/file-formats.md): a rigid cluster is one particle
+            "coordination": 2.0 * int(np.count_nonzero(both))
+            / max(int(np.count_nonzero(s.kind == 0)) + s.n_clusters, 1),
             "matrix_tension": int(np.count_nonzero((mode == 1) & (kind == 0))),
             "matrix_shear": int(np.count_nonzero((mode == 2) & (kind == 0))),
             "itz_tension": int(np.count_nonzero((mode == 1) & (kind == 1))),

@@ -13,6 +13,7 @@ checkpoint and a one-line error on non-finite values or a growing energy residua
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import sys
@@ -47,8 +48,22 @@ def checkpoint_path(output) -> Path:
     return output.with_name(output.stem + ".ckpt.h5")
 
 
+def _scale_masses(scene, factor):
+    """The scene with every mass and inertia times ``factor`` (density scaling, >= 1)."""
+    factor = float(factor)
+    if factor == 1.0:
+        return scene
+    if not factor >= 1.0:
+        raise InputError(None, "dem.mass_scaling", f"{factor} is below 1", "use a factor >= 1")
+    log.info("mass scaling: every mass and inertia x %g (critical step x %.4g)", factor,
+             math.sqrt(factor))
+    return dataclasses.replace(scene, m=scene.m * factor, inertia=scene.inertia * factor,
+                               cl_m=scene.cl_m * factor, cl_inertia=scene.cl_inertia * factor)
+
+
 def _setup(scene, config):
     dem, material = config["dem"], config["material"]
+    scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
     spec_r = scene.r[scene.kind < 2]
     skin = dem["skin_factor"] * float(np.mean(spec_r))
     tolerance = material["bond_tolerance"]
@@ -325,6 +340,7 @@ def _write_sim(output, state, rec, config, inputs, params, wall, reason):
         "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,
         "loading_kind": scene.loading_kind, "control": config["dem"]["control"],
         "stop_reason": reason or "", "p_max_N": rec.p_max, "yade_compat": config["dem"]["yade_compat"],
+        "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
         "series/energy_band/band_width_m": 1e-3 * config["dem"]["band_width_mm"],
     })
@@ -368,4 +384,7 @@ def simulate(specimen, output, config_path=None, *, config=None, resume=False, t
     else:
         config = load_config(config_path, overrides)
     scene = load_specimen(specimen, config["material"])
-    return run_scene(scene, config, output, resume=resume, inputs=[specimen])
+    result = run_scene(scene, config, output, resume=resume, inputs=[specimen])
+    if config["dem"].get("guard", {}).get("convergence_check"):
+        result["convergence"] = guard.convergence_check(scene, config, output, inputs=[specimen])
+    return result
