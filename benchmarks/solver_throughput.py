@@ -8,6 +8,11 @@ with 1 and 2 threads (the parallel kernels for 2 threads, the serial ones for 1)
 scene with rigid clusters is timed beside the plain one to show what clusters cost.
 
     python benchmarks/solver_throughput.py [--sizes 1k 20k 170k] [--repeat 3] [--json FILE]
+        [--threads 1 2] [--no-clusters]
+
+Old against new code: copy the old ``src/ctdem`` to OLD/ctdem and alternate
+``PYTHONPATH=OLD python benchmarks/solver_throughput.py --sizes 20k --threads 1 --no-clusters``
+with the same command without PYTHONPATH (the machine is noisy: several pairs, medians).
 """
 
 import argparse
@@ -52,16 +57,19 @@ def main():
     parser.add_argument("--sizes", nargs="+", default=list(SIZES))
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--json", default=None)
+    parser.add_argument("--threads", nargs="+", type=int, default=[1, 2])
+    parser.add_argument("--no-clusters", action="store_true",
+                        help="skip the 20k scene with rigid clusters")
     args = parser.parse_args()
     rows = []
     for size in args.sizes:
         D, steps = SIZES[size]
-        for threads in (1, 2):
+        for threads in args.threads:
             if threads > numba.config.NUMBA_NUM_THREADS:
                 continue
             rows.append(dict(bench(D, steps, threads, args.repeat), size=size))
             print(json.dumps(rows[-1]), flush=True)
-        if size == "20k":
+        if size == "20k" and not args.no_clusters:
             rows.append(dict(bench(D, steps, 1, args.repeat, clusters=60), size="20k+clusters"))
             print(json.dumps(rows[-1]), flush=True)
     if args.json:

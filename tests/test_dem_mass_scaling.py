@@ -55,7 +55,8 @@ def test_mass_scaling_is_the_same_run_as_a_faster_load(tmp_path):
     assert np.allclose(t4, 2.0 * t1, rtol=1e-14, atol=0)
     # and slow enough to be quasi-static: 4x the mass at the same speed, stiffness within 2 %
     _, _, v4b, P4b = _run(scene, tmp_path, 4.0, 0.01)
-    k = [np.polyfit(v[v > 0.5 * v[-1]], P[v > 0.5 * v[-1]], 1)[0] for v, P in ((v1, P1), (v4b, P4b))]
+    k = [np.polyfit(v[v > 0.5 * v[-1]], P[v > 0.5 * v[-1]], 1)[0]
+         for v, P in ((v1, P1), (v4b, P4b))]
     assert k[1] / k[0] == pytest.approx(1.0, abs=0.02)
 
 

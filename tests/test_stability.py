@@ -217,7 +217,7 @@ def test_100x_default_rate_warns_and_the_result_says_not_quasi_static(tmp_path, 
     assert any("inertial number" in r.getMessage() for r in caplog.records)
     fast, _ = _attrs(tmp_path / "fast.h5")
     assert not fast["quasi_static"]
-    assert fast["inertial_number"] > fast["inertial_number"] / 100 * 50
+    assert fast["inertial_number"] > _cfg()["dem"]["guard"]["max_inertial_number"]
     caplog.clear()
     with caplog.at_level(logging.WARNING, logger="ctdem.dem.guard"):
         run_scene(_disc(_cfg()), _cfg(velocity_m_s=default), tmp_path / "slow.h5")
@@ -227,9 +227,15 @@ def test_100x_default_rate_warns_and_the_result_says_not_quasi_static(tmp_path, 
     assert fast["inertial_number"] == pytest.approx(100 * slow["inertial_number"], rel=1e-9)
 
 
-def test_inertial_number_formula():
+def test_inertial_number_formula_and_mass_scaling():
     assert guard.inertial_number(0.02, 0.025, 1e-3, 2600.0, 25e6) == pytest.approx(
         0.02 / 0.025 * 1e-3 * math.sqrt(2600 / 25e6), rel=1e-12)
+    cfg = _cfg(velocity_m_s=0.05)
+    scene = _disc(cfg)
+    plain = guard.before_run(scene, cfg)["inertial_number"]
+    scaled = guard.before_run(scene, _cfg(velocity_m_s=0.05, mass_scaling=100.0))
+    # density x 100: the inertia of the test x 10 (the step grows by 10 too)
+    assert scaled["inertial_number"] == pytest.approx(10 * plain, rel=1e-12)
 
 
 def test_001x_rate_finishes_within_budget_thanks_to_the_rate_guard(tmp_path, caplog):

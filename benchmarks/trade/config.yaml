@@ -10,6 +10,7 @@ base_dem:
   velocity_m_s: 0.05
   damping: 0.08
   dt_safety: 0.8
+  mass_scaling: 1.0
   output_every_steps: 200
   progress_every_steps: 100000
   checkpoint_every_steps: 100000000
@@ -21,9 +22,8 @@ reference: reference
 # the table beside the CT ones (BENCHMARKS.md "trade").
 preset_criterion_kinds: [ct]
 # One knob changed per setting (plus two combinations for the fast end). Knob names follow
-# DESIGN.md "Numerical knobs". mass scaling: dem.mass_scaling does not exist yet (solver
-# engineer's work) - not measured. Graded resolution: the pack stage has no central fine band
-# - not measured.
+# DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
+# sqrt f). Graded resolution: the pack stage has no central fine band - not measured.
 settings:
   reference: {knob: reference, value: 0, dem: {velocity_m_s: 0.0125, dt_safety: 0.5}}
   default: {knob: default, value: 0, dem: {}}
@@ -37,6 +37,9 @@ settings:
   damp_0.3: {knob: damping, value: 0.3, dem: {damping: 0.3}}
   rate_x4_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.2, dt_safety: 0.95}}
   rate_x8_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.4, dt_safety: 0.95}}
+  mass_x4: {knob: mass_scaling, value: 4, dem: {mass_scaling: 4.0}}
+  mass_x16: {knob: mass_scaling, value: 16, dem: {mass_scaling: 16.0}}
+  mass_x100: {knob: mass_scaling, value: 100, dem: {mass_scaling: 100.0}}
   dmin_0.5: {knob: d_min, value: 0.5, dem: {}, variant: dmin_0.5}
   dmin_0.7: {knob: d_min, value: 0.7, dem: {}, variant: dmin_0.7}
 # Specimens: the sample's D25 CT disc (packed from results/mortar/phases.h5 with the default

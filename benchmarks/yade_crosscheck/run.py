@@ -33,7 +33,9 @@ CONFIG = {
                  "matrix_T_MPa": 25.0, "matrix_C_MPa": 140.0, "itz_T_MPa": 25.0,
                  "itz_C_MPa": 140.0, "friction_deg": 18.0, "density_kg_m3": 2600.0,
                  "bond_tolerance": 1.0, "loading_stiffness_factor": 10.0},
-    "dem": {"control": "velocity", "velocity_m_s": 0.0125, "damping": 0.08, "dt_s": 7.317035786507623e-08,
+    # dt: YADE's 0.5 PWaveTimeStep to the last bit (the README rounds it to 7.317e-8 s)
+    "dem": {"control": "velocity", "velocity_m_s": 0.0125, "damping": 0.08,
+            "dt_s": 7.317035786507623e-08,
             "dt_include_kr": False, "yade_compat": True, "max_displacement_mm": 0.332,
             "stop_fraction": 0.0, "output_every_steps": 100, "progress_every_steps": 50000,
             "checkpoint_every_steps": 10 ** 9},

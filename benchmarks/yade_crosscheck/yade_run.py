@@ -1,20 +1,24 @@
 """Run the reference scene of the YADE cross-check in YADE itself (benchmark tool, not CI).
 
-Builds /work/shared/reference/yade-d07-seed2/specimen.csv in YADE 2023.02a exactly as its
-README states (CohFrictMat, harmonic stiffness, bonds on step 0 with ``unp`` = initial
-overlap, loaders of radius 0.25 m and E = 150 GPa, dt = 0.5 PWaveTimeStep, damping 0.08,
-top loader at 0.0125 m/s, one thread) and writes, beside ``--out``:
+Builds /work/shared/reference/yade-d07-seed2/specimen.csv in YADE 2023.02a with the settings
+of its README (CohFrictMat E 15 GPa, ks/kn 0.2, 18 deg, T 25 MPa, C 140 MPa, 2600 kg/m3;
+harmonic stiffness; loaders of radius 0.25 m, E = 150 GPa, non-cohesive, prescribed; spheres
+blocked 'zXY'; dt = 0.5 PWaveTimeStep; damping 0.08; top loader at 0.0125 m/s; run -j1).
+Bonds are the pairs of yade_bonds.csv with ``unp`` = initial overlap:
 
-* ``<out>_curve.csv``: every ``--every`` steps: step (steps completed), t, v, P (force of
-  the disc on the top loader, +y), P_bottom, broken bonds;
-* ``<out>_contacts.csv``: for the steps listed in ``--dump`` (steps completed), every real
-  interaction touching a sphere whose centre is within ``--dump-radius`` of a loader
-  contact: i, j, un, unp, Fn, |Fs|, cohesive flag.
+* default: made before step 0 (``utils.createInteraction``): a stress-free start from rest;
+* ``--bond-by-step``: made by running step 0 with ``setCohesionNow`` and ``unp = 0`` and
+  setting ``unp`` after it (a one-step kick of ``kn u0`` on every bond). This reproduces the
+  reference's yade_curve.csv to all its printed digits (result.md).
 
-Run with (``-n`` no GUI, ``-x`` exit at the end, ``-j1`` one thread)::
+Writes ``<out>_curve.csv`` (step = steps completed, t, v, P = force of the disc on the top
+loader (+y), P_bottom, broken bonds, interactions) every ``--every`` steps and every step up to
+``--dense-until``, and ``<out>_contacts.csv`` for the steps in ``--dump`` (ranges a-b): every
+real interaction of a sphere within ``--dump-x`` of the axis and ``--dump-y`` below the top
+loader (un, unp, signed Fn, |Fs|, cohesive, fresh).
 
-    yade -n -x -j1 benchmarks/yade_crosscheck/yade_run.py --steps 80000 --every 100 \
-        --out /tmp/yade_ref
+    yade -n -x -j1 benchmarks/yade_crosscheck/yade_run.py [--bond-by-step] [--reverse-bonds] \
+        --steps 363000 --every 100 --out /tmp/yade_ref
 """
 
 import argparse
@@ -37,13 +41,12 @@ ap.add_argument("--dump", default="", help="comma list of step ranges a-b for co
 ap.add_argument("--dump-x", type=float, default=0.004, help="|x| window of dumped spheres (m)")
 ap.add_argument("--dump-y", type=float, default=0.004, help="distance below the top (m)")
 ap.add_argument("--out", default="/tmp/yade_ref")
-ap.add_argument("--damping", type=float, default=0.08)
+ap.add_argument("--damping", type=float, default=0.08, help="NewtonIntegrator damping")
 ap.add_argument("--bond-by-step", action="store_true",
-                help="hypothesis test: make the bonds by running step 0 with unp = 0, then set unp")
+                help="make the bonds by running step 0 with unp = 0, then set unp (as the reference)")
 ap.add_argument("--reverse-bonds", action="store_true",
                 help="create the bonds in reverse order (round-off-level perturbation)")
-ap.add_argument("--blocked", default="zXY")
-ap.add_argument("--young", type=float, default=15e9)
+ap.add_argument("--blocked", default="zXY", help="blockedDOFs of the spheres")
 args = ap.parse_args(sys.argv[1:])
 
 rows = list(csv.DictReader(open(args.reference + "/specimen.csv")))
@@ -81,7 +84,7 @@ O.engines = [
 ]
 O.dt = 0.5 * utils.PWaveTimeStep()
 
-# bonds: the pairs of yade_bonds.csv, made before step 0, unp = initial overlap
+# bonds: the pairs of yade_bonds.csv, unp = initial overlap
 pairs = [(int(r["i"]), int(r["j"])) for r in csv.DictReader(open(args.reference + "/yade_bonds.csv"))]
 if args.bond_by_step:
     O.bodies[top].state.vel = (0, -0.0125, 0)

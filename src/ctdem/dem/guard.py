@@ -10,7 +10,7 @@ Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
   memory available); a run that would not fit is refused before anything is allocated;
 - **inertial number**: ``I = (rate / D) d_mean sqrt(rho / T)`` (the strain rate of the disc
   times the particle size, over the speed of a stress wave that carries the tensile strength
-  T of the matrix) is computed from the nominal loading rate; above
+  T of the matrix; rho times ``dem.mass_scaling``) is computed from the nominal loading rate; above
   ``dem.guard.max_inertial_number`` a warning is logged and the result is marked not
   quasi-static;
 - **rate guard**: the number of steps the test will take is estimated from the strain at
@@ -125,8 +125,9 @@ def _scene_inertial(scene, dem, material, rate=None):
     spec = _spec(scene)
     d_mean = 2.0 * float(np.mean(scene.r[spec]))
     rate = _rate(dem) if rate is None else rate
-    return inertial_number(rate, _diameter(scene), d_mean, material["density_kg_m3"],
-                           material["matrix_T_MPa"] * 1e6)
+    # mass scaling multiplies the density, hence the inertia the number measures
+    rho = material["density_kg_m3"] * float(dem.get("mass_scaling", 1.0))
+    return inertial_number(rate, _diameter(scene), d_mean, rho, material["matrix_T_MPa"] * 1e6)
 
 
 def _diameter(scene):
@@ -352,7 +353,24 @@ def annotate(output, info, scene, config):
     """Write the guard's attributes into sim.h5 and return them.
 
     ``inertial_number_peak`` is computed from the mean top speed over the rows before the
-    peak, ``kinetic_share_peak`` = kinetic energy / W at the peak.
+    peak, ``kinetic_share_peak`` = kinetic energy / W at the peak; ``quasi_static`` is true
+    when both inertial numbers are within ``dem.guard.max_inertial_number`` and the kinetic
+    share within :data:`KINETIC_SHARE_LIMIT`.
+
+    Parameters
+    ----------
+    output : path-like
+        sim.h5, already written.
+    info : GuardInfo
+        From :func:`before_run` (and :func:`apply_rate_guard`).
+    scene : Scene
+    config : dict
+        The configuration the run used.
+
+    Returns
+    -------
+    dict
+        The attributes written.
     """
     dem, material = config["dem"], config["material"]
     with h5py.File(output, "r+") as h5:

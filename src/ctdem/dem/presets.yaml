@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 374657f67c6c9f2fb98550d1928deb35148eacae7134c354730578b4bf92227f
+table_sha256: 7b83057c99a0112d68a6c13b621a1a23741aea0a25a53e09627964dfead1be0e
 criteria:
   accurate: max |error sigma_max| <= 1%, cheapest, quasi-static
   balanced: max |error sigma_max| <= 3%, cheapest, quasi-static
@@ -13,6 +13,7 @@ presets:
       control: velocity
       damping: 0.08
       dt_safety: 0.8
+      mass_scaling: 1.0
       velocity_m_s: 0.05
     measured:
       speedup_vs_reference: 6.107
@@ -25,6 +26,7 @@ presets:
       control: velocity
       damping: 0.08
       dt_safety: 0.8
+      mass_scaling: 1.0
       velocity_m_s: 0.2
     measured:
       speedup_vs_reference: 21.209
@@ -37,6 +39,7 @@ presets:
       control: velocity
       damping: 0.08
       dt_safety: 0.95
+      mass_scaling: 1.0
       velocity_m_s: 0.4
     measured:
       speedup_vs_reference: 41.303
