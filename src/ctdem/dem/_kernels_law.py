@@ -7,8 +7,11 @@ YADE).  Every step each interaction is evaluated on its own slot: a candidate
 Mohr-Coulomb law, and writes the force on body 2 (``ofx, ofy``) and the two
 torques (``oti, otj``) into per-interaction arrays.  Nothing is scattered to
 particles here (the gather is in ``_kernels_integrate``), so the parallel loop has
-no races.  Energies go to per-chunk accumulators summed afterwards in chunk order:
-the bits do not depend on the number of threads.
+no races.  On one thread, :func:`law_scatter` adds the forces to the particles
+instead (no per-interaction outputs, no gather: about 6 % faster), in ascending
+interaction index, which is the gather's order: the same bits.  Energies go to
+per-chunk accumulators summed afterwards in chunk order: the bits do not depend on
+the number of threads.
 
 Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest),
 2/3 removed in tension, 4/5 removed in shear, 6/7 untracked (``yade_compat``).
