@@ -192,7 +192,7 @@ properties:
         type: number
         minimum: 0
         maximum: 1
-        default: 0.18
+        default: 0.16
       boundary_tolerance_mm:
         description: How far a matrix sphere may cross an aggregate, void or outside boundary.
         type: number
