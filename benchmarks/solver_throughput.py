@@ -6,6 +6,9 @@ number of steps after a warm-up; the wall time and the process CPU time are repo
 shared machine the CPU time is the fairer single-thread figure), median of --repeat runs,
 with 1 and 2 threads (the parallel kernels for 2 threads, the serial ones for 1).  A
 scene with rigid clusters is timed beside the plain one to show what clusters cost.
+Each case runs in its own process, as ``ctdem simulate`` runs one specimen per process: a
+parallel run on a small scene leaves the OpenMP pool in a state that slowed the cases timed
+after it in the same process by up to 5x on this VM.
 
     python benchmarks/solver_throughput.py [--sizes 1k 20k 170k] [--repeat 3] [--json FILE]
         [--threads 1 2] [--no-clusters]
@@ -18,6 +21,8 @@ with the same command without PYTHONPATH (the machine is noisy: several pairs, m
 import argparse
 import json
 import statistics
+import subprocess
+import sys
 import time
 
 import numba
@@ -60,18 +65,29 @@ def main():
     parser.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     parser.add_argument("--no-clusters", action="store_true",
                         help="skip the 20k scene with rigid clusters")
+    parser.add_argument("--case", nargs=3, metavar=("SIZE", "THREADS", "CLUSTERS"),
+                        help=argparse.SUPPRESS)  # one case, in this process
     args = parser.parse_args()
-    rows = []
-    for size in args.sizes:
+    if args.case:
+        size, threads, clusters = args.case[0], int(args.case[1]), int(args.case[2])
         D, steps = SIZES[size]
-        for threads in args.threads:
-            if threads > numba.config.NUMBA_NUM_THREADS:
-                continue
-            rows.append(dict(bench(D, steps, threads, args.repeat), size=size))
-            print(json.dumps(rows[-1]), flush=True)
+        row = bench(D, steps, threads, args.repeat, clusters=clusters)
+        row["size"] = size + ("+clusters" if clusters else "")
+        print(json.dumps(row), flush=True)
+        return
+    cases = []
+    for size in args.sizes:
+        cases += [(size, threads, 0) for threads in args.threads
+                  if threads <= numba.config.NUMBA_NUM_THREADS]
         if size == "20k" and not args.no_clusters:
-            rows.append(dict(bench(D, steps, 1, args.repeat, clusters=60), size="20k+clusters"))
-            print(json.dumps(rows[-1]), flush=True)
+            cases.append((size, 1, 60))
+    rows = []
+    for size, threads, clusters in cases:
+        done = subprocess.run([sys.executable, __file__, "--repeat", str(args.repeat), "--case",
+                               size, str(threads), str(clusters)],
+                              capture_output=True, text=True, check=True)
+        rows.append(json.loads(done.stdout.strip().splitlines()[-1]))
+        print(json.dumps(rows[-1]), flush=True)
     if args.json:
         with open(args.json, "w") as handle:
             json.dump(rows, handle, indent=1)
