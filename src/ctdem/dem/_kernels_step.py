@@ -10,15 +10,84 @@ Scalars in ``sc`` (float64): see :data:`ctdem.dem.state.SC`; parameters in ``prm
 see :data:`ctdem.dem.state.PRM`.
 """
 
-import numpy as np
-from numba import njit
-
-from numba import prange
+from numba import njit, prange
 
 from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import _law_chunk, law_scatter
 
 __all__ = ["advance", "advance_parallel"]
+
+
+@njit(cache=True)
+def _top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
+    """The loading control: the top body's downward speed for this step.
+
+    Stores the gauge's CMOD in ``sc[19]`` and the speed in ``sc[2]``; CMOD control
+    (``prm[2] == 1``) is a proportional servo on CMOD(t) = rate t, clipped to +-``prm[6]``.
+    """
+    nl = cmod_left.shape[0]
+    nr = cmod_right.shape[0]
+    cmod = 0.0
+    if nl > 0 and nr > 0:
+        sl = 0.0
+        for e in range(nl):
+            sl += x[cmod_left[e]]
+        sr = 0.0
+        for e in range(nr):
+            sr += x[cmod_right[e]]
+        cmod = sr / nr - sl / nl - prm[10]
+    sc[19] = cmod
+    if int(prm[2]) == 1:
+        v = prm[5] * (prm[4] * (sc[0] + dt) - cmod)
+        if v > prm[6]:
+            v = prm[6]
+        elif v < -prm[6]:
+            v = -prm[6]
+    else:
+        v = prm[3]
+    sc[2] = v
+    return v
+
+
+@njit(cache=True)
+def _reduce_step(sc, acc, cl_out):  # pragma: no cover
+    """Add a step's chunk accumulators to the scalars, in chunk order; return the largest move.
+
+    Summing in chunk order makes the bits independent of the thread count.
+    """
+    nchunk = acc.shape[0]
+    for col in range(8):
+        tot = 0.0
+        for c in range(nchunk):
+            tot += acc[c, col]
+        sc[3 + col] += tot
+    tot_b = 0.0
+    tot_r = 0.0
+    ke_b = 0.0
+    ke_r = 0.0
+    wk = 0.0
+    pt = 0.0
+    pb = 0.0
+    md = 0.0
+    for c in range(nchunk):
+        tot_b += acc[c, 8]
+        tot_r += acc[c, 9]
+        ke_b += acc[c, 10]
+        ke_r += acc[c, 11]
+        wk += acc[c, 12]
+        pt += acc[c, 13]
+        pb += acc[c, 15]
+        if acc[c, 14] > md:
+            md = acc[c, 14]
+    sc[11] += tot_b + cl_out[0]
+    sc[12] += tot_r + cl_out[1]
+    sc[13] += wk
+    sc[14] = ke_b + cl_out[2]
+    sc[15] = ke_r + cl_out[3]
+    sc[16] = pt
+    sc[17] = pb
+    sc[18] = md
+    return md
 
 
 @njit(cache=True)
@@ -32,11 +101,8 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
     nchunk = acc.shape[0]
     lam = prm[0]
     band_half = prm[1]
-    control = int(prm[2])
     yade_compat = prm[8] != 0.0
     first_order = prm[9] != 0.0
-    nl = cmod_left.shape[0]
-    nr = cmod_right.shape[0]
     ncl = cx.shape[0]
     for s in range(nsteps):
         dt = sc[1]
@@ -50,26 +116,7 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
                     fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
                     b_mode, dt, step, band_half, yade_compat, acc, fx, fy, tq)
-        # loading control: the top body's downward speed for this step
-        cmod = 0.0
-        if nl > 0 and nr > 0:
-            sl = 0.0
-            for e in range(nl):
-                sl += x[cmod_left[e]]
-            sr = 0.0
-            for e in range(nr):
-                sr += x[cmod_right[e]]
-            cmod = sr / nr - sl / nl - prm[10]
-        sc[19] = cmod
-        if control == 1:
-            v = prm[5] * (prm[4] * (sc[0] + dt) - cmod)
-            if v > prm[6]:
-                v = prm[6]
-            elif v < -prm[6]:
-                v = -prm[6]
-        else:
-            v = prm[3]
-        sc[2] = v
+        v = _top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                            xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
@@ -77,38 +124,7 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
             integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm,
                                cinertia, x, y, th, vx, vy, w, fx, fy, tq, dt, lam,
                                first_order, band_half, yade_compat, cl_out)
-        # reduce the chunk accumulators in chunk order (thread-count independent bits)
-        for col in range(8):
-            tot = 0.0
-            for c in range(nchunk):
-                tot += acc[c, col]
-            sc[3 + col] += tot
-        tot_b = 0.0
-        tot_r = 0.0
-        ke_b = 0.0
-        ke_r = 0.0
-        wk = 0.0
-        pt = 0.0
-        pb = 0.0
-        md = 0.0
-        for c in range(nchunk):
-            tot_b += acc[c, 8]
-            tot_r += acc[c, 9]
-            ke_b += acc[c, 10]
-            ke_r += acc[c, 11]
-            wk += acc[c, 12]
-            pt += acc[c, 13]
-            pb += acc[c, 15]
-            if acc[c, 14] > md:
-                md = acc[c, 14]
-        sc[11] += tot_b + cl_out[0]
-        sc[12] += tot_r + cl_out[1]
-        sc[13] += wk
-        sc[14] = ke_b + cl_out[2]
-        sc[15] = ke_r + cl_out[3]
-        sc[16] = pt
-        sc[17] = pb
-        sc[18] = md
+        md = _reduce_step(sc, acc, cl_out)
         sc[0] += dt
         isc[0] = step + 1
         if md > prm[7]:
@@ -127,11 +143,8 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
     nchunk = acc.shape[0]
     lam = prm[0]
     band_half = prm[1]
-    control = int(prm[2])
     yade_compat = prm[8] != 0.0
     first_order = prm[9] != 0.0
-    nl = cmod_left.shape[0]
-    nr = cmod_right.shape[0]
     ncl = cx.shape[0]
     for s in range(nsteps):
         dt = sc[1]
@@ -141,26 +154,7 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
                        fsy, cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step,
                        b_mode, dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
-        # loading control: the top body's downward speed for this step
-        cmod = 0.0
-        if nl > 0 and nr > 0:
-            sl = 0.0
-            for e in range(nl):
-                sl += x[cmod_left[e]]
-            sr = 0.0
-            for e in range(nr):
-                sr += x[cmod_right[e]]
-            cmod = sr / nr - sl / nl - prm[10]
-        sc[19] = cmod
-        if control == 1:
-            v = prm[5] * (prm[4] * (sc[0] + dt) - cmod)
-            if v > prm[6]:
-                v = prm[6]
-            elif v < -prm[6]:
-                v = -prm[6]
-        else:
-            v = prm[3]
-        sc[2] = v
+        v = _top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
             _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
                              x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
@@ -170,38 +164,7 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm,
                                cinertia, x, y, th, vx, vy, w, fx, fy, tq, dt, lam,
                                first_order, band_half, yade_compat, cl_out)
-        # reduce the chunk accumulators in chunk order (thread-count independent bits)
-        for col in range(8):
-            tot = 0.0
-            for c in range(nchunk):
-                tot += acc[c, col]
-            sc[3 + col] += tot
-        tot_b = 0.0
-        tot_r = 0.0
-        ke_b = 0.0
-        ke_r = 0.0
-        wk = 0.0
-        pt = 0.0
-        pb = 0.0
-        md = 0.0
-        for c in range(nchunk):
-            tot_b += acc[c, 8]
-            tot_r += acc[c, 9]
-            ke_b += acc[c, 10]
-            ke_r += acc[c, 11]
-            wk += acc[c, 12]
-            pt += acc[c, 13]
-            pb += acc[c, 15]
-            if acc[c, 14] > md:
-                md = acc[c, 14]
-        sc[11] += tot_b + cl_out[0]
-        sc[12] += tot_r + cl_out[1]
-        sc[13] += wk
-        sc[14] = ke_b + cl_out[2]
-        sc[15] = ke_r + cl_out[3]
-        sc[16] = pt
-        sc[17] = pb
-        sc[18] = md
+        md = _reduce_step(sc, acc, cl_out)
         sc[0] += dt
         isc[0] = step + 1
         if md > prm[7]:
