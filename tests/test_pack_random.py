@@ -24,3 +24,15 @@ def test_d74_has_the_papers_sphere_count_grading_and_coordination():
     assert np.all(2 * asm.r[agg] >= 2e-3) and np.all(2 * asm.r[~agg] < 2e-3)
     again = pack_random(74e-3, cfg["pack"])
     assert np.array_equal(again.x, asm.x)
+
+
+def test_a_small_disc_has_no_holes_where_the_largest_class_did_not_fit():
+    # D = 40 mm with 2-8 mm aggregates: the largest class cannot reach its share, and before
+    # the hole stage of front_pack whole regions next to the wall stayed empty (0.67 filled)
+    cfg = load_config("config/config.yaml")
+    cfg["pack"]["random"]["grading"] = [{"d_min_mm": 0.4, "d_max_mm": 1.6, "percent": 55.0},
+                                        {"d_min_mm": 2.0, "d_max_mm": 8.0, "percent": 45.0}]
+    asm = pack_random(40e-3, cfg["pack"], seed=2)
+    rep = packing_report(asm, None, None, np.pi * 20e-3**2)
+    assert rep["filled_fraction"] > 0.8
+    assert rep["overlap_max"] <= 0.05

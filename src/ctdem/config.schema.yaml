@@ -181,7 +181,7 @@ properties:
         exclusiveMinimum: 0
         default: 2600
       thickness_mm:
-        description: Out-of-plane length L of the model (sigma = 2P/(pi D L)); null = the mean diameter of the free spheres.
+        description: Out-of-plane length L of the model (sigma = 2P/(pi D L)); null = the mean diameter of the free spheres (with pack.graded, of those in the fine band).
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
@@ -199,6 +199,40 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.05
+      graded:
+        description: >
+          Graded resolution: the fine grading only in a vertical band along the loading axis,
+          where the crack runs, a coarser one outside (fewer spheres). Applies to the matrix
+          grading (CT) and to the random grading (--random).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          band_width_mm:
+            description: >
+              Width w of the central vertical band |x - x_c| < w/2 packed with the full
+              grading; null = off (the packing is exactly the ungraded one).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: null
+          outside_d_min_mm:
+            description: >
+              Outside the band, the grading without its diameters below this one: classes
+              wholly below dropped, a straddling class starts here (same share), shares
+              renormalised to 100 %.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 0.7
+          center_x_mm:
+            description: >
+              x of the band's centre in the packing's coordinates; null = the disc centre the
+              cut uses by default (specimen.center_mm[0] when set, else the field centre) for
+              a phase map, 0 for --random.
+            type: [number, "null"]
+            minimum: -10000
+            maximum: 10000
+            default: null
       random:
         description: Random 3-phase mesostructure (paper Sect. 8), used by `ctdem pack --random`.
         type: object

@@ -14,7 +14,7 @@ import numpy as np
 
 from ctdem.errors import InputError
 
-__all__ = ["Grading", "parse_grading", "achieved_shares", "class_of"]
+__all__ = ["Grading", "parse_grading", "clipped", "achieved_shares", "class_of"]
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +97,39 @@ def parse_grading(classes, source, field) -> Grading:
         raise InputError(source, field, f"percentages sum to {total:g} %, not 100 %",
                          "make the class percentages add up to 100")
     return Grading(lo, hi, pct / total)
+
+
+def clipped(grading: Grading, d_min=0.0, d_max=np.inf, source="config", field="grading"
+            ) -> Grading:
+    """The grading without its diameters below ``d_min`` and above ``d_max`` (m).
+
+    Classes wholly outside ``[d_min, d_max]`` are dropped, a class straddling a bound is cut
+    at it with its share, and the shares are renormalised to 1 (the coarse grading of a
+    graded pack, ``pack.graded.outside_d_min_mm``).
+
+    Parameters
+    ----------
+    grading : Grading
+        The full grading.
+    d_min, d_max : float
+        Diameters kept (m).
+    source, field : str
+        Where the bounds came from (for the error message).
+
+    Raises
+    ------
+    InputError
+        When no class with a share is left.
+    """
+    keep = (grading.d_max > d_min * (1 + 1e-12)) & (grading.d_min < d_max * (1 - 1e-12))
+    share = grading.share[keep]
+    if not keep.any() or share.sum() <= 0:
+        raise InputError(source, field, f"no class of the grading "
+                         f"({1e3 * grading.d_min.min():g}-{1e3 * grading.d_max.max():g} mm) "
+                         f"lies between {1e3 * d_min:g} and {1e3 * d_max:g} mm",
+                         "give a diameter inside the grading's range")
+    return Grading(np.maximum(grading.d_min[keep], d_min),
+                   np.minimum(grading.d_max[keep], d_max), share / share.sum())
 
 
 def class_of(diameter, grading: Grading) -> np.ndarray:

@@ -9,6 +9,9 @@ Random mesostructure (paper Sect. 8): spheres of the random grading fill a disc 
 rectangle); those of ``aggregate_min_diameter_mm`` and more are aggregates (phase 2,
 free spheres whose contacts with the matrix are ITZ), the rest matrix.
 
+Graded resolution (``pack.graded``): the grading's fine part only in a vertical band along
+the loading axis, where the crack runs, the coarse part elsewhere (:func:`graded_pack`).
+
 The result is written as ``assembly.h5`` (docs/file-formats.md) with a report of the
 packing's quality (:func:`packing_report`).
 """
@@ -27,11 +30,12 @@ from ctdem import io
 from ctdem import _kernels_pack as K
 from ctdem.clusters import cluster_properties, grain_spheres
 from ctdem.errors import InputError
-from ctdem.grading import Grading, achieved_shares, parse_grading
+from ctdem.grading import Grading, achieved_shares, clipped, parse_grading
 from ctdem.packing import Domain, front_pack
 
 __all__ = ["Assembly", "read_phases", "pack_phase_map", "pack_random", "packing_report",
-           "write_assembly", "read_assembly", "run_pack", "run_pack_random"]
+           "graded_pack", "graded_report", "write_assembly", "read_assembly", "run_pack",
+           "run_pack_random"]
 
 log = logging.getLogger(__name__)
 
@@ -178,7 +182,8 @@ def _cluster_table(x, y, r, cluster, density, rule, resolution):
     return table
 
 
-def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases.h5"):
+def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases.h5",
+                   band_center_x=None):
     """Pack spheres into a phase map.
 
     Parameters
@@ -193,6 +198,9 @@ def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases
         Overrides ``pack_cfg["seed"]``.
     source : str
         For error messages.
+    band_center_x : float, optional
+        x (m) of the graded band's centre when ``pack.graded.center_x_mm`` is null; default
+        the field centre.
 
     Returns
     -------
@@ -204,8 +212,11 @@ def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases
     cx, cy, ccl = _clusters_from_labels(phase, label, pixel_size, rc)
     cr = np.full(cx.size, rc)
     domain = pixel_domain(phase == PHASE_MATRIX, pixel_size)
-    mx, my, mr, _ = front_pack(domain, grading, rng, fixed_x=cx, fixed_y=cy, fixed_r=cr,
-                               domain_tol=1e-3 * pack_cfg["boundary_tolerance_mm"])
+    n_rows, n_cols = phase.shape
+    default_x = 0.5 * n_cols * pixel_size if band_center_x is None else band_center_x
+    mx, my, mr, graded = graded_pack(domain, grading, rng, pack_cfg.get("graded", {}),
+                                     default_x, source, fixed_x=cx, fixed_y=cy, fixed_r=cr,
+                                     domain_tol=1e-3 * pack_cfg["boundary_tolerance_mm"])
     x = np.concatenate([cx, mx])
     y = np.concatenate([cy, my])
     r = np.concatenate([cr, mr])
@@ -215,11 +226,10 @@ def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases
     density = float(pack_cfg["density_kg_m3"])
     table = _cluster_table(x, y, r, cl, density, pack_cfg["mass_rule"],
                            pack_cfg["union_resolution"])
-    n_rows, n_cols = phase.shape
     d_agg = _largest_grain(label, phase, pixel_size)
     attrs = {"mesostructure": "ct", "field_m": [0.0, 0.0, n_cols * pixel_size,
                                                    n_rows * pixel_size],
-             "pixel_size_m": pixel_size, "d_max_m": max(d_agg, float(2 * r.max()))}
+             "pixel_size_m": pixel_size, "d_max_m": max(d_agg, float(2 * r.max())), **graded}
     return _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs)
 
 
@@ -231,13 +241,115 @@ def _largest_grain(label, phase, pixel_size):
     return float(np.sqrt(4 * areas.max() / np.pi) * pixel_size)
 
 
+def _default_thickness(x, r, cl, attrs):
+    """L (m): the mean diameter of the free spheres; with graded resolution, of those centred
+    in the fine band, so that sigma = 2P/(pi D L) compares with the packing without a band."""
+    free = cl < 0
+    if "graded_band_width_m" in attrs:
+        in_band = np.abs(x - attrs["graded_band_center_x_m"]) < attrs["graded_band_width_m"] / 2
+        if (free & in_band).any():
+            free = free & in_band
+    return float(2 * np.mean(r[free]) if free.any() else 2 * r.mean())
+
+
 def _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs):
     thickness = pack_cfg.get("thickness_mm")
-    thickness = 1e-3 * thickness if thickness else float(2 * np.mean(r[cl < 0])
-                                                            if (cl < 0).any() else 2 * r.mean())
+    thickness = 1e-3 * thickness if thickness else _default_thickness(x, r, cl, attrs)
     attrs = dict(attrs, bond_tolerance=float(pack_cfg["bond_tolerance"]))
     return Assembly(x, y, r, ph, cl, table[0], table[1], table[2], table[3], density,
                     float(thickness), pack_cfg["mass_rule"], attrs)
+
+
+# --- graded resolution --------------------------------------------------------------------
+
+def strip_domain(domain: Domain, center_x, inner=-np.inf, outer=np.inf) -> Domain:
+    """``domain`` cut to ``inner < |x - center_x| < outer`` (m), on the same grid."""
+    ny, nx = domain.dist.shape
+    offset = np.abs(domain.gx0 + domain.gh * np.arange(nx) - center_x)
+    wall = np.minimum(offset - inner, outer - offset)
+    return Domain(np.ascontiguousarray(np.minimum(domain.dist, wall[None, :])), domain.gx0,
+                  domain.gy0, domain.gh, domain.box)
+
+
+def graded_pack(domain: Domain, grading: Grading, rng, graded_cfg, default_center_x, source,
+                *, fixed_x=(), fixed_y=(), fixed_r=(), domain_tol=0.0, keep_d_min=np.inf):
+    """Fill a domain, with the fine part of the grading only in a central vertical band.
+
+    Off (``band_width_mm`` null): one :func:`~ctdem.packing.front_pack` of ``grading``.
+    On, for a band ``|x - x_c| < w/2``:
+
+    1. the grading clipped at ``outside_d_min_mm`` (:func:`~ctdem.grading.clipped`) fills
+       the domain outside ``|x - x_c| = w/2 - e`` around the fixed discs, e the largest
+       coarse diameter (the whole domain when e >= w/2 or with ``keep_d_min``); its
+       spheres centred in the band are removed, but those of ``keep_d_min`` and more, so
+       the coarse side ends in a random cut, not in a row along a wall;
+    2. ``grading`` below ``keep_d_min`` fills the band, widened by its smallest diameter,
+       around the fixed discs and the coarse ones, and into the pockets of that cut.
+
+    The fine spheres thus reach at most their radius beyond the band edge, the coarse ones
+    at most theirs into it, and the contacts across the band edge are about as dense as
+    between the coarse spheres (a wall between the passes would leave a plane of missing
+    contacts: a weak plane right where the crack runs).
+
+    Parameters
+    ----------
+    domain : Domain
+        The free region.
+    grading : Grading
+        The full (fine) grading.
+    rng : numpy.random.Generator
+        Source of the radii.
+    graded_cfg : dict
+        The validated ``pack.graded`` section.
+    default_center_x : float
+        Band centre x (m) when ``center_x_mm`` is null.
+    source : str
+        For error messages.
+    fixed_x, fixed_y, fixed_r : (F,) array_like
+        Discs already in place (cluster members).
+    domain_tol : float
+        How far (m) a disc may cross the domain boundary (and the strips' edges).
+    keep_d_min : float
+        Diameter (m) from which spheres are packed over the whole domain in pass 1 (the
+        aggregates of the random mesostructure); default none.
+
+    Returns
+    -------
+    x, y, r : (N,) ndarray
+        The new discs (coarse ones first when on).
+    attrs : dict
+        ``graded_band_width_m``, ``graded_band_center_x_m``, ``graded_outside_d_min_m`` when
+        on, else empty.
+    """
+    width_mm = graded_cfg.get("band_width_mm")
+    if width_mm is None:
+        x, y, r, _ = front_pack(domain, grading, rng, fixed_x=fixed_x, fixed_y=fixed_y,
+                                fixed_r=fixed_r, domain_tol=domain_tol)
+        return x, y, r, {}
+    half = 0.5e-3 * width_mm
+    center_mm = graded_cfg.get("center_x_mm")
+    center_x = default_center_x if center_mm is None else 1e-3 * center_mm
+    d_min = 1e-3 * graded_cfg.get("outside_d_min_mm", 0.7)
+    coarse = clipped(grading, d_min=d_min, source=source, field="pack.graded.outside_d_min_mm")
+    fine = clipped(grading, d_max=keep_d_min, source=source, field="pack.graded")
+    fixed = [np.asarray(a, float) for a in (fixed_x, fixed_y, fixed_r)]
+    reach = float(coarse.d_max.max())
+    inner = half - reach if reach < half and not np.isfinite(keep_d_min) else -np.inf
+    cx, cy, cr, _ = front_pack(strip_domain(domain, center_x, inner=inner), coarse, rng,
+                               fixed_x=fixed[0], fixed_y=fixed[1], fixed_r=fixed[2],
+                               domain_tol=domain_tol)
+    keep = (np.abs(cx - center_x) >= half) | (2 * cr >= keep_d_min * (1 - 1e-12))
+    cx, cy, cr = cx[keep], cy[keep], cr[keep]
+    band = strip_domain(domain, center_x, outer=half + float(fine.d_min.min()))
+    bx, by, br, _ = front_pack(band, fine, rng, fixed_x=np.concatenate([fixed[0], cx]),
+                               fixed_y=np.concatenate([fixed[1], cy]),
+                               fixed_r=np.concatenate([fixed[2], cr]), domain_tol=domain_tol)
+    log.info("graded: %d spheres in the %.3g mm band at x = %.4g mm, %d outside (d >= %.3g mm)",
+             bx.size, 2e3 * half, 1e3 * center_x, cx.size, 1e3 * d_min)
+    attrs = {"graded_band_width_m": 2 * half, "graded_band_center_x_m": float(center_x),
+             "graded_outside_d_min_m": d_min}
+    return (np.concatenate([cx, bx]), np.concatenate([cy, by]), np.concatenate([cr, br]),
+            attrs)
 
 
 # --- random mesostructure ------------------------------------------------------------------
@@ -263,21 +375,31 @@ def pack_random(diameter, pack_cfg, seed=None, source="config"):
 
     With ``pack.random.shape: rectangle`` the domain is ``diameter`` wide and
     ``pack.random.height_mm`` high.  Spheres of ``aggregate_min_diameter_mm`` and more are
-    aggregates (phase 2, cluster -1); the others matrix; no voids.
+    aggregates (phase 2, cluster -1); the others matrix; no voids.  ``pack.graded`` applies
+    to the random grading, the band centred at x = 0 unless ``center_x_mm`` is set.
     """
     rcfg = pack_cfg["random"]
     grading = parse_grading(rcfg["grading"], source, "pack.random.grading")
     rng = np.random.default_rng(pack_cfg["seed"] if seed is None else seed)
     height = 1e-3 * rcfg["height_mm"] if rcfg["shape"] == "rectangle" else None
     domain = random_domain(diameter, height)
-    x, y, r, _ = front_pack(domain, grading, rng, domain_tol=0.0)
-    agg = 2 * r >= 1e-3 * rcfg["aggregate_min_diameter_mm"] * (1 - 1e-12)
+    d_agg = 1e-3 * rcfg["aggregate_min_diameter_mm"]
+    graded_cfg = pack_cfg.get("graded", {})
+    d_out_mm = graded_cfg.get("outside_d_min_mm", 0.7)
+    if graded_cfg.get("band_width_mm") is not None and d_out_mm >= 1e3 * d_agg:
+        raise InputError(source, "pack.graded.outside_d_min_mm",
+                         f"{d_out_mm:g} mm leaves no matrix outside the band (aggregates "
+                         f"from {1e3 * d_agg:g} mm)",
+                         "give a diameter below pack.random.aggregate_min_diameter_mm")
+    x, y, r, graded = graded_pack(domain, grading, rng, graded_cfg, 0.0, source,
+                                  keep_d_min=d_agg)
+    agg = 2 * r >= d_agg * (1 - 1e-12)
     ph = np.where(agg, PHASE_AGGREGATE, PHASE_MATRIX).astype(np.uint8)
     cl = np.full(x.size, -1, np.int32)
     table = np.zeros((4, 0))
     half_h = (height or diameter) / 2
     attrs = {"mesostructure": "random", "field_m": [-diameter / 2, -half_h, diameter / 2, half_h],
-             "d_max_m": float(2 * r.max()), "random_shape": rcfg["shape"]}
+             "d_max_m": float(2 * r.max()), "random_shape": rcfg["shape"], **graded}
     return _make_assembly(x, y, r, ph, cl, table, float(pack_cfg["density_kg_m3"]),
                           dict(pack_cfg, bond_tolerance=rcfg["bond_tolerance"]), attrs)
 
@@ -365,11 +487,7 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
                                            body_count[asm.n:][inner_cl]])
             out["coordination_interior"] = float(inner_bodies.mean())
     if grading is not None:
-        ach = achieved_shares(asm.r[free], grading)
-        out["grading"] = [
-            {"d_min_mm": 1e3 * lo, "d_max_mm": 1e3 * hi, "requested_percent": 100 * s,
-             "achieved_percent": 100 * a, "relative_error": float(abs(a - s) / s)}
-            for lo, hi, s, a in zip(grading.d_min, grading.d_max, grading.share, ach)]
+        out["grading"] = _grading_rows(asm.r[free], grading)
         out["grading_error_max"] = max(g["relative_error"] for g in out["grading"])
     if free_area:
         out["filled_fraction"] = float(np.sum(np.pi * asm.r[free] ** 2) / free_area)
@@ -378,6 +496,93 @@ def packing_report(asm: Assembly, grading: Grading | None = None, domain: Domain
         d = np.array([K.domain_distance(px, py, domain.dist, domain.gx0, domain.gy0, domain.gh)
                       for px, py in zip(asm.x[free], asm.y[free])])
         out["boundary_crossing_max_m"] = float(max(0.0, np.max(asm.r[free] - d)))
+    return out
+
+
+def _grading_rows(radius, grading: Grading):
+    """Requested and achieved area share per class of spheres of ``radius`` (report rows)."""
+    ach = achieved_shares(radius, grading)
+    return [{"d_min_mm": 1e3 * lo, "d_max_mm": 1e3 * hi, "requested_percent": 100 * s,
+             "achieved_percent": 100 * a, "relative_error": float(abs(a - s) / s)}
+            for lo, hi, s, a in zip(grading.d_min, grading.d_max, grading.share, ach)]
+
+
+def graded_report(asm: Assembly, grading: Grading, coarse: Grading) -> dict:
+    """Quality figures of a graded packing (``graded_*`` attrs set), by sphere position.
+
+    Parameters
+    ----------
+    asm : Assembly
+        A graded packing.
+    grading, coarse : Grading
+        The band's grading (in the random mesostructure, its matrix part: the aggregates
+        come from the coarse pass) and the coarse one outside.
+
+    Returns
+    -------
+    dict
+        ``band_spheres``, ``outside_spheres`` (free spheres by centre); ``grading`` (band
+        spheres against ``grading``) and ``grading_outside`` (the others against ``coarse``),
+        ``grading_error_max`` over both.  Contacts are pairs of different bodies within the
+        bond tolerance; d_c, the coarse diameter, is that of the largest free matrix sphere
+        outside the band, and spheres within 2 d_c of the field's edge are left out:
+        ``band_edge_coordination``, the mean contacts per free matrix sphere within d_c of a
+        band edge, ``bulk_coordination`` the same for the others (``band_edge_spheres``,
+        ``bulk_spheres`` of them); ``band_edge_contacts_per_mm``, the contacts crossing the
+        band edges per mm of edge, ``band_center_contacts_per_mm`` and
+        ``outside_contacts_per_mm``, the same across the band's centre line and the lines
+        2 d_c beyond the edges (None where a line leaves the field).  A plane of missing
+        contacts at the band edges shows as the edge figures well below the others.
+    """
+    half = 0.5 * asm.attrs["graded_band_width_m"]
+    center_x = asm.attrs["graded_band_center_x_m"]
+    offset = np.abs(asm.x - center_x)
+    free = asm.cluster < 0
+    band = free & (offset < half)
+    outside = free & ~band
+    matrix = free & (asm.phase == PHASE_MATRIX)
+    d_coarse = 2 * float(asm.r[matrix & outside].max()) if (matrix & outside).any() else 0.0
+    i, j, _ = contacts(asm.x, asm.y, asm.r, 1.0 + asm.attrs.get("bond_tolerance", 0.0))
+    other = (asm.cluster[i] < 0) | (asm.cluster[i] != asm.cluster[j])
+    i, j = i[other], j[other]
+    count = np.bincount(i, minlength=asm.n) + np.bincount(j, minlength=asm.n)
+    f = np.asarray(asm.attrs["field_m"], float)
+    margin = 2 * d_coarse
+    disc = asm.attrs.get("random_shape") == "disc"
+    if disc:
+        inner = np.hypot(asm.x, asm.y) < f[2] - margin
+    else:
+        inner = (asm.x > f[0] + margin) & (asm.x < f[2] - margin)
+        inner &= (asm.y > f[1] + margin) & (asm.y < f[3] - margin)
+    edge = matrix & inner & (np.abs(offset - half) < d_coarse)
+    bulk = matrix & inner & ~edge
+    lo, hi = np.minimum(asm.x[i], asm.x[j]), np.maximum(asm.x[i], asm.x[j])
+
+    def per_mm(offset_x):
+        """Contacts crossing x = x_c -/+ offset_x per mm of the two lines, None outside."""
+        lines = center_x + np.array([-offset_x, offset_x])
+        if disc:
+            if np.any(np.abs(lines) > f[2] - margin):
+                return None
+            length = 2 * np.sqrt(f[2] ** 2 - lines ** 2)
+        else:
+            if np.any((lines < f[0] + margin) | (lines > f[2] - margin)):
+                return None
+            length = np.full(2, f[3] - f[1])
+        crossing = sum(int(np.sum((lo < x) & (hi > x))) for x in lines)
+        return float(crossing / (1e3 * length.sum()))
+
+    out = {"band_spheres": int(band.sum()), "outside_spheres": int(outside.sum()),
+           "grading": _grading_rows(asm.r[band], grading),
+           "grading_outside": _grading_rows(asm.r[outside], coarse),
+           "band_edge_spheres": int(edge.sum()), "bulk_spheres": int(bulk.sum()),
+           "band_edge_coordination": float(count[edge].mean()) if edge.any() else None,
+           "bulk_coordination": float(count[bulk].mean()) if bulk.any() else None,
+           "band_center_contacts_per_mm": per_mm(0.0),
+           "band_edge_contacts_per_mm": per_mm(half),
+           "outside_contacts_per_mm": per_mm(half + 2 * d_coarse)}
+    out["grading_error_max"] = max(g["relative_error"]
+                                   for g in out["grading"] + out["grading_outside"])
     return out
 
 
@@ -439,7 +644,23 @@ def _check_report(report, source):
                     "too small or narrow for the largest class", source, 100 * err,
                     ", ".join(f"{g['d_min_mm']:g}-{g['d_max_mm']:g} mm "
                               f"{g['achieved_percent']:.1f} % of {g['requested_percent']:.1f}"
-                              for g in report.get("grading", [])))
+                              for g in report.get("grading", [])
+                              + report.get("grading_outside", [])))
+
+
+def _add_graded_report(report, asm, grading, source, keep_d_min=np.inf):
+    """Add :func:`graded_report` to a graded packing's report, its grading rows replacing
+    those over all spheres (kept as ``grading_all``); ``keep_d_min`` as in
+    :func:`graded_pack`."""
+    if "graded_band_width_m" not in asm.attrs:
+        return
+    coarse = clipped(grading, d_min=asm.attrs["graded_outside_d_min_m"], source=source,
+                     field="pack.graded.outside_d_min_mm")
+    report["grading_all"] = report.get("grading")
+    report.update(graded_report(asm, clipped(grading, d_max=keep_d_min), coarse))
+    log.info("graded: %d spheres in the band, %d outside; coordination %.2f at the band "
+             "edges, %.2f elsewhere", report["band_spheres"], report["outside_spheres"],
+             report["band_edge_coordination"] or 0.0, report["bulk_coordination"] or 0.0)
 
 
 def _write_report(path, report):
@@ -453,8 +674,11 @@ def run_pack(phases_path, out_path, config, report_path=None, figure_dir=None, s
     """``ctdem pack PHASES.h5``: read, pack, check, write assembly (+ report, figures)."""
     phase, label, pixel_size = read_phases(phases_path)
     pack_cfg = config["pack"]
+    disc_center = config.get("specimen", {}).get("center_mm")
+    band_x = None if disc_center is None else 1e-3 * float(disc_center[0])
     start = time.perf_counter()
-    asm = pack_phase_map(phase, label, pixel_size, pack_cfg, seed=seed, source=str(phases_path))
+    asm = pack_phase_map(phase, label, pixel_size, pack_cfg, seed=seed, source=str(phases_path),
+                         band_center_x=band_x)
     wall = time.perf_counter() - start
     grading = parse_grading(pack_cfg["matrix_grading"], phases_path, "pack.matrix_grading")
     matrix_area = float(np.count_nonzero(phase == PHASE_MATRIX)) * pixel_size**2
@@ -462,6 +686,7 @@ def run_pack(phases_path, out_path, config, report_path=None, figure_dir=None, s
                             matrix_area)
     report["wall_s"] = wall
     report["outline_deviation_max_m"] = outline_deviation(asm, phase, label, pixel_size)
+    _add_graded_report(report, asm, grading, phases_path)
     _check_report(report, phases_path)
     log.info("packed %d spheres (%d clusters) in %.1f s; coordination %.2f; filled %.3f",
              asm.n, report["clusters"], wall, report["coordination"],
@@ -496,6 +721,7 @@ def run_pack_random(diameter, out_path, config, seed=None, report_path=None, fig
                                                         if rcfg["shape"] == "rectangle"
                                                         else None), area)
     report["wall_s"] = wall
+    _add_graded_report(report, asm, grading, source, 1e-3 * rcfg["aggregate_min_diameter_mm"])
     _check_report(report, source)
     log.info("random mesostructure D = %.0f mm: %d spheres in %.1f s; coordination %.2f",
              diameter * 1e3, asm.n, wall, report["coordination"])

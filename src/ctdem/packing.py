@@ -162,41 +162,51 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
     gny = max(int(np.ceil((y1 - y0) / gap_cs)), 1)
     qx, qy, qd = px[inside], py[inside], pd[inside]
     n = n_fixed
-    for round_ in range(max_rounds):
-        seeds = _seeds(qx, qy, qd, x[:n], y[:n], r[:n], r_big, x0, y0, gap_cs, gnx, gny)
-        placed = 0
-        q_tail = 0
-        for sx, sy, room in seeds:
-            c = _next_class(main_share, placed_area, stream_ptr, stream_end, stream_all, room)
-            if c < 0 or n >= capacity:
-                continue
-            rr = stream_all[stream_ptr[c]]
-            if not _is_free(sx, sy, rr, x[:n], y[:n], r[:n]):
-                continue
-            x[n], y[n], r[n], klass[n], ox[n], oy[n] = sx, sy, rr, c, sx, sy
-            nxt, who, n_entries = K.grid_insert(n, x, y, r, x0, y0, cs, nx, ny, head, nxt, who,
-                                                n_entries)
-            placed_area[c] += rr * rr
-            stream_ptr[c] += 1
-            queue[q_tail] = n
-            q_tail += 1
-            n += 1
-            placed += 1
-        if placed == 0:
-            break
-        tic = time.perf_counter()
-        n, _, _, nxt, who, n_entries = K.advance_front(
-            x, y, r, klass, ox, oy, n, queue, 0, q_tail, stream_all, stream_start, stream_end,
-            stream_ptr, main_share, placed_area, x0, y0, cs, nx, ny, head, nxt, who, n_entries,
-            stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol, excess,
-            hard_excess, defer, max_defer, np.inf)
-        log.debug("round %d: %d seeds, %d discs, front %.2f s", round_, placed, n - n_fixed,
-                  time.perf_counter() - tic)
-        if np.any(stream_ptr >= stream_end):
-            log.warning("a size class ran out of radii; the packing may be looser than usual")
-            break
-    else:
+    rounds = 0
+
+    def seed_rounds(r_seed, stage_share, booked, stage_excess, stage_hard):
+        """Seed where a disc of ``r_seed`` fits and advance the front, until none fits.
+
+        Returns False when a size class ran out of radii."""
+        nonlocal n, rounds, nxt, who, n_entries
+        for _ in range(max_rounds):
+            seeds = _seeds(qx, qy, qd, x[:n], y[:n], r[:n], r_seed, x0, y0, gap_cs, gnx, gny)
+            placed = 0
+            q_tail = 0
+            for sx, sy, room in seeds:
+                c = _next_class(stage_share, booked, stream_ptr, stream_end, stream_all, room)
+                if c < 0 or n >= capacity:
+                    continue
+                rr = stream_all[stream_ptr[c]]
+                if not _is_free(sx, sy, rr, x[:n], y[:n], r[:n]):
+                    continue
+                x[n], y[n], r[n], klass[n], ox[n], oy[n] = sx, sy, rr, c, sx, sy
+                nxt, who, n_entries = K.grid_insert(n, x, y, r, x0, y0, cs, nx, ny, head, nxt,
+                                                    who, n_entries)
+                booked[c] += rr * rr
+                stream_ptr[c] += 1
+                queue[q_tail] = n
+                q_tail += 1
+                n += 1
+                placed += 1
+            if placed == 0:
+                return True
+            rounds += 1
+            tic = time.perf_counter()
+            n, _, _, nxt, who, n_entries = K.advance_front(
+                x, y, r, klass, ox, oy, n, queue, 0, q_tail, stream_all, stream_start,
+                stream_end, stream_ptr, stage_share, booked, x0, y0, cs, nx, ny, head, nxt, who,
+                n_entries, stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol,
+                overlap_tol, stage_excess, stage_hard, defer, max_defer, np.inf)
+            log.debug("round %d: %d seeds, %d discs, front %.2f s", rounds, placed,
+                      n - n_fixed, time.perf_counter() - tic)
+            if np.any(stream_ptr >= stream_end):
+                log.warning("a size class ran out of radii; the packing may be looser than usual")
+                return False
         log.warning("seeding stopped after %d rounds", max_rounds)
+        return True
+
+    radii_left = seed_rounds(r_big, main_share, placed_area, excess, hard_excess)
     if edge_fill and n > 0:
         # the front closes short of curved walls where the grading's shares stop it: fill
         # that band (two diameters of the second largest class) with whatever fits
@@ -213,7 +223,22 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
             n_entries, stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol,
             edge_excess, edge_excess, defer, 0, band)
         log.debug("edge fill: %d discs within %.2g mm of the walls", n - before, band * 1e3)
-    log.debug("front packing: %d discs in %d seeding rounds", n - n_fixed, round_ + 1)
+    if radii_left and len(grading) > 1:
+        # holes that still fit a disc of twice the second largest diameter: on a small disc
+        # the largest class cannot reach its share, the others stop at hard_excess and whole
+        # regions stayed empty.  They get the other classes in their own proportions (the
+        # largest one's share 0 and its area left out of this stage's bookkeeping) with no
+        # surplus allowed (else the front runs on through the interstices with the finest
+        # class); the grading report shows what that does to the shares
+        largest = int(np.argmax(grading.d_max))
+        r_hole = float(np.sort(grading.d_max)[-2])
+        if r_hole < r_big * (1 - 1e-9):
+            hole_share = share.copy()
+            hole_share[largest] = 0.0
+            booked = placed_area.copy()
+            booked[largest] = 0.0
+            seed_rounds(r_hole, hole_share / hole_share.sum(), booked, 0.0, 0.0)
+    log.debug("front packing: %d discs in %d seeding rounds", n - n_fixed, rounds)
     sl = slice(n_fixed, n)
     return x[sl].copy(), y[sl].copy(), r[sl].copy(), klass[sl].copy()
 

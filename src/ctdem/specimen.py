@@ -111,7 +111,11 @@ def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5") -> Asse
     if not keep.any():
         raise InputError(source, "--diameter-mm", "the disc holds no sphere",
                          "give a larger diameter")
-    return _subset(asm, keep, (cx, cy))
+    disc = _subset(asm, keep, (cx, cy))
+    if "graded_band_center_x_m" in disc.attrs:
+        # the band centre moves with the disc to the specimen's coordinates
+        disc.attrs["graded_band_center_x_m"] = float(disc.attrs["graded_band_center_x_m"]) - cx
+    return disc
 
 
 def _body_graph(asm: Assembly, tolerance):
