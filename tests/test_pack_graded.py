@@ -210,3 +210,19 @@ def test_config_takes_the_graded_keys_and_rejects_others():
         validate_config({"pack": {"graded": {"band_width": 8}}})
     with pytest.raises(InputError, match="band_width_mm"):
         validate_config({"pack": {"graded": {"band_width_mm": 0}}})
+
+
+def test_thickness_is_the_band_spheres_and_the_cut_moves_the_band_centre(ct_pair, config):
+    from ctdem.specimen import cut_disc
+
+    plain, graded = ct_pair
+    free = graded.cluster < 0
+    in_band = free & (np.abs(graded.x - graded.attrs["graded_band_center_x_m"]) < 4e-3)
+    assert graded.thickness == pytest.approx(2 * graded.r[in_band].mean())
+    # the band's spheres are the plain packing's sizes: L within 10 % of the ungraded L,
+    # while the mean over every free sphere is far larger (coarse outside)
+    assert graded.thickness == pytest.approx(plain.thickness, rel=0.1)
+    assert 2 * graded.r[free].mean() > 1.15 * plain.thickness
+    disc = cut_disc(graded, 20e-3, center=(18e-3, 12e-3))
+    assert disc.attrs["graded_band_center_x_m"] == pytest.approx(
+        graded.attrs["graded_band_center_x_m"] - 18e-3)
