@@ -41,6 +41,9 @@ def test_presets_are_the_cheapest_settings_within_their_tolerance():
     assert chosen["balanced"]["setting"] == "mid"  # 2.5 % <= 3 %
     assert chosen["fast"]["setting"] == "quick"  # 8 % <= 10 %; wild (30 %) is out
     assert chosen["fast"]["max_err_sigma_max"] == pytest.approx(0.08)
+    # mean 6.5 %, sd 2.12 %, se 1.5 %: bound 8 %
+    assert chosen["fast"]["mean_err_sigma_max"] == pytest.approx(0.065)
+    assert chosen["fast"]["err_bound_sigma_max"] == pytest.approx(0.08)
     assert chosen["fast"]["speedup"] == pytest.approx(19.0)
     assert chosen["fast_meets_tenth"]  # 19 >= 10 x 1.55
     # a repacked specimen (d_min) is not a dem preset, however cheap
@@ -55,6 +58,29 @@ def test_accurate_and_balanced_must_be_quasi_static():
     chosen = presets.select_presets(rows)
     assert chosen["balanced"]["setting"] == "slow"
     assert chosen["fast"]["setting"] == "quick"
+
+
+def test_a_mean_within_tolerance_but_scattered_runs_do_not_make_a_preset():
+    rows = _rows()
+    for r in rows:
+        if r["setting"] == "slow":
+            # mean 0.5 %, but the runs scatter by +-3 %: se 3 %, bound 3.5 % > 1 %
+            r["err_sigma_max"] = 0.035 if r["specimen"] == "s0" else -0.025
+    chosen = presets.select_presets(rows)
+    assert chosen["accurate"]["setting"] == "reference"
+    assert chosen["accurate"]["err_bound_sigma_max"] == 0.0
+    assert chosen["balanced"]["setting"] == "mid"  # slow's bound 3.5 % > 3 %
+    assert chosen["fast_meets_tenth"]  # quick 19x >= 10 x reference's 1x
+
+
+def test_errors_are_judged_per_specimen_kind():
+    rows = _rows()
+    for r in rows:
+        r["kind"] = "ct" if r["specimen"] == "s0" else "random"
+    chosen = presets.select_presets(rows)
+    # one run per kind: no standard error, the bound is each kind's own |error|
+    assert chosen["accurate"]["setting"] == "slow"
+    assert chosen["accurate"]["err_bound_sigma_max"] == pytest.approx(0.006)
 
 
 def test_no_setting_within_tolerance_is_an_error():
@@ -82,19 +108,20 @@ def test_shipped_presets_follow_from_the_shipped_table():
             rows.append({"setting": r["setting"], "specimen": r["specimen"],
                          "dem": json.loads(r["dem"]), "selectable": r["selectable"] == "True",
                          "speedup": float(r["speedup"]), "wall_s": float(r["wall_s"]),
-                         "quasi_static": r["quasi_static"] == "True",
+                         "quasi_static": r["quasi_static"] == "True", "kind": r["kind"],
                          "err_sigma_max": float(r["err_sigma_max"])})
     chosen = presets.select_presets(rows)
     for name in presets.TOLERANCES:
         assert doc["presets"][name]["dem"] == chosen[name]["dem"]
-        assert doc["presets"][name]["measured"]["max_err_sigma_max"] <= presets.TOLERANCES[name]
+        assert doc["presets"][name]["measured"]["err_bound_sigma_max"] <= presets.TOLERANCES[name]
 
 
 @pytest.fixture()
 def preset_file(tmp_path, monkeypatch):
     path = tmp_path / "presets.yaml"
     chosen = {n: {"setting": n, "dem": {"dt_safety": s, "velocity_m_s": v}, "speedup": 1.0,
-                  "max_err_sigma_max": 0.0, "wall_s_mean": 1.0, "specimens": 1}
+                  "max_err_sigma_max": 0.0, "err_bound_sigma_max": 0.0,
+                  "mean_err_sigma_max": 0.0, "se_err_sigma_max": 0.0, "wall_s_mean": 1.0, "specimens": 1}
               for n, s, v in (("accurate", 0.5, 0.02), ("balanced", 0.8, 0.05),
                               ("fast", 0.95, 0.1))}
     chosen["fast_meets_tenth"] = False

@@ -16,16 +16,22 @@ base_dem:
   checkpoint_every_steps: 100000000
   max_steps: 5000000
 reference: reference
-# Presets are chosen on the CT disc: on the random D40 discs sigma_max moves by 5-22 % when
-# only dt_safety changes (0.8 -> 0.5), the reference run included, i.e. the crack path there
-# is sensitive to any perturbation and three seeds cannot resolve 1 %; their errors are in
-# the table beside the CT ones (BENCHMARKS.md "trade").
+# A single run is chaotic after its first local failure (a round-off change of dt moves
+# sigma_max by several per cent: the setting reference_perturbed measures that floor), so
+# every setting runs on five packing seeds of each kind and is judged by its mean error over
+# the seeds and the standard error of that mean (ctdem.dem.presets.select_presets).
+# Presets are chosen on the CT discs, the specimens of the pipeline: on the random D40 discs
+# (D / d_max = 5) the floor is sd 7 % per run (CT: 2.5 %), so five seeds resolve about +-3 %
+# there; their errors stand in the table beside the CT ones (BENCHMARKS.md "trade").
 preset_criterion_kinds: [ct]
-# One knob changed per setting (plus two combinations for the fast end). Knob names follow
+# One knob changed per setting (plus combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
-# sqrt f). Graded resolution: the pack stage has no central fine band - not measured.
+# sqrt f: bit-identical to the rate x sqrt f). Settings with a variant repack the specimen
+# (d_min, graded resolution: pack.graded) and are not dem presets.
 settings:
   reference: {knob: reference, value: 0, dem: {velocity_m_s: 0.0125, dt_safety: 0.5}}
+  reference_perturbed: {knob: noise_floor, value: 1.0e-9, selectable: false,
+                        dem: {velocity_m_s: 0.0125, dt_safety: 0.5000000005}}
   default: {knob: default, value: 0, dem: {}}
   rate_x0.5: {knob: loading_rate, value: 0.025, dem: {velocity_m_s: 0.025}}
   rate_x2: {knob: loading_rate, value: 0.1, dem: {velocity_m_s: 0.1}}
@@ -39,35 +45,52 @@ settings:
   rate_x8_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.4, dt_safety: 0.95}}
   mass_x4: {knob: mass_scaling, value: 4, dem: {mass_scaling: 4.0}}
   mass_x16: {knob: mass_scaling, value: 16, dem: {mass_scaling: 16.0}}
-  mass_x100: {knob: mass_scaling, value: 100, dem: {mass_scaling: 100.0}}
   dmin_0.5: {knob: d_min, value: 0.5, dem: {}, variant: dmin_0.5}
   dmin_0.7: {knob: d_min, value: 0.7, dem: {}, variant: dmin_0.7}
-# Specimens: the sample's D25 CT disc (packed from results/mortar/phases.h5 with the default
-# config's matrix grading, d_min 0.35 mm) and a random 40 mm disc, three seeds.
+  graded: {knob: graded_resolution, value: 0, dem: {}, variant: graded}
+  graded_rate_x4: {knob: combination, value: 0, dem: {velocity_m_s: 0.2}, variant: graded}
+# Specimens: discs of the sample's CT slice (packed from results/mortar/phases.h5 with the
+# default config's matrix grading, d_min 0.35 mm; the seed moves the mortar spheres, the
+# aggregates stay where the image has them) and random discs, five seeds each. Graded
+# resolution: the variant's grading only in a central band along the loading axis, outside
+# it the classes below outside_d_min_mm dropped (pack.graded).
 phases: results/mortar/phases.h5
 ct:
-  diameter_mm: 25
+  diameter_mm: 45
+  seeds: [0, 1, 2, 3, 4]
   variants:
     default:
-      - {d_min_mm: 0.35, d_max_mm: 0.5, percent: 9.1}
-      - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 30.3}
-      - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+      grading: &ct_default
+        - {d_min_mm: 0.35, d_max_mm: 0.5, percent: 9.1}
+        - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 30.3}
+        - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
     dmin_0.5:
-      - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 39.4}
-      - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+      grading:
+        - {d_min_mm: 0.5, d_max_mm: 1.0, percent: 39.4}
+        - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
     dmin_0.7:
-      - {d_min_mm: 0.7, d_max_mm: 1.0, percent: 39.4}
-      - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+      grading:
+        - {d_min_mm: 0.7, d_max_mm: 1.0, percent: 39.4}
+        - {d_min_mm: 1.0, d_max_mm: 2.0, percent: 60.6}
+    graded:
+      grading: *ct_default
+      graded: {band_width_mm: 10.0, outside_d_min_mm: 0.7}
 random:
   diameter_mm: 40
-  seeds: [0, 1, 2]
+  seeds: [0, 1, 2, 3, 4]
   variants:
     default:
-      - {d_min_mm: 0.4, d_max_mm: 1.6, percent: 55.0}
-      - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
+      grading: &rnd_default
+        - {d_min_mm: 0.4, d_max_mm: 1.6, percent: 55.0}
+        - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
     dmin_0.5:
-      - {d_min_mm: 0.5, d_max_mm: 1.6, percent: 55.0}
-      - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
+      grading:
+        - {d_min_mm: 0.5, d_max_mm: 1.6, percent: 55.0}
+        - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
     dmin_0.7:
-      - {d_min_mm: 0.7, d_max_mm: 1.6, percent: 55.0}
-      - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
+      grading:
+        - {d_min_mm: 0.7, d_max_mm: 1.6, percent: 55.0}
+        - {d_min_mm: 2.0, d_max_mm: 8.0, percent: 45.0}
+    graded:
+      grading: *rnd_default
+      graded: {band_width_mm: 10.0, outside_d_min_mm: 0.8}

@@ -40,16 +40,23 @@ def _write_config(path, cfg):
     return path
 
 
-def make_specimen(spec, grading, diameter, phases, output):
-    """Pack and cut specimen ``spec`` (``ct25`` or ``rnd40s<seed>``) with a matrix grading.
+def _seed(spec):
+    """The packing seed of specimen ``ct<D>s<seed>`` or ``rnd<D>s<seed>``."""
+    return int(spec.split("s")[-1])
+
+
+def make_specimen(spec, variant, diameter, phases, output):
+    """Pack and cut specimen ``spec`` (``ct<D>s<seed>`` or ``rnd<D>s<seed>``) in a variant.
 
     Parameters
     ----------
     spec : str
-        ``ct<D>`` (packed from the phase map) or ``rnd<D>s<seed>`` (random mesostructure).
-    grading : list of dict
-        Sieve classes (``d_min_mm, d_max_mm, percent``): the matrix grading of a CT packing,
-        the whole grading of a random one.
+        ``ct<D>s<seed>`` (packed from the phase map) or ``rnd<D>s<seed>`` (random
+        mesostructure); the seed is the packing's.
+    variant : dict
+        ``grading``: sieve classes (``d_min_mm, d_max_mm, percent``), the matrix grading of
+        a CT packing, the whole grading of a random one; ``graded`` (optional): the
+        ``pack.graded`` keys (graded resolution: the grading only in a central band).
     diameter : float
         Disc diameter in mm.
     phases, output : path-like
@@ -60,18 +67,18 @@ def make_specimen(spec, grading, diameter, phases, output):
     output = Path(output)
     work = output.with_suffix("")
     cfg = _base_config()
+    seed = _seed(spec)
+    if variant.get("graded"):
+        cfg["pack"]["graded"] = dict(variant["graded"])
+    asm = work / "assembly.h5"
     if spec.startswith("ct"):
-        cfg["pack"]["matrix_grading"] = grading
-        cfg_path = _write_config(work / "config.yaml", cfg)
-        asm = work / "assembly.h5"
-        args = ["pack", str(phases), "-o", str(asm), "--config", str(cfg_path)]
+        cfg["pack"]["matrix_grading"] = variant["grading"]
+        args = ["pack", str(phases)]
     else:
-        seed = int(spec.split("s")[-1])
-        cfg["pack"]["random"] = {"grading": grading}
-        cfg_path = _write_config(work / "config.yaml", cfg)
-        asm = work / "assembly.h5"
-        args = ["pack", "--random", "--diameter-mm", str(diameter), "--seed", str(seed),
-                "-o", str(asm), "--config", str(cfg_path)]
+        cfg["pack"]["random"] = {"grading": variant["grading"]}
+        args = ["pack", "--random", "--diameter-mm", str(diameter)]
+    cfg_path = _write_config(work / "config.yaml", cfg)
+    args += ["--seed", str(seed), "-o", str(asm), "--config", str(cfg_path)]
     if main(args) != 0:
         raise RuntimeError(f"pack failed: {args}")
     args = ["cut", str(asm), "--diameter-mm", str(diameter), "-o", str(output),
@@ -127,7 +134,7 @@ def _row(study, spec, setting, out):
     dem = {**study["base_dem"], **s["dem"]}
     row = {"setting": setting, "knob": s["knob"], "value": s["value"], "specimen": spec,
            "kind": "ct" if spec.startswith("ct") else "random",
-           "seed": int(spec.split("s")[-1]) if not spec.startswith("ct") else 0,
+           "seed": _seed(spec),
            "particles": m["particles"], "velocity_m_s": dem["velocity_m_s"],
            "dt_safety": dem["dt_safety"], "damping": dem["damping"],
            "d_min_mm": _dmin(study, spec, s.get("variant", "default")),
@@ -137,7 +144,8 @@ def _row(study, spec, setting, out):
                                     if not failed else math.nan),
            "quasi_static": bool(attrs.get("quasi_static", True)),
            "inertial_number": float(attrs.get("inertial_number", math.nan)),
-           "selectable": "variant" not in s and not failed, "failed": failed,
+           "selectable": s.get("selectable", "variant" not in s) and not failed,
+           "failed": failed,
            "dem": json.dumps({k: dem[k] for k in KNOBS if k in dem}, sort_keys=True)}
     for name, key in METRICS.items():
         row[name] = float(m[key]) if m.get(key) is not None else math.nan
@@ -146,7 +154,7 @@ def _row(study, spec, setting, out):
 
 
 def _dmin(study, spec, variant):
-    grading = study["ct" if spec.startswith("ct") else "random"]["variants"][variant]
+    grading = study["ct" if spec.startswith("ct") else "random"]["variants"][variant]["grading"]
     return min(g["d_min_mm"] for g in grading)
 
 
@@ -167,59 +175,91 @@ def build_table(study, specimens, settings, out):
     return rows
 
 
+KINDS = ("ct", "random")
+
+
+def _mean_se(values):
+    """Mean and standard error (sd / sqrt(n), 0 for one value) of the finite values."""
+    v = np.asarray([x for x in values if math.isfinite(x)], float)
+    if v.size == 0:
+        return math.nan, math.nan
+    se = float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else 0.0
+    return float(v.mean()), se
+
+
 def summarise(rows, study):
-    """One row per setting: mean cost, largest |error| per metric over the specimens."""
+    """One row per setting: mean cost; per metric and specimen kind the mean signed error
+    over the seeds, its standard error, the bound ``|mean| + se`` and the largest |error|."""
     import pandas as pd
 
     frame = pd.DataFrame(rows)
     out = []
-    ref_rnd = frame[(frame.setting == study["reference"]) & (frame.kind == "random")]
-    scatter = float(ref_rnd.sigma_max.std(ddof=1) / ref_rnd.sigma_max.mean()) \
-        if len(ref_rnd) > 1 else math.nan
+    scatter = {}
+    for kind in KINDS:
+        ref = frame[(frame.setting == study["reference"]) & (frame.kind == kind)]
+        scatter[kind] = float(ref.sigma_max.std(ddof=1) / ref.sigma_max.mean()) \
+            if len(ref) > 1 else math.nan
     for setting, g in frame.groupby("setting", sort=False):
         rec = {"setting": setting, "knob": g.knob.iloc[0], "value": g.value.iloc[0],
-               "wall_s_ct": float(g[g.kind == "ct"].wall_s.mean()),
-               "wall_s_random": float(g[g.kind == "random"].wall_s.mean()),
                "speedup": float(g.speedup.mean()),
                "speedup_wall": float(g.speedup_wall.mean()),
                "particle_steps_per_s": float(g.particle_steps_per_s.mean()),
                "quasi_static": bool(g.quasi_static.all()),
                "failed_runs": int((g.failed.fillna("") != "").sum())}
+        for kind in KINDS:
+            k = g[g.kind == kind]
+            rec[f"wall_s_{kind}"] = float(k.wall_s.mean())
+            rec[f"particles_{kind}"] = float(k.particles.mean())
+            rec[f"max_energy_residual_{kind}"] = float(k.energy_residual.max())
+            rec[f"seed_scatter_sigma_max_{kind}"] = scatter[kind]
         for name in METRICS:
             rec[f"max_abs_err_{name}"] = float(g[f"err_{name}"].abs().max())
-            for kind in ("ct", "random"):
-                rec[f"max_abs_err_{name}_{kind}"] = float(
-                    g[g.kind == kind][f"err_{name}"].abs().max())
-            rec[f"mean_err_{name}_random"] = float(g[g.kind == "random"][f"err_{name}"].mean())
+            bound = 0.0
+            for kind in KINDS:
+                errs = g[g.kind == kind][f"err_{name}"]
+                mean, se = _mean_se(errs)
+                rec[f"mean_err_{name}_{kind}"] = mean
+                rec[f"se_err_{name}_{kind}"] = se
+                rec[f"max_abs_err_{name}_{kind}"] = float(errs.abs().max())
+                bound = max(bound, abs(mean) + se) if math.isfinite(mean) else math.nan
+            rec[f"bound_err_{name}"] = bound
         rec["max_energy_residual"] = float(g.energy_residual.max())
-        for kind in ("ct", "random"):
-            rec[f"max_energy_residual_{kind}"] = float(g[g.kind == kind].energy_residual.max())
-        rec["seed_scatter_sigma_max"] = scatter
         out.append(rec)
     return pd.DataFrame(out)
 
 
-def pareto_figure(summary, metric, path, reference="reference"):
+def _kind_label(study, kind):
+    spec = study[kind]
+    return (f"{'CT' if kind == 'ct' else 'random'} D{spec['diameter_mm']:g}, "
+            f"{len(spec['seeds'])} seeds")
+
+
+def pareto_figure(summary, metric, path, study):
     """Error in ``metric`` against wall time, one point per setting and specimen kind.
 
-    CT D25 (circles) and the random D40 discs (squares: mean wall time, largest error over
-    the seeds); the dashed lines are the Pareto fronts of each kind. The reference itself
-    (error 0 by definition) is left out; its wall time is in the title.
+    Each point is a setting on the discs of one kind: mean wall time over the seeds, and
+    ``|mean error| + standard error`` over the seeds (each run against the reference run of
+    its own specimen); the dashed lines are the Pareto fronts of each kind.  The reference
+    itself (error 0 by definition) is left out; its wall time is in the title.
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    base = "max_energy_residual" if metric == "energy_residual" else f"max_abs_err_{metric}"
+    reference = study["reference"]
     ref = summary[summary.setting == reference]
     data = summary[summary.setting != reference]
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    for kind, marker, label in (("ct", "o", "CT D25"), ("random", "s", "random D40, 3 seeds")):
+    for kind, marker in (("ct", "o"), ("random", "s")):
         wall = data[f"wall_s_{kind}"].values
-        err = 100 * data[f"{base}_{kind}"].values
+        if metric == "energy_residual":
+            err = 100 * data[f"max_energy_residual_{kind}"].values
+        else:
+            err = 100 * (data[f"mean_err_{metric}_{kind}"].abs().values
+                         + data[f"se_err_{metric}_{kind}"].values)
         ok = np.isfinite(wall) & np.isfinite(err) & (err > 0)
-        ax.scatter(wall[ok], err[ok], marker=marker, alpha=0.6, label=label)
+        ax.scatter(wall[ok], err[ok], marker=marker, alpha=0.6, label=_kind_label(study, kind))
         for w, e, name in zip(wall[ok], err[ok], data.setting.values[ok]):
             ax.annotate(name, (w, e), fontsize=6, xytext=(3, 2), textcoords="offset points")
         order = np.argsort(wall[ok])
@@ -232,9 +272,9 @@ def pareto_figure(summary, metric, path, reference="reference"):
         ax.plot(fx, fy, "--", lw=1, color="C0" if kind == "ct" else "C1")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("wall time per run (s, 1 thread, shared 2-core VM)")
-    ax.set_ylabel(("|energy residual| at the peak / W" if metric == "energy_residual"
-                   else f"|error| in {metric} vs reference") + " (%)")
+    ax.set_xlabel("mean wall time per run (s, 1 thread, shared 2-core VM)")
+    ax.set_ylabel(("largest |energy residual| at the peak / W" if metric == "energy_residual"
+                   else f"|mean error| + s.e. in {metric} vs reference") + " (%)")
     if len(ref):
         ax.set_title(f"{metric}: reference run {float(ref.wall_s_ct.iloc[0]):.0f} s (CT), "
                      f"{float(ref.wall_s_random.iloc[0]):.0f} s (random)", fontsize=9)
@@ -259,7 +299,7 @@ def finish(study, specimens, settings, out, outputs):
     summary.to_csv(outputs.summary, index=False)
     for path in outputs.figures:
         metric = Path(path).stem[len("pareto_"):]
-        pareto_figure(summary, metric, path)
+        pareto_figure(summary, metric, path, study)
     compact = compact_table(summary)
     compact.to_csv(Path(outputs.table).with_name("speed_accuracy.csv"), index=False)
     kinds = tuple(study.get("preset_criterion_kinds", ["ct", "random"]))
@@ -271,16 +311,21 @@ def finish(study, specimens, settings, out, outputs):
 
 
 def compact_table(summary):
-    """The report's page: one line per setting, cost and errors in percent."""
+    """The report's page: one line per setting, cost and errors in percent.
+
+    Errors are ``|mean| + standard error`` over the seeds, the worse specimen kind.
+    """
     import pandas as pd
 
     out = pd.DataFrame({"setting": summary.setting, "knob": summary.knob,
+                        "particles_ct": summary.particles_ct.round(0),
                         "wall_ct_s": summary.wall_s_ct.round(1),
+                        "particles_random": summary.particles_random.round(0),
                         "wall_random_s": summary.wall_s_random.round(1),
                         "speedup": summary.speedup.round(2)})
     for name, short in (("sigma_max", "sigma"), ("v_over_D_peak", "vD"), ("alpha", "alpha"),
                         ("fpz_width", "fpz"), ("broken_bonds_peak", "broken")):
-        out[f"err_{short}_pct"] = (100 * summary[f"max_abs_err_{name}"]).round(2)
+        out[f"err_{short}_pct"] = (100 * summary[f"bound_err_{name}"]).round(2)
     out["residual_pct"] = (100 * summary.max_energy_residual).round(3)
     out["failed_runs"] = summary.failed_runs
     return out
@@ -290,6 +335,11 @@ def compact_table(summary):
 D150_MM = 150.0
 
 
+def _pm(rec, name, kind):
+    mean, se = rec[f"mean_err_{name}_{kind}"], rec[f"se_err_{name}_{kind}"]
+    return f"{100 * mean:+.1f} ± {100 * se:.1f} %" if math.isfinite(mean) else "n/a"
+
+
 def markdown(summary, rows, chosen, study):
     """BENCHMARKS.md / README.md tables of the study, from the measured values only."""
     import pandas as pd
@@ -297,30 +347,40 @@ def markdown(summary, rows, chosen, study):
     frame = pd.DataFrame(rows)
     ct = frame[frame.kind == "ct"]
     d_ct = study["ct"]["diameter_mm"]
+    d_rnd = study["random"]["diameter_mm"]
     rate = float(frame.particle_steps_per_s.median())
-    lines = ["| setting | knob | wall CT D25 (s) | wall random D40, mean of seeds (s) | "
-             "speed-up (particle-steps) | speed-up (wall) | particle-steps/s | err sigma_max CT | "
-             "max err sigma_max random | max err v/D | max err alpha | "
-             "max err FPZ | max err broken@peak | max energy residual | quasi-static | "
-             "runs stopped by the solver |",
-             "|" + "---|" * 16]
+    lines = [f"Errors: mean signed error over the seeds ± its standard error, each run against "
+             f"the reference run of its own specimen (CT D{d_ct:g}: {len(study['ct']['seeds'])} "
+             f"packing seeds of the sample's phase map; random D{d_rnd:g}: "
+             f"{len(study['random']['seeds'])} seeds); the other metrics as |mean| + s.e., "
+             "the worse kind.", "",
+             f"| setting | knob | particles CT / random | wall CT D{d_ct:g} (s) | "
+             f"wall random D{d_rnd:g} (s) | speed-up (particle-steps) | err sigma_max CT | "
+             "err sigma_max random | v/D | alpha | FPZ | broken@peak | max energy residual | "
+             "quasi-static | runs stopped by the solver |",
+             "|" + "---|" * 15]
     for _, r in summary.iterrows():
         lines.append(
-            f"| {r.setting} | {r.knob} | {r.wall_s_ct:.1f} | {r.wall_s_random:.1f} | "
-            f"{r.speedup:.2f} | {r.speedup_wall:.2f} | {r.particle_steps_per_s:.3g} | "
-            f"{100 * r.max_abs_err_sigma_max_ct:.2f} % | {100 * r.max_abs_err_sigma_max_random:.2f} % | "
-            f"{100 * r.max_abs_err_v_over_D_peak:.2f} % | "
-            f"{100 * r.max_abs_err_alpha:.1f} % | {100 * r.max_abs_err_fpz_width:.1f} % | "
-            f"{100 * r.max_abs_err_broken_bonds_peak:.1f} % | "
+            f"| {r.setting} | {r.knob} | {r.particles_ct:.0f} / {r.particles_random:.0f} | "
+            f"{r.wall_s_ct:.1f} | {r.wall_s_random:.1f} | {r.speedup:.2f} | "
+            f"{_pm(r, 'sigma_max', 'ct')} | {_pm(r, 'sigma_max', 'random')} | "
+            f"{100 * r.bound_err_v_over_D_peak:.1f} % | {100 * r.bound_err_alpha:.1f} % | "
+            f"{100 * r.bound_err_fpz_width:.1f} % | {100 * r.bound_err_broken_bonds_peak:.1f} % | "
             f"{100 * r.max_energy_residual:.3f} % | {'yes' if r.quasi_static else 'no'} | "
             f"{r.failed_runs} |")
-    lines += ["", f"Scatter of the reference sigma_max between the random seeds (std/mean): "
-              f"{100 * summary.seed_scatter_sigma_max.iloc[0]:.2f} %.", "",
-              f"Presets chosen on the specimens of kind {', '.join(study.get('preset_criterion_kinds', ['ct', 'random']))}; "
-              f"D = {D150_MM:g} mm: particle-steps x (150/25)^3 at the median throughput "
+    s0 = summary.iloc[0]
+    kinds = study.get("preset_criterion_kinds", list(KINDS))
+    lines += ["", "Scatter of the reference sigma_max between the seeds (std/mean): "
+              f"CT {100 * s0.seed_scatter_sigma_max_ct:.2f} %, "
+              f"random {100 * s0.seed_scatter_sigma_max_random:.2f} %.", "",
+              f"Presets chosen on the specimens of kind {', '.join(kinds)} "
+              "(|mean error| + s.e. within the tolerance on every kind, all runs quasi-static "
+              "for accurate and balanced, the largest speed-up); "
+              f"D = {D150_MM:g} mm: particle-steps x (150/{d_ct:g})^3 at the median throughput "
               f"{rate:.3g} particle-steps/s (an extrapolation, not a run).", "",
-              "| preset | setting | dem keys | max err sigma_max | speed-up vs reference | "
-              f"wall CT D25 (s) | extrapolated wall D = {D150_MM:g} mm (s) |", "|" + "---|" * 7]
+              "| preset | setting | dem keys | error bound sigma_max | mean error ± s.e. | "
+              f"speed-up vs reference | wall CT D{d_ct:g} (s) | extrapolated wall "
+              f"D = {D150_MM:g} mm (s) |", "|" + "---|" * 8]
     for name in ("accurate", "balanced", "fast"):
         c = chosen[name]
         w = ct[ct.setting == c["setting"]]
@@ -329,8 +389,9 @@ def markdown(summary, rows, chosen, study):
         # the median throughput of all runs (one thread)
         wall150 = float(w.particle_steps.mean()) * (D150_MM / d_ct) ** 3 / rate
         lines.append(f"| {name} | {c['setting']} | `{json.dumps(c['dem'], sort_keys=True)}` | "
-                     f"{100 * c['max_err_sigma_max']:.2f} % | {c['speedup']:.2f} | {wall:.1f} | "
-                     f"{wall150:.3g} |")
+                     f"{100 * c['err_bound_sigma_max']:.2f} % | "
+                     f"{100 * c['mean_err_sigma_max']:+.2f} ± {100 * c['se_err_sigma_max']:.2f} % | "
+                     f"{c['speedup']:.2f} | {wall:.1f} | {wall150:.3g} |")
     lines += ["", "fast costs a tenth of accurate or less: "
               f"{'yes' if chosen['fast_meets_tenth'] else 'no'} "
               f"(speed-ups {chosen['fast']['speedup']:.2f} and {chosen['accurate']['speedup']:.2f})."]

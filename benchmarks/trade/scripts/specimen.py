@@ -10,6 +10,6 @@ sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821
 
 from tradelib import make_specimen  # noqa: E402
 
-make_specimen(snakemake.wildcards.spec, snakemake.params.grading,  # noqa: F821
+make_specimen(snakemake.wildcards.spec, snakemake.params.variant,  # noqa: F821
               snakemake.params.diameter_mm, snakemake.input.phases,  # noqa: F821
               snakemake.output.specimen)  # noqa: F821

@@ -20,9 +20,10 @@ Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
   (switched on by ``dem.guard.rate_guard``; off, the run is only warned about).
 
 After the run (:func:`annotate`): ``inertial_number``, ``inertial_number_peak`` (from the
-measured top speed before the peak), ``kinetic_share_peak`` (kinetic energy over external
-work at the peak), ``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes``
-are written as attributes of sim.h5, so the result itself says whether it is quasi-static.
+measured top speed before the peak), ``kinetic_share_loading`` (median kinetic energy over
+external work along the rising branch), ``kinetic_share_peak`` (the same at the peak row),
+``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes`` are written as
+attributes of sim.h5, so the result itself says whether it is quasi-static.
 """
 
 from __future__ import annotations
@@ -53,7 +54,11 @@ PEAK_STRAIN_FACTOR = {"velocity": 5.0, "cmod": 4.0}
 END_OVER_PEAK = 3.0
 #: The rate guard aims at this fraction of dem.max_steps less (room for the estimate).
 RATE_GUARD_MARGIN = 1.25
-#: Kinetic energy above this share of the external work at the peak: not quasi-static.
+#: Kinetic energy above this share of the external work along the rising branch (median of
+#: the output rows up to the peak): not quasi-static.  The row of the peak itself is not a
+#: measure of the loading: a brittle disc releases a burst of kinetic energy as bonds break
+#: (2.5 % of W at the peak row of a reference run at 0.0125 m/s whose rising branch held
+#: 0.03 %, benchmarks/trade).
 KINETIC_SHARE_LIMIT = 0.01
 
 #: Bytes of one particle: 11 state fields, scene arrays (x, y, r, m, I, kind, mat, phase,
@@ -353,9 +358,11 @@ def annotate(output, info, scene, config):
     """Write the guard's attributes into sim.h5 and return them.
 
     ``inertial_number_peak`` is computed from the mean top speed over the rows before the
-    peak, ``kinetic_share_peak`` = kinetic energy / W at the peak; ``quasi_static`` is true
-    when both inertial numbers are within ``dem.guard.max_inertial_number`` and the kinetic
-    share within :data:`KINETIC_SHARE_LIMIT`.
+    peak, ``kinetic_share_loading`` = the median of kinetic energy / W over the rows up to
+    the peak (those with W > 0), ``kinetic_share_peak`` = the same at the peak row;
+    ``quasi_static`` is true when both inertial numbers are within
+    ``dem.guard.max_inertial_number`` and ``kinetic_share_loading`` within
+    :data:`KINETIC_SHARE_LIMIT`.
 
     Parameters
     ----------
@@ -382,21 +389,25 @@ def annotate(output, info, scene, config):
         rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
             else _rate(dem)
         i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
-        W = float(s["energy/W"][ipk]) if P.size else 0.0
-        ke = float(s["energy/kinetic"][ipk]) if P.size else 0.0
-        share = ke / W if W > 0 else 0.0
+        W = s["energy/W"][:ipk + 1]
+        ke = s["energy/kinetic"][:ipk + 1]
+        share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
+        loading = W > 0
+        share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
         i_max = info.get("max_inertial_number", math.inf)
         qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
-                  and share <= KINETIC_SHARE_LIMIT)
+                  and share_loading <= KINETIC_SHARE_LIMIT)
         attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
-                 "inertial_number_peak": i_peak, "kinetic_share_peak": share,
+                 "inertial_number_peak": i_peak, "kinetic_share_loading": share_loading,
+                 "kinetic_share_peak": share,
                  "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
                  "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
         for key, value in attrs.items():
             h5.attrs[key] = value
     if not qs:
         log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
-                    "energy %.2g of W at the peak", attrs["inertial_number"], i_peak, i_max, share)
+                    "energy %.2g of W along the rising branch (median)", attrs["inertial_number"],
+                    i_peak, i_max, share_loading)
     return attrs
 
 

@@ -5,15 +5,20 @@ on a CT disc and on random discs (three seeds), writes the table ``trade.csv``, 
 :func:`select_presets` picks from it, writing ``src/ctdem/dem/presets.yaml`` (with the
 table's hash, the criteria and each preset's measured cost and error):
 
-- ``accurate``: the cheapest setting whose sigma_max is within 1 % of the reference run on
-  every specimen, all its runs quasi-static (:mod:`ctdem.dem.guard`);
+- ``accurate``: the cheapest setting whose sigma_max is within 1 % of the reference run,
+  all its runs quasi-static (:mod:`ctdem.dem.guard`);
 - ``balanced``: the cheapest within 3 %, all its runs quasi-static;
 - ``fast``: the cheapest within 10 %; the table says whether it costs a tenth of
   ``accurate`` or less (``fast_meets_tenth``).
 
-"Cheapest" is the largest mean speed-up over the reference (wall time of the reference
-over the setting's, per specimen, then averaged), "error" the largest relative error in
-sigma_max over the specimens (for the random discs each seed against its own reference).
+A single run of a brittle disc is chaotic after its first local failure (a round-off change
+moves its sigma_max by several per cent, benchmarks/yade_crosscheck/result.md), so a setting
+is judged by its errors over several specimens (seeds): each run against the reference run
+of its own specimen, then per specimen kind the mean signed error ``m`` and its standard
+error ``se = sd / sqrt(n)``.  "Within tol" means ``|m| + se <= tol`` for every kind: the
+knob's systematic effect, shown at one standard error, not one lucky run.  "Cheapest" is
+the largest mean speed-up over the reference (particle-steps of the reference over the
+setting's, per specimen, then averaged).
 
 A preset is a set of ``dem`` keys; :func:`apply_preset` puts them over the configuration
 when ``dem.preset`` names one (``ctdem simulate --preset NAME``).
@@ -100,6 +105,22 @@ def _mean(values):
     return sum(values) / len(values) if values else math.nan
 
 
+def _error_bound(group):
+    """``(bound, mean, se)`` of the signed errors of one setting, the worst specimen kind."""
+    worst = (0.0, 0.0, 0.0)
+    kinds = {}
+    for r in group:
+        kinds.setdefault(r.get("kind", "all"), []).append(r["err_sigma_max"])
+    for errs in kinds.values():
+        n = len(errs)
+        mean = sum(errs) / n
+        sd = math.sqrt(sum((e - mean) ** 2 for e in errs) / (n - 1)) if n > 1 else 0.0
+        se = sd / math.sqrt(n)
+        if abs(mean) + se >= worst[0]:
+            worst = (abs(mean) + se, mean, se)
+    return worst
+
+
 def select_presets(rows, tolerances=None) -> dict:
     """Choose the presets from the rows of the trade table.
 
@@ -108,16 +129,17 @@ def select_presets(rows, tolerances=None) -> dict:
     rows : list of dict
         One row per (setting, specimen) with ``setting``, ``specimen``, ``dem`` (the dem
         keys of the setting, a dict), ``selectable`` (bool: a pure dem setting, no repacking),
-        ``quasi_static`` (bool, default True),
-        ``speedup`` (reference wall time / this wall time) and ``err_sigma_max`` (relative,
-        signed).
+        ``quasi_static`` (bool, default True), ``kind`` (specimen kind, default one kind),
+        ``speedup`` (reference particle-steps / this run's) and ``err_sigma_max``
+        (relative, signed, against the reference run of the same specimen).
     tolerances : dict, optional
-        Largest |error| per preset (default :data:`TOLERANCES`).
+        Largest error bound ``|mean| + se`` per preset (default :data:`TOLERANCES`).
 
     Returns
     -------
     dict
-        ``{name: {"setting", "dem", "speedup", "max_err_sigma_max", "wall_s_mean"}}`` and
+        ``{name: {"setting", "dem", "speedup", "err_bound_sigma_max", "mean_err_sigma_max",
+        "se_err_sigma_max", "max_err_sigma_max", "wall_s_mean", "specimens"}}`` and
         ``fast_meets_tenth`` (fast's speed-up at least 10 x accurate's).
 
     Raises
@@ -136,21 +158,23 @@ def select_presets(rows, tolerances=None) -> dict:
         errs = [abs(r["err_sigma_max"]) for r in group]
         if any(not math.isfinite(e) for e in errs):
             continue
+        bound, mean, se = _error_bound(group)
         summary[setting] = {"setting": setting, "dem": dict(group[0]["dem"]),
                             "quasi_static": all(bool(r.get("quasi_static", True))
                                                 for r in group),
                             "speedup": _mean([r["speedup"] for r in group]),
-                            "max_err_sigma_max": max(errs),
+                            "err_bound_sigma_max": bound, "mean_err_sigma_max": mean,
+                            "se_err_sigma_max": se, "max_err_sigma_max": max(errs),
                             "wall_s_mean": _mean([r["wall_s"] for r in group]),
                             "specimens": len(group)}
     out = {}
     for name, tol in sorted(tolerances.items(), key=lambda kv: kv[1]):
-        ok = [s for s in summary.values() if s["max_err_sigma_max"] <= tol
+        ok = [s for s in summary.values() if s["err_bound_sigma_max"] <= tol
               and (s["quasi_static"] or name not in QUASI_STATIC)]
         if not ok:
             raise InputError(None, "trade table", f"no setting within {tol:.0%} for {name}",
                              "add slower settings to the trade study")
-        out[name] = max(ok, key=lambda s: (s["speedup"], -s["max_err_sigma_max"]))
+        out[name] = max(ok, key=lambda s: (s["speedup"], -s["err_bound_sigma_max"]))
     out["fast_meets_tenth"] = bool(out["fast"]["speedup"] >= 10 * out["accurate"]["speedup"])
     return out
 
@@ -160,7 +184,8 @@ def write_presets(chosen: dict, table_path, path=None) -> Path:
     path = Path(path) if path else PRESETS_FILE
     digest = hashlib.sha256(Path(table_path).read_bytes()).hexdigest()
     doc = {"source": str(table_path), "table_sha256": digest,
-           "criteria": {k: f"max |error sigma_max| <= {v:.0%}, cheapest"
+           "criteria": {k: f"|mean error sigma_max| + standard error <= {v:.0%} on every "
+                           "specimen kind, cheapest"
                         + (", quasi-static" if k in QUASI_STATIC else "")
                         for k, v in TOLERANCES.items()},
            "fast_meets_tenth": chosen["fast_meets_tenth"], "presets": {}}
@@ -169,6 +194,9 @@ def write_presets(chosen: dict, table_path, path=None) -> Path:
         doc["presets"][name] = {
             "setting": c["setting"], "dem": dict(c["dem"]),
             "measured": {"speedup_vs_reference": round(c["speedup"], 3),
+                         "err_bound_sigma_max": round(c["err_bound_sigma_max"], 5),
+                         "mean_err_sigma_max": round(c["mean_err_sigma_max"], 5),
+                         "se_err_sigma_max": round(c["se_err_sigma_max"], 5),
                          "max_err_sigma_max": round(c["max_err_sigma_max"], 5),
                          "wall_s_mean": round(c["wall_s_mean"], 2), "specimens": c["specimens"]}}
     tmp = path.with_suffix(".tmp")

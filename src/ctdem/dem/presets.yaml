@@ -1,13 +1,31 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 7b83057c99a0112d68a6c13b621a1a23741aea0a25a53e09627964dfead1be0e
+table_sha256: 63065858ee24624a5d70144deb5f90c3bb471b008bf03953058a2889b7d93bfb
 criteria:
-  accurate: max |error sigma_max| <= 1%, cheapest, quasi-static
-  balanced: max |error sigma_max| <= 3%, cheapest, quasi-static
-  fast: max |error sigma_max| <= 10%, cheapest
-fast_meets_tenth: false
+  accurate: '|mean error sigma_max| + standard error <= 1% on every specimen kind,
+    cheapest, quasi-static'
+  balanced: '|mean error sigma_max| + standard error <= 3% on every specimen kind,
+    cheapest, quasi-static'
+  fast: '|mean error sigma_max| + standard error <= 10% on every specimen kind, cheapest'
+fast_meets_tenth: true
 presets:
   accurate:
+    setting: reference
+    dem:
+      control: velocity
+      damping: 0.08
+      dt_safety: 0.5
+      mass_scaling: 1.0
+      velocity_m_s: 0.0125
+    measured:
+      speedup_vs_reference: 1.0
+      err_bound_sigma_max: 0.0
+      mean_err_sigma_max: 0.0
+      se_err_sigma_max: 0.0
+      max_err_sigma_max: 0.0
+      wall_s_mean: 42.14
+      specimens: 5
+  balanced:
     setting: default
     dem:
       control: velocity
@@ -16,23 +34,13 @@ presets:
       mass_scaling: 1.0
       velocity_m_s: 0.05
     measured:
-      speedup_vs_reference: 6.107
-      max_err_sigma_max: 0.00013
-      wall_s_mean: 44.88
-      specimens: 1
-  balanced:
-    setting: rate_x4
-    dem:
-      control: velocity
-      damping: 0.08
-      dt_safety: 0.8
-      mass_scaling: 1.0
-      velocity_m_s: 0.2
-    measured:
-      speedup_vs_reference: 21.209
-      max_err_sigma_max: 0.01611
-      wall_s_mean: 11.08
-      specimens: 1
+      speedup_vs_reference: 5.455
+      err_bound_sigma_max: 0.02606
+      mean_err_sigma_max: 0.01538
+      se_err_sigma_max: 0.01068
+      max_err_sigma_max: 0.0391
+      wall_s_mean: 8.87
+      specimens: 5
   fast:
     setting: rate_x8_dt_0.95
     dem:
@@ -42,7 +50,10 @@ presets:
       mass_scaling: 1.0
       velocity_m_s: 0.4
     measured:
-      speedup_vs_reference: 41.303
-      max_err_sigma_max: 0.02231
-      wall_s_mean: 23.68
-      specimens: 1
+      speedup_vs_reference: 19.616
+      err_bound_sigma_max: 0.07454
+      mean_err_sigma_max: 0.05691
+      se_err_sigma_max: 0.01763
+      max_err_sigma_max: 0.09738
+      wall_s_mean: 1.93
+      specimens: 5
