@@ -13,3 +13,9 @@ import os as _os
 # starts, i.e. before the first parallel kernel runs) costs nothing when the machine is
 # idle.  A value set by the user wins.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+from ctdem.dem._kernel_cache import drop_stale as _drop_stale  # noqa: E402
+
+# the step kernel compiles the law and integration kernels of other files into itself;
+# Numba's cache does not see their edits (ctdem.dem._kernel_cache)
+_drop_stale()

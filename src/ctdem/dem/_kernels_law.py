@@ -29,6 +29,23 @@ def _region(xc, band_half):
     return 0 if abs(xc) < band_half else 1
 
 
+@njit(cache=True, inline="always")
+def _shear_energy_factor(d, rsum, yade_compat):
+    """``1 / alpha = |d| / (r1 + r2)``: the shear spring's energy per ``|Fs|^2 / 2 ks``.
+
+    The shear increment takes the relative translation times ``alpha = (r1 + r2) / |d|``
+    and the spins times the radii, while the force acts with arms ``r - un/2``: for equal
+    radii ``alpha (r - un/2) = r``, so the work the bodies do on the contact is
+    ``Fs . dFs / (ks alpha)`` and the spring holds ``|Fs|^2 / (2 ks alpha)`` (exactly,
+    at fixed ``|d|``; unequal radii leave a small non-conservative spin term).  At a bond
+    with a gap (``u0 < 0``, ``alpha < 1``) ``|Fs|^2 / 2 ks`` books too little.  With
+    ``yade_compat`` the factor is 1 (YADE's ``shearElastEnergy`` and ``shearDissip``).
+    """
+    if yade_compat:
+        return 1.0
+    return d / rsum
+
+
 @njit(cache=True)
 def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
                cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
@@ -73,10 +90,12 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         if -fnt > an[k]:
             b = bond[k]  # read at events only
             intact = b >= 0 and b_mode[b] == 0
-            # energy held at the end of the previous step is what the contact loses
+            # energy held at the end of the previous step is what the contact loses; the
+            # shear spring holds |Fs|^2 / (2 ks alpha) (see _shear_energy_factor)
             e_prev = 0.5 * fn[k] * fn[k] / kn[k]
             if ks[k] > 0.0:
-                e_prev += 0.5 * (fsx[k] * fsx[k] + fsy[k] * fsy[k]) / ks[k]
+                e_prev += 0.5 * (fsx[k] * fsx[k] + fsy[k] * fsy[k]) / ks[k] \
+                    * _shear_energy_factor(d, rsum, yade_compat)
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
             # tensile break of a bond, or a frictional contact pulled apart
             if intact:
@@ -143,6 +162,9 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
                 if slip < 0.0:
                     slip = 0.0
                 drop = 0.5 * (tx * tx + ty * ty - sx * sx - sy * sy) / ks[k]
+                ef = _shear_energy_factor(d, rsum, yade_compat)
+                slip *= ef
+                drop *= ef
             else:
                 slip = 0.0
                 drop = 0.0

@@ -1,0 +1,57 @@
+"""Keep Numba's on-disk cache of the solver kernels consistent with their sources.
+
+Numba checks a cached function against the time stamp of its own source file only.  The
+step loop (``_kernels_step``) compiles the law and integration kernels of two other files
+into itself, so after an edit of ``_kernels_law.py`` alone it would go on running the old
+law from the cache, silently.  On import, :func:`drop_stale` hashes the sources of every
+kernel module together and, when the hash differs from the one stored beside the cache,
+deletes the cached kernels of all of them, which Numba then compiles afresh.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+__all__ = ["drop_stale"]
+
+#: the kernel modules that compile each other's functions into themselves
+MODULES = ("_kernels_contacts", "_kernels_integrate", "_kernels_law", "_kernels_step")
+STAMP = "kernels.sha256"
+
+
+def drop_stale(package_dir=None, modules=MODULES) -> bool:
+    """Delete the cached kernels of ``modules`` when any of their sources changed.
+
+    Parameters
+    ----------
+    package_dir : path-like, optional
+        Folder of the modules (default: this package).
+    modules : sequence of str
+        Module names whose sources are hashed together.
+
+    Returns
+    -------
+    bool
+        True when cached files were deleted (or a first stamp written).
+    """
+    root = Path(package_dir) if package_dir else Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in modules:
+        digest.update((root / f"{name}.py").read_bytes())
+    cache = root / "__pycache__"
+    stamp = cache / STAMP
+    try:
+        if stamp.read_text().strip() == digest.hexdigest():
+            return False
+    except OSError:
+        pass
+    try:
+        cache.mkdir(exist_ok=True)
+        for name in modules:
+            for path in list(cache.glob(f"{name}.*.nbi")) + list(cache.glob(f"{name}.*.nbc")):
+                path.unlink()
+        stamp.write_text(digest.hexdigest() + "\n")
+    except OSError:  # a read-only install: Numba caches elsewhere or not at all
+        return False
+    return True
