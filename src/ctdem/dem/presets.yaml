@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 63065858ee24624a5d70144deb5f90c3bb471b008bf03953058a2889b7d93bfb
+table_sha256: e1ae17ec6cba02a0888628323daeb85b620a7f3b381e33119fcbe731a3660aaf
 criteria:
   accurate: '|mean error sigma_max| + standard error <= 1% on every specimen kind,
     cheapest, quasi-static'
@@ -23,7 +23,7 @@ presets:
       mean_err_sigma_max: 0.0
       se_err_sigma_max: 0.0
       max_err_sigma_max: 0.0
-      wall_s_mean: 42.14
+      wall_s_mean: 27.82
       specimens: 5
   balanced:
     setting: default
@@ -39,7 +39,7 @@ presets:
       mean_err_sigma_max: 0.01538
       se_err_sigma_max: 0.01068
       max_err_sigma_max: 0.0391
-      wall_s_mean: 8.87
+      wall_s_mean: 5.42
       specimens: 5
   fast:
     setting: rate_x8_dt_0.95
@@ -55,5 +55,5 @@ presets:
       mean_err_sigma_max: 0.05691
       se_err_sigma_max: 0.01763
       max_err_sigma_max: 0.09738
-      wall_s_mean: 1.93
+      wall_s_mean: 1.63
       specimens: 5
