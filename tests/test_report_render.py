@@ -54,6 +54,11 @@ def report(inputs):
                   "sigma_max_MPa": [3.51, 3.50], "wall_s": [200.0, 125.0]}) \
         .to_csv(root / "knobs.csv", index=False)
     config["report"]["speed_accuracy_csv"] = str(root / "knobs.csv")
+    (root / "figures").mkdir()
+    fig, ax = plt.subplots()
+    ax.loglog([1, 10], [5, 1], "o--")
+    fig.savefig(root / "figures" / "pareto_sigma_max.png")  # as benchmarks/trade writes it
+    plt.close(fig)
     out = root / "results"
     result = make_report(metrics, out, config, extra_figures=[root / "overlay.png"],
                          input_tables=[root / "phase_fractions.csv"])
@@ -100,7 +105,8 @@ def test_pdf_pages_render_with_tables_labels_and_captions(report):
     out, result, _ = report
     pdf = pdfium.PdfDocument(out / "report.pdf")
     n_figures = len(result["figures"])
-    front = len(pdf) - n_figures - 1  # text pages before the extra figure and the figures
+    n_images = 2  # the knobs' Pareto figure and the extra figure (overlay), before the figures
+    front = len(pdf) - n_figures - n_images  # text pages before them
     assert front >= 4
     first = _page_text(pdf[0])
     assert "Size-effect law" in first and "D50" in first and "D100" in first
@@ -116,7 +122,8 @@ def test_pdf_pages_render_with_tables_labels_and_captions(report):
         assert ink > 0.01, f"page {k} looks blank"
         text = _page_text(page)
         assert len(text) > 120, f"page {k} has no caption"
-    for k in range(front + 1, len(pdf)):
+    assert "Speed against accuracy of the numerical knobs (sigma_max)" in _page_text(pdf[front])
+    for k in range(front + n_images, len(pdf)):
         text = _page_text(pdf[k])
         assert "[" in text and "]" in text, f"page {k}: no axis unit"
     size_page = next(_page_text(pdf[k]) for k in range(front, len(pdf))

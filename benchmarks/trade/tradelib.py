@@ -311,23 +311,23 @@ def finish(study, specimens, settings, out, outputs):
 
 
 def compact_table(summary):
-    """The report's page: one line per setting, cost and errors in percent.
+    """The report's page: one line per setting, cost and sigma_max errors in percent.
 
-    Errors are ``|mean| + standard error`` over the seeds, the worse specimen kind.
+    sigma_max: mean signed error over the seeds and its standard error, per specimen kind;
+    the other metrics are in trade_summary.csv.
     """
     import pandas as pd
 
-    out = pd.DataFrame({"setting": summary.setting, "knob": summary.knob,
-                        "particles_ct": summary.particles_ct.round(0),
+    out = pd.DataFrame({"setting": summary.setting,
+                        "n_ct": summary.particles_ct.round(0).astype(int),
                         "wall_ct_s": summary.wall_s_ct.round(1),
-                        "particles_random": summary.particles_random.round(0),
-                        "wall_random_s": summary.wall_s_random.round(1),
-                        "speedup": summary.speedup.round(2)})
-    for name, short in (("sigma_max", "sigma"), ("v_over_D_peak", "vD"), ("alpha", "alpha"),
-                        ("fpz_width", "fpz"), ("broken_bonds_peak", "broken")):
-        out[f"err_{short}_pct"] = (100 * summary[f"bound_err_{name}"]).round(2)
-    out["residual_pct"] = (100 * summary.max_energy_residual).round(3)
-    out["failed_runs"] = summary.failed_runs
+                        "wall_rnd_s": summary.wall_s_random.round(1),
+                        "speedup": summary.speedup.round(1)})
+    for kind, short in (("ct", "ct"), ("random", "rnd")):
+        out[f"sig_{short}_pct"] = (100 * summary[f"mean_err_sigma_max_{kind}"]).round(1)
+        out[f"se_{short}_pct"] = (100 * summary[f"se_err_sigma_max_{kind}"]).round(1)
+    out["resid_pct"] = (100 * summary.max_energy_residual).round(2)
+    out["failed"] = summary.failed_runs
     return out
 
 

@@ -35,7 +35,8 @@ from ctdem.errors import InputError  # noqa: E402
 from ctdem.io import atomic_path  # noqa: E402
 from ctdem.sizeeffect import fit_size_effect  # noqa: E402
 
-__all__ = ["make_report", "load_specimens", "read_experiments", "EXTRA_CAPTIONS"]
+__all__ = ["make_report", "load_specimens", "read_experiments", "speed_figures",
+           "EXTRA_CAPTIONS"]
 
 log = logging.getLogger(__name__)
 
@@ -128,6 +129,17 @@ def read_experiments(path):
         if not pd.api.types.is_numeric_dtype(table[col]) or not np.all(table[col] > 0):
             raise InputError(path, col, "not all positive numbers", "give D in mm and sigma in MPa")
     return table
+
+
+def speed_figures(speed_csv) -> list[Path]:
+    """The Pareto figures of the speed/accuracy study beside its table.
+
+    ``benchmarks/trade`` writes ``figures/pareto_<metric>.png`` next to
+    ``speed_accuracy.csv``; the report puts each on a page after the table.
+    """
+    if not speed_csv:
+        return []
+    return sorted((Path(speed_csv).parent / "figures").glob("pareto_*.png"))
 
 
 def _read_csv(path, field):
@@ -400,6 +412,12 @@ def make_report(metrics_paths, out_dir, config, sims=None, extra_figures=(), inp
             if speed is not None:
                 _text_pages(pdf, "Speed and accuracy of the numerical knobs (benchmarks)",
                             speed.to_string(index=False).splitlines())
+                for path in speed_figures(options["speed_accuracy_csv"]):
+                    metric = path.stem[len("pareto_"):]
+                    _image_page(pdf, path, f"Speed against accuracy of the numerical knobs "
+                                f"({metric}): for each setting, |mean error| + standard error "
+                                "over the seeds against the mean wall time, CT and random "
+                                "discs; dashed, the Pareto fronts (benchmarks/trade).")
             for path in extra_figures:
                 caption = EXTRA_CAPTIONS.get(Path(path).stem, f"Figure of an earlier stage: "
                                              f"{Path(path).name}.")

@@ -14,6 +14,7 @@ rule report:
         phase_fractions=f"{RESULTS}/segment/phase_fractions.csv",
         experiments=config["report"]["experiments_csv"] or [],
         speed_accuracy=config["report"]["speed_accuracy_csv"] or [],
+        speed_figures=speed_figures(config["report"]["speed_accuracy_csv"]),
     output:
         pdf=report(
             f"{REPORT_DIR}/report.pdf",
