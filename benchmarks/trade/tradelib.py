@@ -246,6 +246,7 @@ def pareto_figure(summary, metric, path, study):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker  # noqa: F401  (matplotlib.ticker.* below)
 
     reference = study["reference"]
     ref = summary[summary.setting == reference]
@@ -272,6 +273,10 @@ def pareto_figure(summary, metric, path, study):
         ax.plot(fx, fy, "--", lw=1, color="C0" if kind == "ct" else "C1")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("mean wall time per run (s, 1 thread, shared 2-core VM)")
     ax.set_ylabel(("largest |energy residual| at the peak / W" if metric == "energy_residual"
                    else f"|mean error| + s.e. in {metric} vs reference") + " (%)")
