@@ -59,6 +59,16 @@ def main(argv=None):
               f"{100 * rep['grading_error_max']:12.1f}", flush=True)
 
 
+def tile_phase_map(phase, label, n_rows, n_cols):
+    """The phase map repeated ``n_rows`` x ``n_cols`` times, grain labels renumbered per tile."""
+    big_phase = np.tile(phase, (n_rows, n_cols))
+    offsets = (np.arange(n_rows * n_cols) * (int(label.max()) + 1)).reshape(n_rows, n_cols)
+    big_label = np.tile(label, (n_rows, n_cols)).astype(np.int64)
+    big_label += np.kron(offsets, np.ones(label.shape, np.int64))
+    big_label[np.tile(label, (n_rows, n_cols)) == 0] = 0
+    return big_phase, big_label.astype(np.int32)
+
+
 def tiled(path, tiles, repeat):
     """Pack a phase map tiled n x n times; print spheres, times and quality."""
     from ctdem.config import defaults
@@ -71,12 +81,7 @@ def tiled(path, tiles, repeat):
     print("tile  field_mm  spheres  clusters  wall_s(median)  cpu_s(median)  spheres_per_s  "
           "coordination  grading_err_%")
     for n in tiles:
-        big_phase = np.tile(phase, (n, n))
-        offsets = (np.arange(n * n) * (int(label.max()) + 1)).reshape(n, n)
-        big_label = np.tile(label, (n, n)).astype(np.int64)
-        big_label += np.kron(offsets, np.ones(label.shape, np.int64))
-        big_label[np.tile(label, (n, n)) == 0] = 0
-        big_label = big_label.astype(np.int32)
+        big_phase, big_label = tile_phase_map(phase, label, n, n)
         walls, cpus = [], []
         for _ in range(repeat):
             start, cpu = time.perf_counter(), time.process_time()

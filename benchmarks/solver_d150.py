@@ -29,6 +29,7 @@ import yaml
 from ctdem import io
 from ctdem.cli import main as ctdem
 from ctdem.pack import read_phases
+from pack_speed import tile_phase_map  # benchmarks/, the script's own folder
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -36,12 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def tiled_phases(src, out, tiles=(3, 4), crop_mm=160.0):
     """Tile the phase map ``tiles`` (rows, columns) times, crop a centred square."""
     phase, label, pixel = read_phases(src)
-    n_r, n_c = tiles
-    big_phase = np.tile(phase, (n_r, n_c))
-    offsets = (np.arange(n_r * n_c) * (int(label.max()) + 1)).reshape(n_r, n_c)
-    big_label = np.tile(label, (n_r, n_c)).astype(np.int64)
-    big_label += np.kron(offsets, np.ones(label.shape, np.int64))
-    big_label[np.tile(label, (n_r, n_c)) == 0] = 0
+    big_phase, big_label = tile_phase_map(phase, label, *tiles)
     side = int(round(1e-3 * crop_mm / pixel))
     r0 = (big_phase.shape[0] - side) // 2
     c0 = (big_phase.shape[1] - side) // 2
