@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from ctdem.dem._kernels_law import law_scatter, law_serial
+from ctdem.dem._kernels_contacts import build_csr
+from ctdem.dem._kernels_law import law_scatter, law_slots
 from reference import law_step
 
 R = 1e-3
@@ -74,17 +75,14 @@ def _kernel(a, scatter=True):
     if scatter:
         law_scatter(1, *common, *part, DT, 7, np.inf, False, acc, fx, fy, tq)
     else:
-        out = [np.zeros(nc) for _ in range(4)]
-        law_serial(1, *common, *out, *part, DT, 7, np.inf, False, acc)
-        ofx, ofy, oti, otj = out
-        for k in range(nc):  # the CSR gather's order: ascending interaction index
-            i, j = a["ci"][k], a["cj"][k]
-            fx[i] -= ofx[k]
-            fy[i] -= ofy[k]
-            tq[i] += oti[k]
-            fx[j] += ofx[k]
-            fy[j] += ofy[k]
-            tq[j] += otj[k]
+        start, slot1, slot2 = build_csr(n, a["ci"], a["cj"])
+        slots = [np.full(2 * nc, np.nan) for _ in range(3)]
+        law_slots(1, *common, slot1, slot2, *slots, *part, DT, 7, np.inf, False, acc)
+        for p in range(n):  # the gather of the parallel step: each particle's slots in order
+            for e in range(start[p], start[p + 1]):
+                fx[p] += slots[0][e]
+                fy[p] += slots[1][e]
+                tq[p] += slots[2][e]
     return dict(fn=fn, fsx=a["fsx"], fsy=a["fsy"], fx=fx, fy=fy, tq=tq, b_mode=a["b_mode"],
                 b_step=b_step, state=a["state"])
 

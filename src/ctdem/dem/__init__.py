@@ -7,12 +7,16 @@ integration kernels, ``timestep``, ``loading``, ``energy`` and ``run`` (the driv
 
 import os as _os
 
-# Numba's OpenMP threads spin while they wait at the end of a parallel loop; on a machine
-# shared with other jobs the spinning threads steal the cores the others need and a step
-# of a small scene takes milliseconds.  Passive waiting (set before the OpenMP runtime
-# starts, i.e. before the first parallel kernel runs) costs nothing when the machine is
-# idle.  A value set by the user wins.
+# Numba's OpenMP (libgomp) threads wait for the next parallel loop of a step.  Spinning
+# without bound (libgomp's default, ~3 ms) steals the cores other jobs need on a shared
+# machine: a step of a small scene took milliseconds.  Sleeping at once (passive, no spin)
+# costs a futex wake-up of a halted virtual CPU per loop, about 0.2 ms on this VM, two per
+# step: 30 % of a step of a 28k-particle disc.  So: passive, after a short spin of 10,000
+# iterations (libgomp estimates 100,000 per ms): on an idle machine the partner thread is
+# still spinning when the next loop starts.  Set before the OpenMP runtime starts (before
+# the first parallel kernel runs); values set by the user win.  BENCHMARKS.md ## solver.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+_os.environ.setdefault("GOMP_SPINCOUNT", "10000")
 
 from ctdem.dem._kernel_cache import drop_stale as _drop_stale  # noqa: E402
 

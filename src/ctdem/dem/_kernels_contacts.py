@@ -169,9 +169,12 @@ def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
 
 @njit(cache=True)
 def build_csr(n, ci, cj):  # pragma: no cover
-    """Per particle, the interactions it takes part in, in ascending interaction index.
+    """Per particle, a slot for each interaction it takes part in, in ascending interaction index.
 
-    An entry is ``k`` when the particle is body 2 (``cj[k]``) and ``-k - 1`` when it is body 1.
+    Returns ``start`` (N + 1,), the CSR offsets, and ``slot1, slot2`` (one per interaction):
+    the slot of body 1 (``ci[k]``) and of body 2 (``cj[k]``).  The parallel law writes the
+    force and torque each body gets into its slot, so the gather sums a particle's slots in
+    order, reading memory in sequence.
     """
     start = np.zeros(n + 1, dtype=np.int64)
     for k in range(ci.shape[0]):
@@ -180,13 +183,14 @@ def build_csr(n, ci, cj):  # pragma: no cover
     for p in range(n):
         start[p + 1] += start[p]
     fill = start[:-1].copy()
-    lst = np.empty(start[n], dtype=np.int64)
+    slot1 = np.empty(ci.shape[0], dtype=np.int64)
+    slot2 = np.empty(ci.shape[0], dtype=np.int64)
     for k in range(ci.shape[0]):
-        lst[fill[ci[k]]] = -k - 1
+        slot1[k] = fill[ci[k]]
         fill[ci[k]] += 1
-        lst[fill[cj[k]]] = k
+        slot2[k] = fill[cj[k]]
         fill[cj[k]] += 1
-    return start, lst
+    return start, slot1, slot2
 
 
 @njit(cache=True)

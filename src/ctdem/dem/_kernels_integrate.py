@@ -1,8 +1,9 @@
 """Numba kernels of the motion integration (physics-spec.md section 4, 8.8).
 
-Per particle: gather the per-interaction forces through the CSR list of its
-interactions (ascending interaction index: a fixed order, so the sums are the same
-bits for any thread count), then the leapfrog of YADE's NewtonIntegrator with local
+Per particle: sum the forces and torques the law wrote into the particle's CSR
+slots (ascending interaction index: a fixed order, so the sums are the same bits for
+any thread count; the parallel step calls :func:`_integrate_chunk` under ``prange``),
+or take the sums the one-thread law made (:func:`integrate_gathered`), then the leapfrog of YADE's NewtonIntegrator with local
 damping ``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and
 theta.  Particle kinds: 0 free, 1 cluster member (forces gathered only; the
 cluster kernel moves it), 2 top loading body, 3 bottom loading body (prescribed
@@ -15,23 +16,24 @@ build, 15 force of the specimen on the bottom body (-y).
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-__all__ = ["integrate_serial", "integrate_gathered", "integrate_parallel",
-           "integrate_clusters"]
+__all__ = ["integrate_gathered", "integrate_clusters"]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _sgn(v):
-    if v > 0.0:
-        return 1.0
-    if v < 0.0:
-        return -1.0
-    return 0.0
+    """``sgn(v)`` with ``sgn(0) = sgn(nan) = 0``, computed from the comparisons without a branch.
+
+    The sign of ``a (v + dt/2 a)`` changes at random from particle to particle, so a
+    branch mispredicts about half the time: the branchless form halves the integration's
+    cost (same values).
+    """
+    return (v > 0.0) * 1.0 - (v < 0.0) * 1.0
 
 
-@njit(cache=True)
-def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+@njit(cache=True, error_model="numpy")
+def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
                      x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
                      dt, lam, band_half, v_top_new, yade_compat, acc,
                      gathered=False):  # pragma: no cover
@@ -56,17 +58,10 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
             sfx = 0.0
             sfy = 0.0
             stq = 0.0
-            for e in range(p_start[p], p_start[p + 1]):
-                k = p_list[e]
-                if k < 0:  # p is body 1 of interaction -k-1
-                    k = -k - 1
-                    sfx -= ofx[k]
-                    sfy -= ofy[k]
-                    stq += oti[k]
-                else:
-                    sfx += ofx[k]
-                    sfy += ofy[k]
-                    stq += otj[k]
+            for e in range(p_start[p], p_start[p + 1]):  # ascending interaction index
+                sfx += slot_fx[e]
+                sfy += slot_fy[e]
+                stq += slot_tq[e]
             fx[p] = sfx
             fy[p] = sfy
             tq[p] = stq
@@ -139,40 +134,18 @@ def _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
     acc[c, 15] = pbot
 
 
-@njit(cache=True)
-def integrate_serial(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
-                     x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                     dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
-    """Gather and integrate every particle, chunk after chunk (one thread)."""
-    for c in range(nchunk):
-        _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
-                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                         dt, lam, band_half, v_top_new, yade_compat, acc)
-
-
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
                        dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
     """Integrate every particle on one thread from forces already in ``fx, fy, tq``."""
     dummy_i = np.zeros(1, dtype=np.int64)
     for c in range(nchunk):
-        _integrate_chunk(c, nchunk, kind, dummy_i, dummy_i, dummy_i, fx, fx, fx, fx,
+        _integrate_chunk(c, nchunk, kind, dummy_i, fx, fx, fx,
                          x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
                          dt, lam, band_half, v_top_new, yade_compat, acc, True)
 
 
-@njit(cache=True, parallel=True)
-def integrate_parallel(nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
-                       x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                       dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
-    """Gather and integrate every particle, chunks spread over threads."""
-    for c in prange(nchunk):
-        _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
-                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                         dt, lam, band_half, v_top_new, yade_compat, acc)
-
-
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, ci_,
                        x, y, th, vx, vy, w, fx, fy, tq, dt, lam, first_order,
                        band_half, yade_compat, out):  # pragma: no cover

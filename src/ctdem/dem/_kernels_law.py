@@ -1,35 +1,35 @@
 """Numba kernels of the contact law (physics-spec.md sections 2, 3 and 8.6).
 
 One interaction ``k`` joins particles ``ci[k] < cj[k]`` ("body 1" and "body 2" of
-YADE).  Every step each interaction is evaluated on its own slot: a candidate
+YADE).  Every step each interaction is evaluated by itself: a candidate
 (``state 0``) becomes a real contact when the spheres touch; a real contact
 (``state 1``) gets its geometry, the shear increment, the bonded or frictional
-Mohr-Coulomb law, and writes the force on body 2 (``ofx, ofy``) and the two
-torques (``oti, otj``) into per-interaction arrays.  Nothing is scattered to
-particles here (the gather is in ``_kernels_integrate``), so the parallel loop has
-no races.  On one thread, :func:`law_scatter` adds the forces to the particles
-instead (no per-interaction outputs, no gather: about 6 % faster), in ascending
-interaction index, which is the gather's order: the same bits.  Energies go to
-per-chunk accumulators summed afterwards in chunk order: the bits do not depend on
-the number of threads.
+Mohr-Coulomb law, and writes the force and torque each body gets into that body's slot
+of the particles' CSR lists (``slot1[k]``, ``slot2[k]``: see
+:func:`~ctdem.dem._kernels_contacts.build_csr`).  Every slot has one writer, so the
+parallel loop has no races, and the gather in ``_kernels_integrate`` reads each
+particle's slots in sequence.  On one thread, :func:`law_scatter` adds the forces to the
+particles instead (no slots, no gather), in ascending interaction index, which is the
+gather's order: the same bits.  Energies go to per-chunk accumulators summed
+afterwards in chunk order: the bits do not depend on the number of threads.
 
 Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest),
 2/3 removed in tension, 4/5 removed in shear, 6/7 untracked (``yade_compat``).
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-__all__ = ["law_serial", "law_parallel", "law_scatter"]
+__all__ = ["law_slots", "law_scatter"]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _region(xc, band_half):
     """0 for the band ``|x| < band_half``, 1 for the rest (column offset)."""
     return 0 if abs(xc) < band_half else 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _shear_energy_factor(d, rsum, yade_compat):
     """``1 / alpha = |d| / (r1 + r2)``: the shear spring's energy per ``|Fs|^2 / 2 ks``.
 
@@ -46,9 +46,28 @@ def _shear_energy_factor(d, rsum, yade_compat):
     return d / rsum
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, f2x, f2y, t1, t2):
+    """Interaction ``k``'s force on body 2 ``(f2x, f2y)``, the opposite on body 1, and the two
+    torques, into the bodies' CSR slots (the gather sums them in ascending ``k``).
+
+    Body 1 gets ``-f2``: ``s + (-f)`` is ``s - f`` bit for bit, so the sums equal the
+    one-thread scatter's ``fx[i] -= f2x``.
+    """
+    s1 = slot1[k]
+    s2 = slot2[k]
+    slot_fx[s1] = -f2x
+    slot_fy[s1] = -f2y
+    slot_tq[s1] = t1
+    slot_fx[s2] = f2x
+    slot_fy[s2] = f2y
+    slot_tq[s2] = t2
+
+
+@njit(cache=True, error_model="numpy")
 def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-               cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
+               cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r, b_step,
+               b_mode,
                dt, step, band_half, yade_compat, acc, scatter, fx, fy, tq):  # pragma: no cover
     nc = ci.shape[0]
     lo = (nc * c) // nchunk
@@ -66,10 +85,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         if state[k] == 0:
             if rsum * rsum - d2 < 0.0:
                 if not scatter:
-                    ofx[k] = 0.0
-                    ofy[k] = 0.0
-                    oti[k] = 0.0
-                    otj[k] = 0.0
+                    _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, 0.0, 0.0, 0.0, 0.0)
                 continue
             # a new frictional contact (never a bond): fresh, unp = 0
             state[k] = 1
@@ -115,10 +131,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             cnx[k] = nx
             cny[k] = ny
             if not scatter:
-                ofx[k] = 0.0
-                ofy[k] = 0.0
-                oti[k] = 0.0
-                otj[k] = 0.0
+                _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, 0.0, 0.0, 0.0, 0.0)
             continue
         nforce = fnt
         # carry the stored shear force into the new tangent plane (first order)
@@ -201,13 +214,11 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             fy[j] += f2y
             tq[j] += a2 * cross1
         else:
-            ofx[k] = f2x
-            ofy[k] = f2y
-            oti[k] = a1 * cross1
-            otj[k] = a2 * cross1
+            _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, f2x, f2y, a1 * cross1,
+                         a2 * cross1)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
                 cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
                 dt, step, band_half, yade_compat, acc, fx, fy, tq):  # pragma: no cover
@@ -215,31 +226,25 @@ def law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fs
 
     ``fx, fy, tq`` must hold zeros on entry.  The per-particle sums follow ascending
     interaction index, as the gather of :func:`~ctdem.dem._kernels_integrate._integrate_chunk`
-    does, so the bits equal :func:`law_serial` followed by the gather.
+    does, so the bits equal :func:`law_slots` followed by the gather.
     """
     for c in range(nchunk):
         _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                   cnx, cny, fx, fx, fx, fx, x, y, vx, vy, w, r, b_step, b_mode,
+                   cnx, cny, ci, cj, fx, fx, fx, x, y, vx, vy, w, r, b_step, b_mode,
                    dt, step, band_half, yade_compat, acc, True, fx, fy, tq)
 
 
-@njit(cache=True)
-def law_serial(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-               cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-               dt, step, band_half, yade_compat, acc):  # pragma: no cover
-    """Evaluate every interaction, chunk after chunk (one thread)."""
+@njit(cache=True, error_model="numpy")
+def law_slots(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
+              cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r, b_step,
+              b_mode, dt, step, band_half, yade_compat, acc):  # pragma: no cover
+    """Evaluate every interaction, chunk after chunk, writing the CSR slots (one thread).
+
+    The parallel step runs the same chunks under ``prange``
+    (:func:`~ctdem.dem._kernels_step.advance_parallel`).
+    """
     for c in range(nchunk):
         _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                   cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-                   dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
-
-
-@njit(cache=True, parallel=True)
-def law_parallel(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                 cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-                 dt, step, band_half, yade_compat, acc):  # pragma: no cover
-    """Evaluate every interaction, chunks spread over threads (same bits as serial)."""
-    for c in prange(nchunk):
-        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                   cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step, b_mode,
-                   dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
+                   cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r,
+                   b_step, b_mode, dt, step, band_half, yade_compat, acc, False, slot_fx,
+                   slot_fy, slot_tq)

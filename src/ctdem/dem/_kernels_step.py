@@ -8,6 +8,12 @@ more than half the skin since the neighbour list was built.
 
 Scalars in ``sc`` (float64): see :data:`ctdem.dem.state.SC`; parameters in ``prm``:
 see :data:`ctdem.dem.state.PRM`.
+
+The step kernels (here, ``_kernels_law`` and ``_kernels_integrate``) compile with
+``error_model="numpy"``: a division by zero gives inf or nan, as IEEE arithmetic does,
+instead of a test before every division (about 3 % faster; the same bits for finite
+values).  The run loop stops with a one-line error on non-finite values
+(:mod:`ctdem.dem.run`).
 """
 
 from numba import njit, prange
@@ -18,7 +24,7 @@ from ctdem.dem._kernels_law import _law_chunk, law_scatter
 __all__ = ["advance", "advance_parallel"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
     """The loading control: the top body's downward speed for this step.
 
@@ -49,7 +55,7 @@ def _top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
     return v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _reduce_step(sc, acc, cl_out):  # pragma: no cover
     """Add a step's chunk accumulators to the scalars, in chunk order; return the largest move.
 
@@ -90,10 +96,10 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
     return md
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            ofx, ofy, oti, otj, p_start, p_list, b_step, b_mode,
+            p_start, slot1, slot2, slot_fx, slot_fy, slot_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
@@ -132,10 +138,10 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
     return nsteps, 0
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            ofx, ofy, oti, otj, p_start, p_list, b_step, b_mode,
+            p_start, slot1, slot2, slot_fx, slot_fy, slot_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
@@ -152,11 +158,12 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
         acc[:, :] = 0.0
         for c in prange(nchunk):
             _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
-                       fsy, cnx, cny, ofx, ofy, oti, otj, x, y, vx, vy, w, r, b_step,
-                       b_mode, dt, step, band_half, yade_compat, acc, False, ofx, ofy, oti)
+                       fsy, cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy,
+                       w, r, b_step, b_mode, dt, step, band_half, yade_compat, acc, False,
+                       slot_fx, slot_fy, slot_tq)
         v = _top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
-            _integrate_chunk(c, nchunk, kind, p_start, p_list, ci, ofx, ofy, oti, otj,
+            _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
                              x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
                              dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0

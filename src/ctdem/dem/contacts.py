@@ -108,8 +108,9 @@ def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
     Returns
     -------
     dict of ndarray
-        The merged arrays plus ``p_start, p_list`` (CSR of each particle's interactions) and
-        the per-step outputs ``ofx, ofy, oti, otj``.
+        The merged arrays plus ``p_start, slot1, slot2`` (CSR of each particle's interactions:
+        offsets and the slot of body 1 and body 2 of each) and the per-step, per-slot outputs
+        ``slot_fx, slot_fy, slot_tq`` (force and torque on the slot's particle).
     """
     ni, nj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, 1.0, float(skin))
     mi, mj, src = merge_lists(scene.n, inter["i"], inter["j"], inter["state"], ni, nj)
@@ -133,7 +134,7 @@ def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
         out["kn"][sel] = kn
         out["ks"][sel] = ks
         out["tanphi"][sel] = tp
-    out["p_start"], out["p_list"] = build_csr(scene.n, mi, mj)
-    for name in ("ofx", "ofy", "oti", "otj"):
-        out[name] = np.zeros(mi.size)
+    out["p_start"], out["slot1"], out["slot2"] = build_csr(scene.n, mi, mj)
+    for name in ("slot_fx", "slot_fy", "slot_tq"):
+        out[name] = np.zeros(2 * mi.size)
     return out
