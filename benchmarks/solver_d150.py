@@ -1,17 +1,18 @@
-"""A D = 150 mm CT-based disc from the start to past the peak: wall time and quasi-static check.
+"""A D = 150 mm CT-based disc from the start to past its (first) peak: wall time and rate check.
 
 The sample slice (50 x 60 mm) is tiled 3 x 4 times (grain labels renumbered per tile) and
 cropped to a 160 mm square, packed with the default configuration (clusters of 1 mm spheres
 for the aggregates, matrix 0.35-2 mm) and cut to a D = 150 mm disc with rod loading: the "CT
 slice at that scale" of issue 4, about 30k particles.  It is then loaded with the paper's
 material (config/paper.yaml: matrix 15 GPa / T 25 MPa / C 140 MPa, ITZ 12 / 20 / 112,
-friction 18 deg, damping 0.08) under velocity control, with the automatic time step
-(``dt_safety`` 0.8 of the global-stiffness critical step), until P falls below
+friction 18 deg, damping 0.08) under velocity control (or CMOD control, ``--cmod-rate``,
+the servo's top speed capped at ``--velocity``), with the automatic time step
+(``--dt-safety``, default 0.8, of the global-stiffness critical step), until P falls below
 ``--stop-fraction`` of P_max after the peak, at the rate ``--velocity`` and, for the
 quasi-static check, at half of it.
 
     python benchmarks/solver_d150.py [--velocity 0.02] [--threads 2] [--work /tmp/d150ct]
-        [--only full|half|both] [--json FILE]
+        [--only full|half|both] [--dt-safety 0.8] [--cmod-rate R] [--json FILE]
 
 Prints, per rate: particles, dt, steps, wall time, particle-steps/s, P_max, v at the peak and
 the bonds broken; then the relative change of P_max when the rate is halved.
@@ -48,16 +49,23 @@ def tiled_phases(src, out, tiles=(3, 4), crop_mm=160.0):
                        "tiles": list(tiles), "crop_mm": crop_mm})
 
 
-def run(work, velocity, threads, stop_fraction, tag):
-    """``ctdem simulate`` of the D150 disc at ``velocity``; returns the measured figures."""
+def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=None):
+    """``ctdem simulate`` of the D150 disc at ``velocity``; returns the measured figures.
+
+    With ``cmod_rate`` (m/s) the run is under CMOD control at that rate, the servo's top
+    speed capped at ``velocity``.
+    """
     import h5py
 
     paper = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
     cfg = {"material": paper["material"],
            "dem": {"control": "velocity", "velocity_m_s": velocity, "damping": 0.08,
-                   "dt_s": None, "dt_safety": 0.8, "stop_fraction": stop_fraction,
+                   "dt_s": None, "dt_safety": dt_safety, "stop_fraction": stop_fraction,
                    "output_every_steps": 500, "progress_every_steps": 20000,
                    "checkpoint_every_steps": 10 ** 9, "max_steps": 3_000_000}}
+    if cmod_rate is not None:
+        cfg["dem"].update(control="cmod", cmod_rate_m_s=cmod_rate,
+                          servo_max_velocity_m_s=velocity)
     cfg_path = work / f"sim_{tag}.yaml"
     cfg_path.write_text(yaml.safe_dump(cfg))
     sim = work / f"sim_{tag}.h5"
@@ -74,7 +82,8 @@ def run(work, velocity, threads, stop_fraction, tag):
         particles = int(h5["particles/x0"].shape[0])
         attrs = dict(h5.attrs)
     k = int(np.argmax(P))
-    return {"velocity_m_s": velocity, "threads": threads, "wall_s": wall,
+    return {"control": "cmod" if cmod_rate is not None else "velocity",
+            "cmod_rate_m_s": cmod_rate, "velocity_m_s": velocity, "dt_safety": dt_safety, "threads": threads, "wall_s": wall,
             "particles": particles, "dt_s": float(attrs["dt"]),
             "steps": int(attrs["particle_steps"]) // max(particles, 1),
             "particle_steps_per_s": float(attrs["particle_steps"]) / wall,
@@ -90,6 +99,12 @@ def main():
     ap.add_argument("--stop-fraction", type=float, default=0.8)
     ap.add_argument("--work", default="/tmp/d150ct")
     ap.add_argument("--only", choices=["full", "half", "both", "none"], default="both")
+    ap.add_argument("--dt-safety", type=float, default=0.8,
+                    help="dem.dt_safety; another value changes the round-off path, not the "
+                         "physics: the scatter of P_max at a fixed rate")
+    ap.add_argument("--cmod-rate", type=float, default=None,
+                    help="CMOD control at this CMOD rate (m/s), the top speed capped at "
+                         "--velocity (both halved for the half run); default: velocity control")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     logging.basicConfig(level=logging.WARNING)
@@ -104,10 +119,12 @@ def main():
             raise SystemExit("cut failed")
     out = {}
     if args.only in ("full", "both"):
-        out["full"] = run(work, args.velocity, args.threads, args.stop_fraction, "full")
+        out["full"] = run(work, args.velocity, args.threads, args.stop_fraction, "full",
+                          args.dt_safety, args.cmod_rate)
         print(json.dumps(out["full"]), flush=True)
     if args.only in ("half", "both"):
-        out["half"] = run(work, args.velocity / 2, args.threads, args.stop_fraction, "half")
+        out["half"] = run(work, args.velocity / 2, args.threads, args.stop_fraction, "half",
+                          args.dt_safety, args.cmod_rate / 2 if args.cmod_rate else None)
         print(json.dumps(out["half"]), flush=True)
     if "full" in out and "half" in out:
         out["P_max_change_halved"] = out["half"]["P_max_N"] / out["full"]["P_max_N"] - 1
