@@ -12,7 +12,8 @@ the servo's top speed capped at ``--velocity``), with the automatic time step
 quasi-static check, at half of it.
 
     python benchmarks/solver_d150.py [--velocity 0.02] [--threads 2] [--work /tmp/d150ct]
-        [--only full|half|both] [--dt-safety 0.8] [--cmod-rate R] [--json FILE]
+        [--only full|half|both] [--dt-safety 0.8] [--cmod-rate R] [--stiffness-rule pair|yade]
+        [--json FILE]
 
 Prints, per rate: particles, dt, steps, wall time, particle-steps/s, P_max, v at the peak and
 the bonds broken; then the relative change of P_max when the rate is halved.
@@ -49,7 +50,8 @@ def tiled_phases(src, out, tiles=(3, 4), crop_mm=160.0):
                        "tiles": list(tiles), "crop_mm": crop_mm})
 
 
-def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=None):
+def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=None,
+        stiffness_rule="pair"):
     """``ctdem simulate`` of the D150 disc at ``velocity``; returns the measured figures.
 
     With ``cmod_rate`` (m/s) the run is under CMOD control at that rate, the servo's top
@@ -58,7 +60,7 @@ def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=No
     import h5py
 
     paper = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
-    cfg = {"material": paper["material"],
+    cfg = {"material": dict(paper["material"], stiffness_rule=stiffness_rule),
            "dem": {"control": "velocity", "velocity_m_s": velocity, "damping": 0.08,
                    "dt_s": None, "dt_safety": dt_safety, "stop_fraction": stop_fraction,
                    "output_every_steps": 500, "progress_every_steps": 20000,
@@ -82,7 +84,8 @@ def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=No
         particles = int(h5["particles/x0"].shape[0])
         attrs = dict(h5.attrs)
     k = int(np.argmax(P))
-    return {"control": "cmod" if cmod_rate is not None else "velocity",
+    return {"stiffness_rule": stiffness_rule,
+            "control": "cmod" if cmod_rate is not None else "velocity",
             "cmod_rate_m_s": cmod_rate, "velocity_m_s": velocity, "dt_safety": dt_safety, "threads": threads, "wall_s": wall,
             "particles": particles, "dt_s": float(attrs["dt"]),
             "steps": int(attrs["particle_steps"]) // max(particles, 1),
@@ -105,6 +108,9 @@ def main():
     ap.add_argument("--cmod-rate", type=float, default=None,
                     help="CMOD control at this CMOD rate (m/s), the top speed capped at "
                          "--velocity (both halved for the half run); default: velocity control")
+    ap.add_argument("--stiffness-rule", choices=["pair", "yade"], default="pair",
+                    help="material.stiffness_rule (yade: YADE's harmonic rule, under which a "
+                         "loader 10x stiffer than the matrix gives a contact of about 2 E r)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     logging.basicConfig(level=logging.WARNING)
@@ -120,11 +126,12 @@ def main():
     out = {}
     if args.only in ("full", "both"):
         out["full"] = run(work, args.velocity, args.threads, args.stop_fraction, "full",
-                          args.dt_safety, args.cmod_rate)
+                          args.dt_safety, args.cmod_rate, args.stiffness_rule)
         print(json.dumps(out["full"]), flush=True)
     if args.only in ("half", "both"):
         out["half"] = run(work, args.velocity / 2, args.threads, args.stop_fraction, "half",
-                          args.dt_safety, args.cmod_rate / 2 if args.cmod_rate else None)
+                          args.dt_safety, args.cmod_rate / 2 if args.cmod_rate else None,
+                          args.stiffness_rule)
         print(json.dumps(out["half"]), flush=True)
     if "full" in out and "half" in out:
         out["P_max_change_halved"] = out["half"]["P_max_N"] / out["full"]["P_max_N"] - 1
