@@ -86,7 +86,8 @@ def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=No
     k = int(np.argmax(P))
     return {"stiffness_rule": stiffness_rule,
             "control": "cmod" if cmod_rate is not None else "velocity",
-            "cmod_rate_m_s": cmod_rate, "velocity_m_s": velocity, "dt_safety": dt_safety, "threads": threads, "wall_s": wall,
+            "cmod_rate_m_s": cmod_rate, "velocity_m_s": velocity, "dt_safety": dt_safety,
+            "threads": threads, "wall_s": wall,
             "particles": particles, "dt_s": float(attrs["dt"]),
             "steps": int(attrs["particle_steps"]) // max(particles, 1),
             "particle_steps_per_s": float(attrs["particle_steps"]) / wall,

@@ -1,8 +1,9 @@
 """Milliseconds per step of one specimen, and where a one-thread step spends them.
 
 The specimen (a file, or ``lattice-20k``: the 20k lattice disc of solver_throughput.py) is
-loaded with the material of ``--config`` (default: the defaults) under velocity control, stepped ``--warm`` steps, then ``--blocks`` blocks of ``--steps`` steps
-are timed (wall); the median block gives ms per step and particle-steps per second.
+loaded with the material of ``--config`` (default: the defaults) under velocity control,
+stepped ``--warm`` steps, then ``--blocks`` blocks of ``--steps`` steps are timed (wall);
+the median block gives ms per step and particle-steps per second.
 ``--split`` also times, on one thread, the parts of a step as the step loop calls them,
 from the live state (law with the scatter, damping and leapfrog, rigid clusters), so a
 change to one kernel shows where it lands.

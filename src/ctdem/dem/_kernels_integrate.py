@@ -3,9 +3,9 @@
 Per particle: sum the forces and torques the law wrote into the particle's CSR
 slots (ascending interaction index: a fixed order, so the sums are the same bits for
 any thread count; the parallel step calls :func:`_integrate_chunk` under ``prange``),
-or take the sums the one-thread law made (:func:`integrate_gathered`), then the leapfrog of YADE's NewtonIntegrator with local
-damping ``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and
-theta.  Particle kinds: 0 free, 1 cluster member (forces gathered only; the
+or take the sums the one-thread law made (:func:`integrate_gathered`), then the
+leapfrog of YADE's NewtonIntegrator with local damping
+``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta.  Particle kinds: 0 free, 1 cluster member (forces gathered only; the
 cluster kernel moves it), 2 top loading body, 3 bottom loading body (prescribed
 velocity).
 
