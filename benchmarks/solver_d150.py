@@ -5,18 +5,18 @@ cropped to a 160 mm square, packed with the default configuration (clusters of 1
 for the aggregates, matrix 0.35-2 mm) and cut to a D = 150 mm disc with rod loading: the "CT
 slice at that scale" of issue 4, about 30k particles.  It is then loaded with the paper's
 material (config/paper.yaml: matrix 15 GPa / T 25 MPa / C 140 MPa, ITZ 12 / 20 / 112,
-friction 18 deg, damping 0.08) under velocity control (or CMOD control, ``--cmod-rate``,
-the servo's top speed capped at ``--velocity``), with the automatic time step
+friction 18 deg, damping 0.08) under velocity control, with the automatic time step
 (``--dt-safety``, default 0.8, of the global-stiffness critical step), until P falls below
 ``--stop-fraction`` of P_max after the peak, at the rate ``--velocity`` and, for the
 quasi-static check, at half of it.
 
     python benchmarks/solver_d150.py [--velocity 0.02] [--threads 2] [--work /tmp/d150ct]
-        [--only full|half|both] [--dt-safety 0.8] [--cmod-rate R] [--stiffness-rule pair|yade]
-        [--json FILE]
+        [--only full|half|both] [--dt-safety 0.8] [--stiffness-rule pair|yade] [--json FILE]
+    python benchmarks/solver_d150.py --zones SIM.h5 [SIM.h5 ...]   (break_zones of old runs)
 
-Prints, per rate: particles, dt, steps, wall time, particle-steps/s, P_max, v at the peak and
-the bonds broken; then the relative change of P_max when the rate is halved.
+Prints, per rate: particles, dt, steps, wall time, particle-steps/s, P_max, v at the peak,
+the bonds broken and where they broke (:func:`break_zones`); then the relative change of
+P_max when the rate is halved.
 """
 
 import argparse
@@ -50,13 +50,34 @@ def tiled_phases(src, out, tiles=(3, 4), crop_mm=160.0):
                        "tiles": list(tiles), "crop_mm": crop_mm})
 
 
-def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=None,
-        stiffness_rule="pair"):
-    """``ctdem simulate`` of the D150 disc at ``velocity``; returns the measured figures.
+def break_zones(h5, k_peak, zone=10e-3):
+    """Bonds broken before and after output row ``k_peak``, by where they lie.
 
-    With ``cmod_rate`` (m/s) the run is under CMOD control at that rate, the servo's top
-    speed capped at ``velocity``.
+    A bond's place is the midpoint of its spheres' initial centres: ``pole`` within ``zone``
+    (m) of the top or bottom of the disc, ``centre`` within ``zone`` of the vertical centre
+    line and not at a pole.  A split leaves most of the bonds broken after the peak in the
+    centre; a failure under a loader, at a pole.
     """
+    x0 = h5["particles/x0"][()]
+    y0 = h5["particles/y0"][()]
+    bi = h5["bonds/i"][()]
+    bj = h5["bonds/j"][()]
+    when = h5["bonds/break_step"][()]
+    peak_step = int(h5["series/step"][k_peak])
+    xm = 0.5 * (x0[bi] + x0[bj])
+    ym = 0.5 * (y0[bi] + y0[bj])
+    pole = np.abs(ym) > 0.5 * float(h5.attrs["diameter_m"]) - zone
+    centre = (np.abs(xm) < zone) & ~pole
+    out = {}
+    for name, sel in (("before_peak", (when >= 0) & (when < peak_step)),
+                      ("after_peak", when >= peak_step)):
+        out[name] = {"broken": int(sel.sum()), "pole": int((sel & pole).sum()),
+                     "centre": int((sel & centre).sum())}
+    return out
+
+
+def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, stiffness_rule="pair"):
+    """``ctdem simulate`` of the D150 disc at ``velocity``; returns the measured figures."""
     import h5py
 
     paper = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
@@ -65,9 +86,6 @@ def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=No
                    "dt_s": None, "dt_safety": dt_safety, "stop_fraction": stop_fraction,
                    "output_every_steps": 500, "progress_every_steps": 20000,
                    "checkpoint_every_steps": 10 ** 9, "max_steps": 3_000_000}}
-    if cmod_rate is not None:
-        cfg["dem"].update(control="cmod", cmod_rate_m_s=cmod_rate,
-                          servo_max_velocity_m_s=velocity)
     cfg_path = work / f"sim_{tag}.yaml"
     cfg_path.write_text(yaml.safe_dump(cfg))
     sim = work / f"sim_{tag}.h5"
@@ -83,17 +101,16 @@ def run(work, velocity, threads, stop_fraction, tag, dt_safety=0.8, cmod_rate=No
         broken = h5["series/broken_bonds"][()]
         particles = int(h5["particles/x0"].shape[0])
         attrs = dict(h5.attrs)
-    k = int(np.argmax(P))
-    return {"stiffness_rule": stiffness_rule,
-            "control": "cmod" if cmod_rate is not None else "velocity",
-            "cmod_rate_m_s": cmod_rate, "velocity_m_s": velocity, "dt_safety": dt_safety,
+        k = int(np.argmax(P))
+        zones = break_zones(h5, k)
+    return {"stiffness_rule": stiffness_rule, "velocity_m_s": velocity, "dt_safety": dt_safety,
             "threads": threads, "wall_s": wall,
             "particles": particles, "dt_s": float(attrs["dt"]),
             "steps": int(attrs["particle_steps"]) // max(particles, 1),
             "particle_steps_per_s": float(attrs["particle_steps"]) / wall,
             "P_max_N": float(P[k]), "v_peak_mm": 1e3 * float(v[k]),
             "broken_at_peak": int(broken[k]), "P_end_over_P_max": float(P[-1] / P[k]),
-            "quasi_static_flag": bool(attrs.get("quasi_static", True))}
+            "quasi_static_flag": bool(attrs.get("quasi_static", True)), "break_zones": zones}
 
 
 def main():
@@ -106,14 +123,20 @@ def main():
     ap.add_argument("--dt-safety", type=float, default=0.8,
                     help="dem.dt_safety; another value changes the round-off path, not the "
                          "physics: the scatter of P_max at a fixed rate")
-    ap.add_argument("--cmod-rate", type=float, default=None,
-                    help="CMOD control at this CMOD rate (m/s), the top speed capped at "
-                         "--velocity (both halved for the half run); default: velocity control")
     ap.add_argument("--stiffness-rule", choices=["pair", "yade"], default="pair",
                     help="material.stiffness_rule (yade: YADE's harmonic rule, under which a "
                          "loader 10x stiffer than the matrix gives a contact of about 2 E r)")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--zones", nargs="+", metavar="SIM", help="print break_zones of sim files")
     args = ap.parse_args()
+    if args.zones:
+        import h5py
+
+        for path in args.zones:
+            with h5py.File(path) as h5:
+                k = int(np.argmax(h5["series/P"][()]))
+                print(path, json.dumps(break_zones(h5, k)))
+        return
     logging.basicConfig(level=logging.WARNING)
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
@@ -127,12 +150,11 @@ def main():
     out = {}
     if args.only in ("full", "both"):
         out["full"] = run(work, args.velocity, args.threads, args.stop_fraction, "full",
-                          args.dt_safety, args.cmod_rate, args.stiffness_rule)
+                          args.dt_safety, args.stiffness_rule)
         print(json.dumps(out["full"]), flush=True)
     if args.only in ("half", "both"):
         out["half"] = run(work, args.velocity / 2, args.threads, args.stop_fraction, "half",
-                          args.dt_safety, args.cmod_rate / 2 if args.cmod_rate else None,
-                          args.stiffness_rule)
+                          args.dt_safety, args.stiffness_rule)
         print(json.dumps(out["half"]), flush=True)
     if "full" in out and "half" in out:
         out["P_max_change_halved"] = out["half"]["P_max_N"] / out["full"]["P_max_N"] - 1
