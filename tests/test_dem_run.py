@@ -5,6 +5,7 @@ import signal
 import subprocess
 import sys
 import time
+from types import SimpleNamespace
 
 import h5py
 import numba
@@ -14,7 +15,7 @@ import yaml
 
 from ctdem.cli import main
 from ctdem.config import validate_config
-from ctdem.dem.run import checkpoint_path, run_scene
+from ctdem.dem.run import STOP_HOLD_ROWS, _stop, checkpoint_path, run_scene
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc, write_specimen
 
@@ -172,3 +173,26 @@ def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
     assert np.max(np.abs(cmod[sel] - 0.002 * t[sel])) < 0.25 * 0.002 * t[k]
     # after it the crack runs ahead of the target: the servo stops pushing or backs off
     assert np.min(np.diff(v[k:])) <= 0.0
+
+
+def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS):
+    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm."""
+    state = SimpleNamespace(step=1000, scene=SimpleNamespace(cmod_left=np.array([0])))
+    rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0)
+    dem = {"max_steps": 10 ** 9, "max_displacement_mm": None, "max_cmod_mm": None,
+           "stop_fraction": 0.8}
+    row = {"v_top": 1e-3 * v_top_mm, "cmod": 1e-3 * cmod_mm, "P": P, "broken_bonds": 900}
+    return [_stop(state, rec, row, dem) for _ in range(rows)]
+
+
+def test_stop_rule_needs_the_crack_open_or_the_top_moved_on():
+    # a loader that lost contact just after the peak (P = 0, CMOD back below its peak
+    # value, the top not yet moved on by its peak displacement) does not end the test
+    assert _stop_rows(0.3, 0.004) == [None] * STOP_HOLD_ROWS
+    # the crack opened at the gauge (CMOD >= 2 x peak): stop after the hold rows
+    assert _stop_rows(0.25, 0.011)[-1].startswith("P below 0.80 P_max")
+    assert _stop_rows(0.25, 0.011)[:-1] == [None] * (STOP_HOLD_ROWS - 1)
+    # a disc that split away from the gauge (CMOD 2 x peak never reached) stops once the
+    # top has moved on by its peak displacement with P still below the fraction
+    assert _stop_rows(0.4, 0.008)[-1].startswith("P below 0.80 P_max")
+    assert _stop_rows(0.4, 0.008, P=90.0) == [None] * STOP_HOLD_ROWS

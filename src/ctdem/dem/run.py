@@ -157,13 +157,13 @@ def _stop(state, rec, row, dem):
         return "displacement limit"
     if dem["max_cmod_mm"] and row["cmod"] >= 1e-3 * dem["max_cmod_mm"]:
         return "CMOD limit"
-    # past the peak means the crack opened: CMOD at least twice its peak value (or, without
-    # a gauge, the top moved on by its peak displacement); a loader that crushed the sphere
-    # under it and lost contact for a while (YADE's rod-loaded discs) does not end the test
+    # past the peak means the crack opened: CMOD at least twice its peak value, or the top
+    # moved on by its peak displacement (a disc that split away from the gauge, or has none);
+    # a loader that crushed the sphere under it and lost contact for a while (YADE's
+    # rod-loaded discs) does not end the test
+    opened = row["v_top"] >= 2.0 * rec.peak_v
     if state.scene.cmod_left.size:
-        opened = row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
-    else:
-        opened = row["v_top"] >= 2.0 * rec.peak_v
+        opened |= row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
     if (rec.p_max > 0 and row["broken_bonds"] > 0 and opened
             and row["P"] < dem["stop_fraction"] * rec.p_max):
         rec.below += 1
