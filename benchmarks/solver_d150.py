@@ -34,9 +34,9 @@ and the change of the mean when the rate is halved, with its standard error.
 
 import argparse
 import concurrent.futures
-import multiprocessing
 import json
 import logging
+import multiprocessing
 import time
 from pathlib import Path
 
