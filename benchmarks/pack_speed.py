@@ -21,8 +21,9 @@ import time
 import numpy as np
 
 from ctdem.config import load_config
-from ctdem.grading import parse_grading
-from ctdem.pack import pack_random, packing_report
+from ctdem.pack.grading import parse_grading
+from ctdem.pack.quality import packing_report
+from ctdem.pack.random import pack_random
 
 PAPER_COUNTS = {74: 10_000, 100: 19_000, 150: 46_000, 290: 173_000}
 
@@ -72,7 +73,8 @@ def tile_phase_map(phase, label, n_rows, n_cols):
 def tiled(path, tiles, repeat):
     """Pack a phase map tiled n x n times; print spheres, times and quality."""
     from ctdem.config import defaults
-    from ctdem.pack import pack_phase_map, pixel_domain, read_phases
+    from ctdem.formats.phases import read_phases
+    from ctdem.pack.phasemap import pack_phase_map, pixel_domain
 
     phase, label, pixel = read_phases(path)
     cfg = defaults()

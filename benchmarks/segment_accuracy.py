@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ctdem.phantom import make_phantom
-from ctdem.segment import segment_image
+from ctdem.segment.phantom import make_phantom
+from ctdem.segment.segmentation import segment_image
 
 CASES = [
     ("defaults (noise 0.035, blur 0.8 px, radial bias 0.12, rings 0.03)", {}),

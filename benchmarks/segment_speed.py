@@ -15,12 +15,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 from ctdem.errors import InputError
-from ctdem.imageio import read_image
-from ctdem.phantom import make_phantom, write_phantom
-from ctdem.segment import run_segment, segment_image
+from ctdem.formats.image import read_image
+from ctdem.segment import run_segment
+from ctdem.segment.phantom import make_phantom, write_phantom
+from ctdem.segment.segmentation import segment_image
 
 
 def main():

@@ -37,16 +37,17 @@ import concurrent.futures
 import json
 import logging
 import multiprocessing
+import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import yaml
-
-from ctdem import io
-from ctdem.cli import main as ctdem
-from ctdem.pack import read_phases
 from pack_speed import tile_phase_map  # benchmarks/, the script's own folder
+
+from ctdem.cli import main as ctdem
+from ctdem.formats import hdf5
+from ctdem.formats.phases import read_phases
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -59,7 +60,7 @@ def tiled_phases(src, out, tiles=(3, 4), crop_mm=160.0):
     r0 = (big_phase.shape[0] - side) // 2
     c0 = (big_phase.shape[1] - side) // 2
     crop = np.s_[r0:r0 + side, c0:c0 + side]
-    io.write_h5(out, {"phase": (big_phase[crop].astype(np.uint8), "label"),
+    hdf5.write_h5(out, {"phase": (big_phase[crop].astype(np.uint8), "label"),
                       "aggregate_label": (big_label[crop].astype(np.int32), "label")},
                 attrs={"pixel_size_m": pixel, "tiled_from": str(src),
                        "tiles": list(tiles), "crop_mm": crop_mm})
@@ -210,7 +211,7 @@ def main():
     ap.add_argument("--velocity", type=float, default=0.025, help="top speed (m/s)")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--stop-fraction", type=float, default=0.8)
-    ap.add_argument("--work", default=None, help="default /tmp/d150pl (plates), /tmp/d150ct "
+    ap.add_argument("--work", default=None, help="default $TMPDIR/d150pl (plates), $TMPDIR/d150ct "
                                                   "(rod)")
     ap.add_argument("--only", choices=["full", "half", "both", "none"], default="both")
     ap.add_argument("--dt-safety", type=float, default=0.8,
@@ -236,7 +237,7 @@ def main():
                 print(path, json.dumps(break_zones(h5, k)))
         return
     logging.basicConfig(level=logging.WARNING)
-    work = Path(args.work or {"plates": "/tmp/d150pl", "rod": "/tmp/d150ct"}[args.loading])
+    work = Path(args.work or Path(tempfile.gettempdir()) / {"plates": "d150pl", "rod": "d150ct"}[args.loading])
     work.mkdir(parents=True, exist_ok=True)
     if not (work / "specimen.h5").is_file():
         tiled_phases(ROOT / "results" / "mortar" / "phases.h5", work / "phases.h5")

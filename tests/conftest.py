@@ -1,6 +1,5 @@
 """Shared test setup: run from the repository root so relative sample paths resolve."""
 
-import os
 from pathlib import Path
 
 import pytest

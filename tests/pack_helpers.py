@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ctdem import io
+from ctdem.formats import hdf5
 
 
 def ellipse_map(rows=100, cols=100, pixel_size=0.2e-3, seed=3, n_grains=6, n_voids=2):
@@ -40,6 +40,6 @@ def write_phases(path, phase, label, pixel_size, units="label", drop=None):
     datasets = {"phase": (phase, units), "aggregate_label": (label, units)}
     if drop:
         datasets.pop(drop)
-    io.write_h5(path, datasets, {"pixel_size_m": pixel_size, "pixel_size_is_assumption": False,
+    hdf5.write_h5(path, datasets, {"pixel_size_m": pixel_size, "pixel_size_is_assumption": False,
                                  "source_image": "synthetic", "slice": -1})
     return path

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ctdem.io import write_h5
+from ctdem.formats.hdf5 import write_h5
 
 BAND_FRACTIONS = {"elastic_normal": 0.3, "elastic_shear": 0.3, "friction": 0.5,
                   "kinetic": 0.5, "damping": 0.8, "removed_tensile": 1.0,

@@ -7,7 +7,6 @@ output (``config.yaml``), so any row of the table can be re-run by hand.
 
 from __future__ import annotations
 
-import copy
 import json
 import logging
 import math
@@ -97,7 +96,6 @@ def run_setting(specimen, setting, dem, sim, metrics):
     from ctdem.analysis import analyze_file
     from ctdem.config import load_config
     from ctdem.dem.run import simulate
-
     from ctdem.errors import InputError
 
     sim = Path(sim)

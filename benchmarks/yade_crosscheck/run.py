@@ -1,6 +1,6 @@
 """Cross-check of ctdem's solver against YADE on the same packing (not part of CI).
 
-Reads /work/shared/reference/yade-d07-seed2 (a 50 mm disc of 949 spheres exported from YADE,
+Reads ../shared/reference/yade-d07-seed2 beside the checkout (a 50 mm disc of 949 spheres exported from YADE,
 its bonds and YADE's P-v curve), runs it with ``stiffness_rule: yade``, ``yade_compat: true``,
 YADE's dt, damping and loading speed, and compares: bond table (u0, kn, ks, strengths), the
 elastic branch, the first local failure and the global peak.  Writes result.json, result.md
@@ -44,6 +44,9 @@ import pandas as pd
 from ctdem.config import validate_config
 from ctdem.dem.run import run_scene
 from ctdem.dem.scene import build_scene, materials_from_config
+
+#: the reference scene in the shared data folder beside the checkout
+REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "yade-d07-seed2"
 
 HERE = Path(__file__).resolve().parent
 CONFIG = {
@@ -191,7 +194,7 @@ def compare_bonds(sim_path, ref):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--reference", default="/work/shared/reference/yade-d07-seed2")
+    parser.add_argument("--reference", default=str(REFERENCE))
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--bonding-step", action="store_true",
                         help="start as the reference run did (YADE's step 0 with unp = 0)")

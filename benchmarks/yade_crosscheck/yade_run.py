@@ -1,6 +1,6 @@
 """Run the reference scene of the YADE cross-check in YADE itself (benchmark tool, not CI).
 
-Builds /work/shared/reference/yade-d07-seed2/specimen.csv in YADE 2023.02a with the settings
+Builds ../shared/reference/yade-d07-seed2/specimen.csv (beside the checkout) in YADE 2023.02a with the settings
 of its README (CohFrictMat E 15 GPa, ks/kn 0.2, 18 deg, T 25 MPa, C 140 MPa, 2600 kg/m3;
 harmonic stiffness; loaders of radius 0.25 m, E = 150 GPa, non-cohesive, prescribed; spheres
 blocked 'zXY'; dt = 0.5 PWaveTimeStep; damping 0.08; top loader at 0.0125 m/s; run -j1).
@@ -18,7 +18,7 @@ real interaction of a sphere within ``--dump-x`` of the axis and ``--dump-y`` be
 loader (un, unp, signed Fn, |Fs|, cohesive, fresh).
 
     yade -n -x -j1 benchmarks/yade_crosscheck/yade_run.py [--bond-by-step] [--reverse-bonds] \
-        --steps 363000 --every 100 --out /tmp/yade_ref
+        --steps 363000 --every 100 --out $TMPDIR/yade_ref
 
 Bearing zones (result.md, section 4; off by default): ``--bearing-mm H`` gives the spheres
 whose centre lies within H of the top or bottom of the disc (``|y| > R - H``, R =
@@ -34,13 +34,15 @@ the end and the first recorded row (steps completed) at which it was broken (-1:
 
     yade -n -x -j1 benchmarks/yade_crosscheck/yade_run.py --bearing-mm 4 --bearing-factor 10 \
         --steps 700000 --stop-fraction 0.3 [--reverse-bonds | --dt-factor 1.000000000001] \
-        --out /tmp/yb/h4f10
+        --out $TMPDIR/yb/h4f10
 """
 
 import argparse
 import csv
 import math
 import sys
+import tempfile
+from pathlib import Path
 
 from yade import O, utils  # noqa: F401  (the yade launcher provides these)
 from yade.wrapper import (Bo1_Sphere_Aabb, CohFrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom6D,
@@ -48,15 +50,18 @@ from yade.wrapper import (Bo1_Sphere_Aabb, CohFrictMat, ForceResetter, Ig2_Spher
                           Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
                           Law2_ScGeom6D_CohFrictPhys_CohesionMoment, NewtonIntegrator, PyRunner)
 
+#: the reference scene in the shared data folder beside the checkout
+REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "yade-d07-seed2"
+
 ap = argparse.ArgumentParser()
-ap.add_argument("--reference", default="/work/shared/reference/yade-d07-seed2")
+ap.add_argument("--reference", default=str(REFERENCE))
 ap.add_argument("--steps", type=int, default=363000)
 ap.add_argument("--every", type=int, default=100)
 ap.add_argument("--dense-until", type=int, default=0, help="record every step up to this")
 ap.add_argument("--dump", default="", help="comma list of step ranges a-b for contact dumps")
 ap.add_argument("--dump-x", type=float, default=0.004, help="|x| window of dumped spheres (m)")
 ap.add_argument("--dump-y", type=float, default=0.004, help="distance below the top (m)")
-ap.add_argument("--out", default="/tmp/yade_ref")
+ap.add_argument("--out", default=str(Path(tempfile.gettempdir()) / "yade_ref"))
 ap.add_argument("--damping", type=float, default=0.08, help="NewtonIntegrator damping")
 ap.add_argument("--bond-by-step", action="store_true",
                 help="make the bonds by running step 0 with unp = 0, then set unp (as the reference)")

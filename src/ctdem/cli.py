@@ -125,7 +125,7 @@ def _add_phantom(subparsers):
 
 
 def _run_phantom(args):
-    from ctdem.phantom import make_phantom, write_phantom
+    from ctdem.segment.phantom import make_phantom, write_phantom
 
     phantom = make_phantom(size_mm=tuple(args.size_mm), pixel_size_mm=args.pixel_size_mm,
                            seed=args.seed, disc=args.disc, noise=args.noise, bias=args.bias,

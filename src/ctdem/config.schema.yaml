@@ -48,7 +48,7 @@ properties:
         maximum: 10000
         default: 15.0
       denoise:
-        description: Denoising filter (median is edge-preserving and fast; see ctdem.segment_filters).
+        description: Denoising filter (median is edge-preserving and fast; see ctdem.segment.filters).
         type: string
         enum: [median, gaussian, bilateral, none]
         default: median

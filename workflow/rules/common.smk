@@ -1,6 +1,6 @@
 # Configuration checks and helpers shared by every rule.
 import ctdem.config
-from ctdem.report import speed_figures
+from ctdem.report.pdf import speed_figures
 
 
 config.update(ctdem.config.validate_config(config, source="config (workflow/schemas/config.schema.yaml)"))

@@ -9,7 +9,6 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
 sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821
 
 import numba  # noqa: E402
-
 from tradelib import run_setting  # noqa: E402
 
 numba.set_num_threads(1)

@@ -18,7 +18,7 @@ import h5py
 import numpy as np
 
 from ctdem.errors import InputError
-from ctdem.io import atomic_path, provenance
+from ctdem.formats.hdf5 import atomic_path, provenance
 
 __all__ = ["write_checkpoint", "read_checkpoint"]
 

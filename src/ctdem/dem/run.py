@@ -31,7 +31,7 @@ from ctdem.dem.record import SERIES, Recorder
 from ctdem.dem.state import PRM, SC, SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
-from ctdem.io import write_h5
+from ctdem.formats.hdf5 import write_h5
 
 __all__ = ["run_scene", "simulate", "checkpoint_path"]
 

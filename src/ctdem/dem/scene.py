@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ctdem.errors import InputError
-from ctdem.io import read_attrs, read_datasets
+from ctdem.formats.hdf5 import read_attrs, read_datasets
 
 __all__ = ["Scene", "Materials", "build_scene", "load_specimen", "materials_from_config",
            "KIND_FREE", "KIND_MEMBER", "KIND_TOP", "KIND_BOTTOM"]

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ctdem.dem.scene import build_scene
-from ctdem.io import write_h5
+from ctdem.formats.hdf5 import write_h5
 
 __all__ = ["lattice_disc", "write_specimen"]
 

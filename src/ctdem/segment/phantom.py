@@ -1,0 +1,341 @@
+"""Synthetic CT slices of concrete with a known truth, to measure the segmentation.
+
+A phantom is drawn on a grid ``supersample`` times finer than its pixels and averaged down,
+so phase boundaries have true partial-volume grey values.  It holds:
+
+- irregular angular aggregates (random star-shaped polygons, 6-11 vertices) of equivalent
+  diameter 2-14 mm, sizes drawn from a power law (many fine, the area in the coarse), placed
+  without overlap; some touch (truth: one label each);
+- bright sand grains of 0.3-1.8 mm (truth: matrix; the size filter must send them there);
+- round macro-voids of 1.3-6 mm (truth: void) and micro-pores of 0.2-0.8 mm (truth: matrix);
+- a textured matrix, then a Gaussian blur (the scanner's point spread), a brightness bias
+  (radial cupping or a planar trend), ring artefacts about the rotation centre and Gaussian
+  noise.
+
+``disc=True`` makes a cylinder's slice: a disc of material with air around it (truth 255).
+The truth is stored like ``phases.h5`` (``/phase``, ``/aggregate_label``) so that the same
+reader and IoU code serve both.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ctdem.errors import InputError
+
+__all__ = ["Phantom", "make_phantom", "write_phantom", "GREY"]
+
+logger = logging.getLogger(__name__)
+
+GREY = {"air": 0.08, "matrix": 0.50, "aggregate": 0.80, "sand": 0.80}
+
+
+@dataclass
+class Phantom:
+    """A synthetic slice and its truth.
+
+    Attributes
+    ----------
+    image : (M, N) ndarray of float32
+        Grey values, about 0 (air) to 1.
+    phase : (M, N) ndarray of uint8
+        Truth: 0 void, 1 matrix, 2 aggregate, 255 outside.
+    aggregate_label : (M, N) ndarray of int32
+        Truth grain labels, 1..N.
+    pixel_size_mm : float
+    n_aggregates : int
+    parameters : dict
+    """
+
+    image: np.ndarray
+    phase: np.ndarray
+    aggregate_label: np.ndarray
+    pixel_size_mm: float
+    n_aggregates: int
+    parameters: dict
+
+
+def _polygon(rng, radius, n_min=6, n_max=11):
+    """Vertices (k, 2) of a random angular star-shaped polygon of mean radius ``radius``."""
+    n = int(rng.integers(n_min, n_max + 1))
+    angles = np.sort(rng.uniform(0, 2 * np.pi, n))
+    angles += np.linspace(0, 2 * np.pi, n, endpoint=False) - angles  # spread them ...
+    angles += rng.uniform(-0.35, 0.35, n) * (2 * np.pi / n)           # ... with jitter
+    radii = radius * rng.uniform(0.7, 1.25, n)
+    aspect = rng.uniform(1.0, 1.8)
+    tilt = rng.uniform(0, np.pi)
+    x = radii * np.cos(angles) * aspect ** 0.5
+    y = radii * np.sin(angles) / aspect ** 0.5
+    c, s = np.cos(tilt), np.sin(tilt)
+    return np.stack([c * x - s * y, s * x + c * y], axis=1)
+
+
+def _disc(radius_px):
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius_px + 1, 2 * radius_px + 1))
+
+
+def _fill(shape, vertices, value, target):
+    pts = np.round(vertices * 16).astype(np.int32)  # 4 fractional bits
+    cv2.fillPoly(target, [pts], value, lineType=cv2.LINE_8, shift=4)
+
+
+def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_fraction=0.38,
+                 sand_fraction=0.08, void_fraction=0.03, pore_fraction=0.01,
+                 blur_px=0.8, noise=0.035, bias=0.12, bias_kind="radial", rings=0.03,
+                 disc=False, supersample=3, dmin_mm=2.0, dmax_mm=14.0,
+                 grading_exponent=2.5) -> Phantom:
+    """Draw a phantom slice.
+
+    Parameters
+    ----------
+    size_mm : (height, width) in mm
+    pixel_size_mm : float
+    seed : int
+    aggregate_fraction, sand_fraction, void_fraction, pore_fraction : float
+        Target area fractions of the specimen (reached as far as random placement allows).
+    blur_px : float
+        Gaussian point-spread sigma in pixels.
+    noise : float
+        Gaussian noise sigma (grey values: air 0.08, matrix 0.5, aggregate 0.8).
+    bias : float
+        Amplitude of the brightness trend (radial: centre darker by this fraction;
+        planar: the difference across the slice).
+    bias_kind : {"radial", "planar"}
+    rings : float
+        Amplitude of the ring artefacts.
+    disc : bool
+        A cylinder's slice: a disc of material (diameter 0.92 of the smaller side) in air.
+    supersample : int
+        Drawing grid refinement per pixel (odd).
+    dmin_mm, dmax_mm : float
+        Aggregate equivalent diameter range.
+    grading_exponent : float
+        Number density of aggregate diameters ~ d^-grading_exponent (2.5: many fine grains,
+        most of the area in the coarse ones, as a Fuller grading gives).
+
+    Returns
+    -------
+    Phantom
+    """
+    if not pixel_size_mm > 0:
+        raise InputError(None, "pixel_size_mm", f"must be positive, got {pixel_size_mm}",
+                         "give --pixel-size-mm P")
+    rng = np.random.default_rng(seed)
+    rows = int(round(size_mm[0] / pixel_size_mm))
+    cols = int(round(size_mm[1] / pixel_size_mm))
+    if min(rows, cols) < 16:
+        raise InputError(None, "size_mm", f"{rows} x {cols} px is too small", "give a larger size")
+    s = int(supersample) | 1
+    fine = s / pixel_size_mm  # fine pixels per mm
+    shape = (rows * s, cols * s)
+    # material codes on the fine grid: 1 matrix, 2 aggregate (by label), 3 sand, 4 macro-void,
+    # 5 micro-pore, 255 outside
+    code = np.ones(shape, np.uint8)
+    label = np.zeros(shape, np.int32)
+    occupied = np.zeros(shape, np.uint8)  # anything placed, for the no-overlap test
+    specimen = np.ones(shape, bool)
+    if disc:
+        rr, cc = np.ogrid[0:shape[0], 0:shape[1]]
+        radius = 0.46 * min(shape)
+        specimen = (rr - shape[0] / 2) ** 2 + (cc - shape[1] / 2) ** 2 <= radius ** 2
+        code[~specimen] = 255
+    area_mm2 = specimen.sum() / fine ** 2
+
+    margin = int(np.ceil(0.5 * fine)) + 1  # the largest gap used below, in fine pixels
+    blocked = {}  # gap (fine px) -> pixels where a new object's interior may not go
+
+    def blocked_by(gap):
+        if gap not in blocked:
+            taken = ((occupied > 0) | ~specimen).astype(np.uint8)
+            blocked[gap] = (cv2.dilate(taken, _disc(gap)) if gap else taken) > 0
+        return blocked[gap]
+
+    def place(diameter_mm, gap_mm, draw_code, lab=0, polygon=True, tries=60):
+        for _ in range(tries):
+            r_fine = 0.5 * diameter_mm * fine
+            if polygon:
+                verts = _polygon(rng, r_fine)
+                # polygon area to equivalent diameter: rescale to the wanted size
+                area = 0.5 * abs(np.dot(verts[:, 0], np.roll(verts[:, 1], 1))
+                                 - np.dot(verts[:, 1], np.roll(verts[:, 0], 1)))
+                verts *= np.sqrt(np.pi * r_fine ** 2 / area)
+            else:
+                t = np.linspace(0, 2 * np.pi, 48, endpoint=False)
+                e = rng.uniform(1.0, 1.25)
+                verts = np.stack([r_fine * e ** 0.5 * np.cos(t), r_fine / e ** 0.5 * np.sin(t)], 1)
+            ext = np.abs(verts).max(axis=0)
+            cy = rng.uniform(ext[1], shape[0] - ext[1]) if shape[0] > 2 * ext[1] else None
+            cx = rng.uniform(ext[0], shape[1] - ext[0]) if shape[1] > 2 * ext[0] else None
+            if cy is None or cx is None:
+                return False
+            verts_abs = verts + [cx, cy]
+            r0, r1 = int(cy - ext[1]) - 2, int(cy + ext[1]) + 3
+            c0, c1 = int(cx - ext[0]) - 2, int(cx + ext[0]) + 3
+            gap = int(np.ceil(gap_mm * fine))
+            box = (slice(max(r0 - margin, 0), r1 + margin), slice(max(c0 - margin, 0), c1 + margin))
+            local = np.zeros((box[0].stop - box[0].start, box[1].stop - box[1].start), np.uint8)
+            _fill(local.shape, verts_abs - [box[1].start, box[0].start], 1, local)
+            if local.shape != occupied[box].shape:
+                continue
+            if blocked_by(gap)[box][local > 0].any():
+                continue
+            for g, mask in blocked.items():  # keep every gap's no-go map up to date
+                mask[box] |= (cv2.dilate(local, _disc(g)) if g else local) > 0
+            inside = local > 0
+            occupied[box][inside] = 1
+            code[box][inside] = draw_code
+            if lab:
+                label[box][inside] = lab
+            return True
+        return False
+
+    # aggregates: Fuller-like grading, largest first
+    n_agg = 0
+    placed_area = 0.0
+    target = aggregate_fraction * area_mm2
+    candidates = []
+    a = 1.0 - grading_exponent  # number density of diameters ~ d^-grading_exponent
+    while sum(np.pi / 4 * d ** 2 for d in candidates) < 1.3 * target:
+        u = rng.uniform()
+        candidates.append((dmin_mm ** a + u * (dmax_mm ** a - dmin_mm ** a)) ** (1.0 / a))
+    for d in sorted(candidates, reverse=True):
+        if placed_area >= target:
+            break
+        gap = 0.0 if rng.uniform() < 0.3 else 0.4  # about a third may touch a neighbour
+        if place(d, gap, 2, lab=n_agg + 1):
+            n_agg += 1
+            placed_area += np.pi / 4 * d ** 2
+    # macro-voids, sand grains, micro-pores in the matrix, kept apart from the grains
+    for fraction, lo, hi, draw_code, polygon, gap in (
+            (void_fraction, 1.3, 6.0, 4, False, 0.5),
+            (sand_fraction, 0.3, 1.8, 3, True, 0.5),
+            (pore_fraction, 0.2, 0.8, 5, False, 0.4)):
+        target = fraction * area_mm2
+        placed = 0.0
+        misses = 0
+        while placed < target and misses < 200:
+            d = rng.uniform(lo, hi)
+            if place(d, gap, draw_code, polygon=polygon, tries=20):
+                placed += np.pi / 4 * d ** 2
+            else:
+                misses += 1
+
+    grey = np.full(shape, GREY["matrix"], np.float32)
+    grey[code == 2] = GREY["aggregate"]
+    grey[code == 3] = GREY["sand"]
+    grey[(code == 4) | (code == 5) | (code == 255)] = GREY["air"]
+    # matrix texture: smooth random field of +-0.02
+    texture = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), 2.0 * s)
+    texture *= 0.02 / max(float(texture.std()), 1e-9)
+    grey[code == 1] += texture[code == 1]
+    # per-grain brightness scatter of aggregates: +-0.02
+    scatter = rng.normal(0, 0.02, n_agg + 1).astype(np.float32)
+    scatter[0] = 0
+    grey += scatter[label]
+    image = grey.reshape(rows, s, cols, s).mean(axis=(1, 3))
+    if blur_px > 0:
+        image = cv2.GaussianBlur(image, (0, 0), blur_px)
+    rr, cc = np.mgrid[0:rows, 0:cols].astype(np.float32)
+    centre = (rows * rng.uniform(0.4, 0.6), cols * rng.uniform(0.4, 0.6))
+    radius = np.hypot(rr - centre[0], cc - centre[1])
+    rmax = float(radius.max())
+    if bias_kind == "radial":
+        factor = 1.0 - bias * (1.0 - (radius / rmax) ** 2)  # cupping: the centre is darker
+    else:
+        angle = rng.uniform(0, 2 * np.pi)
+        ramp = ((cc - cols / 2) * np.cos(angle) + (rr - rows / 2) * np.sin(angle)) / max(rows, cols)
+        factor = 1.0 + bias * ramp
+    image = image * factor.astype(np.float32)
+    if rings > 0:
+        for r_ring in rng.uniform(0.05, 1.0, 12) * rmax:
+            image += np.float32(rings * rng.choice([-1.0, 1.0])) * np.exp(
+                -0.5 * ((radius - r_ring) / 0.7) ** 2).astype(np.float32)
+    image += rng.normal(0, noise, image.shape).astype(np.float32)
+
+    c = s // 2  # the truth is the fine pixel at each pixel's centre
+    fine_code = code[c::s, c::s]
+    phase = np.ones((rows, cols), np.uint8)
+    phase[fine_code == 2] = 2
+    phase[fine_code == 4] = 0
+    phase[fine_code == 255] = 255
+    truth_label = label[c::s, c::s].copy()
+    present = np.unique(truth_label[truth_label > 0])
+    lookup = np.zeros(n_agg + 1, np.int32)
+    lookup[present] = np.arange(1, present.size + 1)
+    truth_label = lookup[truth_label]
+    params = dict(size_mm=list(size_mm), pixel_size_mm=pixel_size_mm, seed=seed,
+                  aggregate_fraction=aggregate_fraction, sand_fraction=sand_fraction,
+                  void_fraction=void_fraction, pore_fraction=pore_fraction, blur_px=blur_px,
+                  noise=noise, bias=bias, bias_kind=bias_kind, rings=rings, disc=disc,
+                  supersample=s, dmin_mm=dmin_mm, dmax_mm=dmax_mm,
+                  grading_exponent=grading_exponent)
+    inside = max(int((phase != 255).sum()), 1)
+    logger.info("phantom %d x %d px: %d aggregates; fractions of the specimen: void %.3f, "
+                "aggregate %.3f", rows, cols, present.size, (phase == 0).sum() / inside,
+                (phase == 2).sum() / inside)
+    return Phantom(image=image.astype(np.float32), phase=phase, aggregate_label=truth_label,
+                   pixel_size_mm=float(pixel_size_mm), n_aggregates=int(present.size),
+                   parameters=params)
+
+
+def write_phantom(phantom: Phantom, image_path, truth_path, dtype: str = "uint16") -> None:
+    """Write the image (TIFF with its pixel size in the resolution tags, or PNG/PGM) and the truth.
+
+    Parameters
+    ----------
+    phantom : Phantom
+    image_path : path-like
+        ``.tif``/``.tiff`` (uint8, uint16 or float32; resolution in pixels per cm),
+        ``.png`` or ``.pgm`` (uint8 or uint16).
+    truth_path : path-like
+        HDF5 with ``/phase``, ``/aggregate_label`` and ``pixel_size_m``, like phases.h5.
+    dtype : {"uint8", "uint16", "float32"}
+    """
+    from ctdem.formats.hdf5 import atomic_path, write_h5
+
+    image_path = Path(image_path)
+    suffix = image_path.suffix.lower()
+    data = np.clip(phantom.image, 0.0, 1.0)
+    if dtype == "uint8":
+        out = np.rint(data * 255).astype(np.uint8)
+    elif dtype == "uint16":
+        out = np.rint(data * 65535).astype(np.uint16)
+    elif dtype == "float32":
+        out = phantom.image.astype(np.float32)
+    else:
+        raise InputError(None, "dtype", f"unknown dtype {dtype!r}", "use uint8, uint16 or float32")
+    with atomic_path(image_path) as tmp:
+        if suffix in (".tif", ".tiff"):
+            import tifffile
+
+            per_cm = 10.0 / phantom.pixel_size_mm
+            tifffile.imwrite(tmp, out, resolution=(per_cm, per_cm), resolutionunit="CENTIMETER")
+        elif suffix == ".pgm":
+            if out.dtype == np.float32:
+                raise InputError(image_path, "dtype", "PGM holds integers only",
+                                 "use uint8 or uint16, or a .tif")
+            maxval = 255 if out.dtype == np.uint8 else 65535
+            header = f"P5\n{out.shape[1]} {out.shape[0]}\n{maxval}\n".encode()
+            body = out.astype(">u2").tobytes() if maxval > 255 else out.tobytes()
+            tmp.write_bytes(header + body)
+        elif suffix == ".png":
+            if out.dtype == np.float32:
+                raise InputError(image_path, "dtype", "PNG holds integers only",
+                                 "use uint8 or uint16, or a .tif")
+            if not cv2.imwrite(str(tmp), out):
+                raise InputError(image_path, None, "could not write the PNG", "check the path")
+        else:
+            raise InputError(image_path, None, f"unknown image format {suffix!r}",
+                             "use .tif, .png or .pgm")
+    write_h5(truth_path,
+             {"phase": (phantom.phase, "label"),
+              "aggregate_label": (phantom.aggregate_label, "label")},
+             attrs={"pixel_size_m": phantom.pixel_size_mm * 1e-3,
+                    "n_aggregates": phantom.n_aggregates,
+                    "source_image": str(image_path)},
+             parameters=phantom.parameters)

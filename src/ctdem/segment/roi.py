@@ -1,0 +1,103 @@
+"""The specimen region of a CT slice: what lies outside it is labelled 255, not void.
+
+Air around a cylinder, the reconstruction's corners and a rebar hole are dark like voids
+but are not part of the material.  ``auto`` takes every dark connected region (below the
+void | matrix threshold) whose equivalent diameter is at least ``outside_min_diameter_mm``
+as outside: macro-voids in concrete are millimetres across, the air around a specimen or a
+rebar hole is centimetres.  A crop of material (no large dark region) is all specimen, so
+the detector never eats material; nor does a large dark patch of matrix (a strong bias on
+a slice without voids): a region counts as air only if its median lies in the lower half
+between the slice's darkest level (0.5th percentile) and the threshold.  ``circle`` and
+``mask`` take the region from the configuration; ``none`` keeps the whole image.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from scipy import ndimage
+
+from ctdem.errors import InputError
+
+__all__ = ["specimen_region"]
+
+logger = logging.getLogger(__name__)
+
+_EIGHT = np.ones((3, 3), bool)
+
+
+def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_threshold: float,
+                    outside_min_diameter_mm: float, circle_mm=None, mask_path=None,
+                    source="config") -> np.ndarray:
+    """Boolean mask of the specimen.
+
+    Parameters
+    ----------
+    image : (M, N) ndarray
+        The denoised grey image.
+    pixel_size_mm : float
+    mode : {"auto", "none", "circle", "mask"}
+    dark_threshold : float
+        Grey value below which a pixel is air or void (``auto``).
+    outside_min_diameter_mm : float
+        Dark regions of at least this equivalent diameter are outside (``auto``).
+    circle_mm : sequence of 3 float, optional
+        ``(x_mm, y_mm, radius_mm)`` of the specimen disc, x to the right and y up from the
+        image's lower-left corner (``circle``).
+    mask_path : path-like, optional
+        An image of the same shape, non-zero inside the specimen (``mask``).
+    source : str
+        Where the settings came from, for error messages.
+
+    Returns
+    -------
+    (M, N) ndarray of bool
+        True inside the specimen.
+    """
+    rows, cols = image.shape
+    if mode == "none":
+        return np.ones(image.shape, bool)
+    if mode == "circle":
+        if circle_mm is None or len(circle_mm) != 3:
+            raise InputError(source, "segment.roi_circle_mm", "roi is 'circle' but no circle given",
+                             "set roi_circle_mm: [x_mm, y_mm, radius_mm]")
+        x0, y0, radius = (float(v) for v in circle_mm)
+        rr, cc = np.mgrid[0:rows, 0:cols]
+        x = (cc + 0.5) * pixel_size_mm
+        y = (rows - rr - 0.5) * pixel_size_mm
+        return (x - x0) ** 2 + (y - y0) ** 2 <= radius ** 2
+    if mode == "mask":
+        from ctdem.formats.image import read_image
+
+        if not mask_path:
+            raise InputError(source, "segment.roi_mask", "roi is 'mask' but no mask file given",
+                             "set roi_mask: path/to/mask.png")
+        mask, _ = read_image(mask_path)
+        if mask.shape != image.shape:
+            raise InputError(mask_path, None, f"mask shape {mask.shape} differs from the image "
+                             f"{image.shape}", "give a mask of the same size as the image")
+        return mask != 0
+    if mode != "auto":
+        raise ValueError(f"unknown roi mode {mode!r}")
+    dark = image < dark_threshold
+    labels, n = ndimage.label(dark, structure=_EIGHT)
+    if n == 0:
+        return np.ones(image.shape, bool)
+    area = np.bincount(labels.ravel())
+    min_area = np.pi / 4.0 * (outside_min_diameter_mm / pixel_size_mm) ** 2
+    outside = area >= min_area
+    outside[0] = False
+    # Air is the darkest thing in the slice: a large region whose median is not in the lower
+    # half between the slice's darkest level and the threshold is dark matrix, not air.
+    candidates = np.flatnonzero(outside)
+    if candidates.size:
+        floor = float(np.percentile(image, 0.5))
+        medians = np.atleast_1d(ndimage.median(image, labels, candidates))
+        outside[candidates[medians > 0.5 * (floor + dark_threshold)]] = False
+    region = ~outside[labels]
+    n_out = int(outside.sum())
+    if n_out:
+        logger.info("specimen region: %d dark region(s) of %.1f %% of the image are outside",
+                    n_out, 100.0 * (~region).mean())
+    return region

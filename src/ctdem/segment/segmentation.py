@@ -1,0 +1,273 @@
+"""The segmentation of a grey slice held in memory: :func:`segment_image` and its steps."""
+
+from __future__ import annotations
+
+import copy
+import functools
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+
+from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
+from ctdem.errors import InputError
+from ctdem.segment.classify import (
+    NoAggregatePeak,
+    clean_mask,
+    dark_threshold,
+    size_filter,
+    thresholds,
+)
+from ctdem.segment.filters import denoise, fit_bias
+from ctdem.segment.roi import specimen_region
+from ctdem.segment.split import split_grains
+
+__all__ = ["Segmentation", "segment_image"]
+
+
+logger = logging.getLogger(__name__)
+
+
+_EIGHT = np.ones((3, 3), bool)
+
+
+@dataclass
+class Segmentation:
+    """The result of :func:`segment_image`.
+
+    Attributes
+    ----------
+    phase : (M, N) ndarray of uint8
+        0 void, 1 matrix, 2 aggregate, 255 outside the specimen.
+    aggregate_label : (M, N) ndarray of int32
+        0 no grain, 1..N one label per aggregate.
+    image : (M, N) ndarray of float32
+        The denoised, bias-corrected grey image (the input's grey scale).
+    thresholds : tuple of float
+        ``(void | matrix, matrix | aggregate)`` in the grey values of ``image``.
+    pixel_size_mm : float
+    histogram : tuple of ndarray
+        ``(counts, edges)`` of the specimen's grey values of ``image``.
+    bias : (M, N) ndarray of float32
+        The trend that was subtracted.
+    parameters : dict
+        The segment configuration used.
+    timings_s : dict
+        Wall time of each step.
+    """
+
+    phase: np.ndarray
+    aggregate_label: np.ndarray
+    image: np.ndarray
+    thresholds: tuple
+    pixel_size_mm: float
+    histogram: tuple
+    bias: np.ndarray
+    parameters: dict
+    timings_s: dict = field(default_factory=dict)
+
+    @property
+    def n_aggregates(self) -> int:
+        """Number of aggregate grains."""
+        return int(self.aggregate_label.max())
+
+
+def _defaults() -> dict:
+    return copy.deepcopy(_schema_defaults())
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_defaults() -> dict:
+    from ctdem.config import defaults
+
+    return defaults()["segment"]
+
+
+def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None = None,
+                  source: str = "image") -> Segmentation:
+    """Segment one 2-D grey slice.
+
+    Parameters
+    ----------
+    image : (M, N) ndarray
+        Grey values, any dtype (8/16-bit, float).
+    pixel_size_mm : float
+        Pixel size in mm.
+    params : dict, optional
+        The ``segment`` section of the configuration (defaults for missing keys).
+    source : str
+        Name of the input, for error messages.
+
+    Returns
+    -------
+    Segmentation
+
+    Raises
+    ------
+    InputError
+        For an empty, constant or non-finite image, a non-positive pixel size, an image
+        smaller than the smallest aggregate, or when no aggregate is found.
+
+    Examples
+    --------
+    >>> from ctdem.segment.phantom import make_phantom
+    >>> ph = make_phantom(size_mm=(30, 30), pixel_size_mm=0.2, seed=1)
+    >>> seg = segment_image(ph.image, 0.2)
+    >>> seg.phase.dtype, seg.n_aggregates > 0
+    (dtype('uint8'), True)
+    """
+    p = {**_defaults(), **(params or {})}
+    image = np.asarray(image)
+    _check_image(image, pixel_size_mm, p, source)
+    timings = {}
+    clock = time.perf_counter()
+
+    def lap(name):
+        nonlocal clock
+        now = time.perf_counter()
+        timings[name] = now - clock
+        clock = now
+
+    den = denoise(image, p["denoise"], p["denoise_size_px"])
+    lap("denoise")
+    try:
+        t_dark = dark_threshold(den.ravel(), p["histogram_bins"], p["threshold_method"])
+    except ValueError as exc:
+        raise InputError(source, None, f"cannot classify: {exc}",
+                         "give an image with void, matrix and aggregate grey levels") from None
+    roi = specimen_region(den, pixel_size_mm, p["roi"], t_dark, p["outside_min_diameter_mm"],
+                          p["roi_circle_mm"], p["roi_mask"], source="config")
+    if roi.sum() < np.pi / 4 * (p["min_aggregate_diameter_mm"] / pixel_size_mm) ** 2:
+        raise InputError(source, "segment.roi", "the specimen region is smaller than one "
+                         "aggregate", "check roi, roi_circle_mm or outside_min_diameter_mm")
+    lap("roi")
+    corrected = den
+    bias = np.zeros(den.shape, np.float32)
+    centre = _centre_px(p["bias_centre_mm"], den.shape, pixel_size_mm)
+    for _ in range(2 if p["bias_correction"] != "none" else 0):
+        (t1, t2), _, _ = _thresholds(corrected[roi], p, source)
+        matrix = roi & (corrected >= t1) & (corrected < t2)
+        bias = fit_bias(den, matrix, p["bias_correction"], p["bias_degree"], centre)
+        corrected = den - bias
+    lap("bias")
+    if p["thresholds"] is not None:
+        t1, t2 = (float(t) for t in p["thresholds"])
+        if not t1 < t2:
+            raise InputError("config", "segment.thresholds", f"{p['thresholds']} is not "
+                             "increasing", "give [void|matrix, matrix|aggregate] with t1 < t2")
+        _, counts, edges = _thresholds(corrected[roi], p, source)
+    else:
+        (t1, t2), counts, edges = _thresholds(corrected[roi], p, source, final=True)
+    lap("thresholds")
+    logger.info("thresholds: void | matrix %.4g, matrix | aggregate %.4g", t1, t2)
+
+    area_px = np.pi / 4.0 / pixel_size_mm ** 2
+    min_void_px = area_px * p["min_void_diameter_mm"] ** 2
+    min_agg_px = area_px * p["min_aggregate_diameter_mm"] ** 2
+    open_px = int(round(p["opening_radius_mm"] / pixel_size_mm))
+
+    void = clean_mask(roi & (corrected < t1), open_px, min_void_px)
+    void = _voids(void & roi, roi, min_void_px)
+    agg = clean_mask(roi & ~void & (corrected >= t2), open_px, min_agg_px) & roi & ~void
+    lap("clean")
+    depth_px = p["split_depth_mm"] / pixel_size_mm if p["split_touching"] else 0.0
+    labels = split_grains(agg, depth_px, min_agg_px)
+    labels = size_filter(labels, min_agg_px)
+    lap("split")
+
+    outside = ~roi | _open_voids(roi & (corrected < t1), roi)
+    phase = np.full(image.shape, PHASE_MATRIX, np.uint8)
+    phase[void] = PHASE_VOID
+    phase[labels > 0] = PHASE_AGGREGATE
+    phase[outside] = PHASE_OUTSIDE
+    labels[outside] = 0
+    labels = size_filter(labels, 1)  # renumber 1..N should a grain have gone outside
+    n = int(labels.max())
+    if n == 0:
+        raise InputError(source, None, "no aggregate found (no bright grain of equivalent "
+                         f"diameter >= {p['min_aggregate_diameter_mm']} mm)",
+                         "check the pixel size, or give thresholds in the config")
+    lap("assemble")
+    logger.info("%d aggregates; fractions of the specimen: void %.3f, matrix %.3f, "
+                "aggregate %.3f", n, *_fractions(phase))
+    return Segmentation(phase=phase, aggregate_label=labels.astype(np.int32),
+                        image=corrected.astype(np.float32), thresholds=(float(t1), float(t2)),
+                        pixel_size_mm=float(pixel_size_mm), histogram=(counts, edges),
+                        bias=bias, parameters=p, timings_s=timings)
+
+
+def _fractions(phase):
+    inside = phase != PHASE_OUTSIDE
+    total = max(int(inside.sum()), 1)
+    return [float((phase == k).sum()) / total for k in (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE)]
+
+
+def _thresholds(values, p, source, final=False):
+    try:
+        return thresholds(values, p["histogram_bins"], p["threshold_method"],
+                          require_peaks=final)
+    except NoAggregatePeak as exc:
+        raise InputError(source, None, f"no aggregate found ({exc})",
+                         "check the image, or give thresholds in the config") from None
+    except ValueError as exc:
+        raise InputError(source, None, f"cannot classify: {exc}",
+                         "give an image with void, matrix and aggregate grey levels") from None
+
+
+def _centre_px(centre_mm, shape, pixel_size_mm):
+    if centre_mm is None:
+        return None
+    x_mm, y_mm = centre_mm
+    return (shape[0] - y_mm / pixel_size_mm - 0.5, x_mm / pixel_size_mm - 0.5)
+
+
+def _voids(void, roi, min_area_px):
+    """Voids of at least ``min_area_px`` that are closed inside the specimen."""
+    labels, n = ndimage.label(void, structure=_EIGHT)
+    if n == 0:
+        return void
+    area = np.bincount(labels.ravel())
+    keep = area >= min_area_px
+    keep[0] = False
+    if not roi.all():
+        rim = ndimage.binary_dilation(~roi, structure=_EIGHT)
+        keep[np.unique(labels[rim])] = False
+    return keep[labels]
+
+
+def _open_voids(dark, roi):
+    """Dark pixels connected to the outside region (surface pits belong to the outside)."""
+    if roi.all():
+        return np.zeros(roi.shape, bool)
+    labels, _ = ndimage.label(dark, structure=_EIGHT)
+    rim = ndimage.binary_dilation(~roi, structure=_EIGHT)
+    touching = np.unique(labels[rim & dark])
+    touching = touching[touching > 0]
+    return np.isin(labels, touching)
+
+
+def _check_image(image, pixel_size_mm, p, source):
+    if image.ndim != 2:
+        raise InputError(source, None, f"expected a 2-D slice, got shape {image.shape}",
+                         "give one slice (--slice K for a stack)")
+    if image.size == 0:
+        raise InputError(source, None, "the image is empty", "give a non-empty image")
+    bad = ~np.isfinite(image)
+    if bad.any():
+        raise InputError(source, None, f"{int(bad.sum())} pixels are NaN or infinite",
+                         "replace or crop them")
+    if image.min() == image.max():
+        raise InputError(source, None, f"the image is constant (all pixels {image.flat[0]})",
+                         "give a CT slice with contrast between phases")
+    if not (isinstance(pixel_size_mm, (int, float, np.floating)) and np.isfinite(pixel_size_mm)
+            and pixel_size_mm > 0):
+        raise InputError(source, "pixel_size_mm", f"must be a positive number, got "
+                         f"{pixel_size_mm!r}", "give --pixel-size-mm P")
+    extent_mm = min(image.shape) * pixel_size_mm
+    if extent_mm < p["min_aggregate_diameter_mm"]:
+        raise InputError(source, None, f"the image ({image.shape[0]} x {image.shape[1]} px, "
+                         f"{extent_mm:.3g} mm across) is smaller than the smallest aggregate "
+                         f"({p['min_aggregate_diameter_mm']} mm)",
+                         "check the pixel size or give a larger image")

@@ -1,0 +1,28 @@
+"""A specimen from a disc centred at (0, 0): its loading bodies and CMOD gauge added."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ctdem.formats.assembly import Assembly
+from ctdem.formats.specimen import Specimen
+from ctdem.specimen.gauge import cmod_gauge
+from ctdem.specimen.loading import add_loading
+
+__all__ = ["make_specimen"]
+
+
+def make_specimen(asm: Assembly, diameter, spec_cfg) -> Specimen:
+    """Loading bodies and gauge for a disc already centred at (0, 0)."""
+    rod = spec_cfg.get("rod_radius_mm")
+    asm, top, bottom = add_loading(
+        asm, diameter, spec_cfg["loading"], rod_radius=1e-3 * rod if rod else None,
+        plate_width=spec_cfg["plate_width_fraction"] * diameter,
+        plate_sphere_radius=0.5e-3 * spec_cfg["plate_sphere_diameter_mm"])
+    gauge = spec_cfg.get("cmod_gauge_mm")
+    left, right, length = cmod_gauge(asm, diameter, spec_cfg["cmod_kind"],
+                                     1e-3 * gauge if gauge else None,
+                                     tuple(1e-3 * np.asarray(spec_cfg["cmod_area_mm"])),
+                                     spec_cfg["cmod_max_fraction"])
+    return Specimen(asm, diameter, top, bottom, spec_cfg["loading"],
+                    spec_cfg["stiffness_factor"], left, right, spec_cfg["cmod_kind"], length)

@@ -1,0 +1,168 @@
+"""The loading bodies of the disc: the paper's stiff rod or plates, placed just touching it; rod seats."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ctdem.codes import PHASE_LOAD
+from ctdem.formats.assembly import Assembly
+from ctdem.specimen.cut import _body_graph, _subset, clean_disc
+
+__all__ = ["add_loading", "rod_contacts", "seat_rods"]
+
+
+def _touching_height(x, y, r, xs, rs, top=True):
+    """Height of a row of spheres (centres xs, radii rs) that just touches the disc."""
+    best = -np.inf
+    sign = 1.0 if top else -1.0
+    for xk, rk in zip(xs, rs):
+        reach = r + rk
+        dx = x - xk
+        near = np.abs(dx) < reach
+        if near.any():
+            h = sign * y[near] + np.sqrt(reach[near] ** 2 - dx[near] ** 2)
+            best = max(best, float(h.max()))
+    return sign * best
+
+
+def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_width=None,
+                plate_sphere_radius=0.5e-3):
+    """Append the loading bodies, each placed so that it just touches the disc.
+
+    Returns
+    -------
+    asm : Assembly
+        With the loading spheres appended (phase 3, cluster -1).
+    top, bottom : (K,) int64 ndarray
+        Their particle ids.
+    """
+    if kind == "rod":
+        rk = np.array([rod_radius if rod_radius else 5.0 * diameter])
+        xs = np.zeros(1)
+    elif kind == "plates":
+        b = plate_width if plate_width else diameter / 6
+        rp = plate_sphere_radius
+        count = max(int(np.ceil((b - 2 * rp) / (2 * rp))) + 1, 1)
+        xs = np.linspace(-b / 2 + rp, b / 2 - rp, count) if count > 1 else np.zeros(1)
+        rk = np.full(xs.size, rp)
+    else:
+        raise ValueError(f"unknown loading kind {kind!r}")
+    y_top = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=True)
+    y_bot = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=False)
+    n = asm.n
+    k = xs.size
+    out = Assembly(np.concatenate([asm.x, xs, xs]),
+                   np.concatenate([asm.y, np.full(k, y_top), np.full(k, y_bot)]),
+                   np.concatenate([asm.r, rk, rk]),
+                   np.concatenate([asm.phase, np.full(2 * k, PHASE_LOAD, np.uint8)]),
+                   np.concatenate([asm.cluster, np.full(2 * k, -1, np.int32)]),
+                   asm.cluster_mass, asm.cluster_inertia, asm.cluster_x, asm.cluster_y,
+                   asm.density, asm.thickness, asm.mass_rule, dict(asm.attrs))
+    return out, np.arange(n, n + k), np.arange(n + k, n + 2 * k)
+
+
+def rod_contacts(asm: Assembly, loaders, gap=1e-9):
+    """Specimen spheres within ``gap`` (m) of any of the loading spheres ``loaders``."""
+    body = np.flatnonzero(asm.phase != PHASE_LOAD)
+    near = np.zeros(body.size, bool)
+    for k in np.atleast_1d(loaders):
+        g = (np.hypot(asm.x[body] - asm.x[k], asm.y[body] - asm.y[k]) - asm.r[body]
+             - asm.r[k])
+        near |= g <= gap
+    return int(np.count_nonzero(near))
+
+
+def _rod_gaps(asm: Assembly, rod_radius, top=True):
+    """Gaps (m) of every sphere to a rod of ``rod_radius`` on the centre line touching the disc."""
+    y_rod = _touching_height(asm.x, asm.y, asm.r, np.zeros(1), np.array([rod_radius]), top)
+    return np.hypot(asm.x, asm.y - y_rod) - asm.r - rod_radius, y_rod
+
+
+def seat_rods(asm: Assembly, rod_radius, spheres=3, gap=20e-6, max_depth=1e-3,
+              half_width=None, min_cluster_members=5, min_bonds=2, min_seat_bonds=3,
+              tolerance=None):
+    """Trim the poles of a disc so that each rod sits on a firm seat of several spheres.
+
+    A rod placed just touching a rough disc touches one sphere, often a small one sticking
+    out on two bonds, and the next spheres lie 0.05-0.4 mm away: the load would go through
+    that sphere until it is crushed into the disc.  At each pole the sphere the rod touches
+    is removed, repeatedly (each time followed by :func:`clean_disc`), and of the states
+    met while the rod sinks by at most ``max_depth`` the one is kept where the rod touches a
+    firm sphere (a cluster member, or a free sphere with ``min_seat_bonds`` bonds and a
+    radius of at least the median free radius: a small sphere's bonds, T min(R)^2, are the
+    weakest of the disc) within
+    ``half_width`` of the centre line and bears on ``spheres`` spheres within that width
+    after the least travel counted from the untrimmed pole (depth trimmed plus the gap of
+    the ``spheres``-th nearest sphere); the search stops when that is at most ``gap``.
+    The untrimmed disc is kept when it is firm and no trimmed state is better.
+
+    Parameters
+    ----------
+    asm : Assembly
+        A cleaned disc without loading bodies.
+    rod_radius : float
+        m.
+    spheres : int
+        Spheres the seat should hold; 1 or less returns the disc unchanged.
+    gap, max_depth : float
+        m, as above.
+    half_width : float, optional
+        m; default D/12 (half the paper's plate width b = D/6), D from the spheres.
+    min_cluster_members, min_bonds, tolerance
+        Passed to :func:`clean_disc`.
+    min_seat_bonds : int
+        Bonds a free sphere needs to be a seat.
+
+    Returns
+    -------
+    disc : Assembly
+    seat : dict
+        Per pole (``top``, ``bottom``): ``removed`` spheres, ``depth_m`` (how far the rod
+        sank), ``travel_m`` (gap of the ``spheres``-th nearest sphere), ``touching``
+        (spheres within ``gap`` of the rod).
+    """
+    if tolerance is None:
+        tolerance = float(asm.attrs.get("bond_tolerance", 0.0))
+    if half_width is None:
+        half_width = float(np.max(np.hypot(asm.x, asm.y) + asm.r)) / 6
+    free = asm.cluster < 0
+    r_median = float(np.median(asm.r[free])) if free.any() else 0.0
+    seat = {}
+    for pole, top in (("top", True), ("bottom", False)):
+        def score(state):
+            g, y_rod = _rod_gaps(state, rod_radius, top)
+            k = int(np.argmin(g))
+            if state.cluster[k] >= 0:
+                firm = True
+            else:
+                _, _, _, i, j = _body_graph(state, tolerance)
+                firm = (int(np.count_nonzero(i == k) + np.count_nonzero(j == k)) >= min_seat_bonds
+                        and state.r[k] >= r_median)
+            firm = firm and abs(state.x[k]) <= half_width
+            near = np.sort(g[np.abs(state.x) <= half_width])
+            travel = float(near[min(max(spheres, 1), near.size) - 1]) if near.size else np.inf
+            return firm, travel, y_rod, k, int(np.count_nonzero(near <= gap))
+
+        firm, travel, y0, k, touching = score(asm)
+        best = (asm, 0, travel if firm else np.inf, 0.0, touching)
+        state, removed = asm, 0
+        while spheres > 1 and best[2] + best[3] > gap:
+            keep = np.ones(state.n, bool)
+            keep[k] = False
+            before = state.n
+            state, _ = clean_disc(_subset(state, keep), min_cluster_members, min_bonds,
+                                  tolerance)
+            removed += before - state.n
+            if state.n == 0:
+                break
+            firm, travel, y_rod, k, touching = score(state)
+            depth = abs(y0 - y_rod)
+            if depth > max_depth:
+                break
+            if firm and travel + depth < best[2] + best[3]:
+                best = (state, removed, travel, depth, touching)
+        asm = best[0]
+        seat[pole] = {"removed": best[1], "depth_m": best[3],
+                      "travel_m": float(best[2]) if np.isfinite(best[2]) else None,
+                      "touching": best[4]}
+    return asm, seat
