@@ -58,3 +58,13 @@ def test_defaults_obey_their_own_bounds():
     assert validate_config(config) == config
     with pytest.raises(InputError, match="dem"):
         validate_config({"dem": {"nonexistent_knob": 1}})
+
+
+@pytest.mark.parametrize("yaml_text, key", [
+    ("dem: {damping: .nan}", "dem.damping"),
+    ("dem: {velocity_m_s: .inf}", "dem.velocity_m_s"),
+    ("specimen: {diameters_mm: [25, -.inf]}", r"specimen.diameters_mm\[1\]"),
+])
+def test_every_number_in_the_config_must_be_finite(yaml_text, key):
+    with pytest.raises(InputError, match=f"d.yaml: {key}: .* is not a finite number"):
+        validate_config(yaml.safe_load(yaml_text), source="d.yaml")

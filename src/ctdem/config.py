@@ -9,6 +9,7 @@ workflow starts and when a ``ctdem <verb> --config FILE`` command starts.
 from __future__ import annotations
 
 import copy
+import math
 from importlib import resources
 from pathlib import Path
 from typing import Mapping
@@ -64,6 +65,7 @@ def validate_config(config: Mapping, source="config") -> dict:
         Naming the first offending key, what is wrong and the allowed values.
     """
     filled = copy.deepcopy(dict(config))
+    _check_finite(filled, source)
     validator = _Validator(load_schema())
     # Two passes: the first fills nested defaults, the second reports errors on the filled tree.
     for _ in validator.iter_errors(filled):
@@ -74,6 +76,18 @@ def validate_config(config: Mapping, source="config") -> dict:
         key = ".".join(str(p) for p in error.absolute_path) or "(top level)"
         raise InputError(source, key, error.message, _fix_hint(error))
     return filled
+
+
+def _check_finite(value, source, key=""):
+    """Refuse NaN and infinity anywhere in a configuration (YAML reads ``.nan``, ``.inf``)."""
+    if isinstance(value, Mapping):
+        for name, item in value.items():
+            _check_finite(item, source, f"{key}.{name}" if key else str(name))
+    elif isinstance(value, (list, tuple)):
+        for index, item in enumerate(value):
+            _check_finite(item, source, f"{key}[{index}]")
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise InputError(source, key, f"{value!r} is not a finite number", "give a finite value")
 
 
 def _fix_hint(error) -> str:
