@@ -27,7 +27,7 @@ from ctdem.config import validate_config
 from ctdem.dem._kernels_integrate import integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import law_scatter
 from ctdem.dem._kernels_step import _reduce_step, _top_velocity
-from ctdem.dem.run import _setup
+from ctdem.dem.driver import _setup
 from ctdem.dem.scene import load_specimen, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 

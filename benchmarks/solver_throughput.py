@@ -28,7 +28,7 @@ import time
 import numba
 
 from ctdem.config import validate_config
-from ctdem.dem.run import _setup
+from ctdem.dem.driver import _setup
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 

@@ -95,7 +95,7 @@ def run_setting(specimen, setting, dem, sim, metrics):
     """``ctdem simulate`` + ``ctdem analyze`` of one setting (config/config.yaml + ``dem``)."""
     from ctdem.analysis import analyze_file
     from ctdem.config import load_config
-    from ctdem.dem.run import simulate
+    from ctdem.dem import run
     from ctdem.errors import InputError
 
     sim = Path(sim)
@@ -103,7 +103,7 @@ def run_setting(specimen, setting, dem, sim, metrics):
     cfg["dem"] = {**cfg.get("dem", {}), **dem}
     cfg_path = _write_config(sim.with_name("config.yaml"), cfg)
     try:
-        simulate(specimen, sim, cfg_path)
+        run(specimen, sim, load_config(cfg_path))
     except InputError as exc:
         # a setting the solver stops (energy residual, instability) is a result of the study:
         # recorded as failed, never a preset

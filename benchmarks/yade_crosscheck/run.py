@@ -42,7 +42,7 @@ import numpy as np
 import pandas as pd
 
 from ctdem.config import validate_config
-from ctdem.dem.run import run_scene
+from ctdem.dem.driver import run_scene
 from ctdem.dem.scene import build_scene, materials_from_config
 
 #: the reference scene in the shared data folder beside the checkout
@@ -78,7 +78,7 @@ def load(ref):
 
 
 def with_bonding_step(setup):
-    """Wrap ``ctdem.dem.run._setup`` to start as the reference run started (see result.md).
+    """Wrap ``ctdem.dem.driver._setup`` to start as the reference run started (see result.md).
 
     The reference made its bonds by running YADE's step 0 with ``setCohesionNow`` and
     ``unp = 0`` (every bond pushes with ``kn * u0`` for one step: a velocity kick), and set
@@ -111,7 +111,7 @@ def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
 
 
 def with_bearing(setup, h_mm, factor, x_mm):
-    """Wrap ``ctdem.dem.run._setup``: F x strength on the bonds of the bearing zones."""
+    """Wrap ``ctdem.dem.driver._setup``: F x strength on the bonds of the bearing zones."""
 
     def wrapped(scene, cfg):
         state = setup(scene, cfg)
@@ -224,12 +224,12 @@ def main():
     CONFIG["dem"]["stop_fraction"] = args.stop_fraction
     scene, cfg = load(ref)
     if args.bearing_mm > 0:
-        import ctdem.dem.run as dem_run
+        import ctdem.dem.driver as dem_run
 
         dem_run._setup = with_bearing(dem_run._setup, args.bearing_mm, args.bearing_factor,
                                       args.bearing_x_mm)
     if args.bonding_step:
-        import ctdem.dem.run as dem_run
+        import ctdem.dem.driver as dem_run
 
         dem_run._setup = with_bonding_step(dem_run._setup)
         # the kick's energy enters without external work: no residual guard in this mode

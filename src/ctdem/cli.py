@@ -250,15 +250,16 @@ def _add_simulate(subparsers):
 
 
 def _run_simulate(args):
-    from ctdem.dem.run import simulate
+    from ctdem.config import load_config
+    from ctdem.dem import run
 
     dem = {}
     if args.preset is not None:
         dem["preset"] = args.preset
     if args.convergence_check:
         dem["guard"] = {"convergence_check": True}
-    simulate(args.specimen, args.output, args.config, resume=args.resume, threads=args.threads,
-             overrides={"dem": dem} if dem else None)
+    config = load_config(args.config, {"dem": dem} if dem else None)
+    run(args.specimen, args.output, config, resume=args.resume, threads=args.threads)
 
 
 @verb

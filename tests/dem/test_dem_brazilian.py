@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from ctdem.config import validate_config
+from ctdem.dem.driver import _setup
 from ctdem.dem.loading import top_displacement
-from ctdem.dem.run import _setup
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.state import SC
 from ctdem.dem.stress import love_weber

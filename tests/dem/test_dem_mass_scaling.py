@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ctdem.config import validate_config
-from ctdem.dem.run import _setup, run_scene
+from ctdem.dem.driver import _setup, run_scene
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.errors import InputError

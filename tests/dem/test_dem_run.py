@@ -15,7 +15,7 @@ import yaml
 
 from ctdem.cli import main
 from ctdem.config import validate_config
-from ctdem.dem.run import STOP_HOLD_ROWS, _stop, checkpoint_path, run_scene
+from ctdem.dem.driver import STOP_HOLD_ROWS, _stop, checkpoint_path, run_scene
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc, write_specimen
 

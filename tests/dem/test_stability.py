@@ -15,9 +15,9 @@ import pytest
 
 from ctdem.config import validate_config
 from ctdem.dem import guard
+from ctdem.dem.driver import _setup, checkpoint_path, run_scene
 from ctdem.dem.energy import ledger
 from ctdem.dem.loading import top_displacement
-from ctdem.dem.run import _setup, checkpoint_path, run_scene
 from ctdem.dem.scene import build_scene, materials_from_config
 from ctdem.dem.state import PRM, SC
 from ctdem.dem.synthetic import lattice_disc

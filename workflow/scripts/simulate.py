@@ -10,8 +10,9 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
 
 import numba  # noqa: E402
 
-from ctdem.dem.run import simulate  # noqa: E402
+from ctdem.config import validate_config  # noqa: E402
+from ctdem.dem import run  # noqa: E402
 
 numba.set_num_threads(min(int(snakemake.threads), numba.config.NUMBA_NUM_THREADS))  # noqa: F821
-simulate(snakemake.input.specimen, snakemake.output.sim,  # noqa: F821
-         config=snakemake.params.config, resume=True)  # noqa: F821
+config = validate_config(dict(snakemake.params.config), source="workflow config")  # noqa: F821
+run(snakemake.input.specimen, snakemake.output.sim, config, resume=True)  # noqa: F821

@@ -1,8 +1,9 @@
 """The DEM solver of ctdem: YADE's cohesive-frictional sphere model in 2D, in Numba.
 
-``ctdem.dem.simulate`` runs a Brazilian test on a specimen file; the modules are
-``scene`` (arrays of a specimen), ``contacts`` (bonds, neighbour list), the law and
-integration kernels, ``timestep``, ``loading``, ``energy`` and ``run`` (the driver).
+:func:`run` (the stage's entry point, ``ctdem simulate``) runs a Brazilian test on a
+specimen file; the modules are ``scene`` (arrays of a specimen), ``contacts`` (bonds,
+neighbour list), the law and integration kernels, ``timestep``, ``loading``, ``energy``,
+``guard`` (checks around a run) and ``driver`` (the run loop).
 """
 
 import os as _os
@@ -23,3 +24,56 @@ from ctdem.dem._kernel_cache import drop_stale as _drop_stale  # noqa: E402
 # the step kernel compiles the law and integration kernels of other files into itself;
 # Numba's cache does not see their edits (ctdem.dem._kernel_cache)
 _drop_stale()
+
+import numba  # noqa: E402
+
+from ctdem.dem import guard as _guard  # noqa: E402
+from ctdem.dem.driver import run_scene  # noqa: E402
+from ctdem.dem.scene import load_specimen  # noqa: E402
+from ctdem.errors import InputError  # noqa: E402
+
+__all__ = ["run"]
+
+
+def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> dict:
+    """``ctdem simulate``: run the Brazilian test of a specimen file and write sim.h5.
+
+    Parameters
+    ----------
+    specimen : path-like
+        Specimen file (docs/file-formats.md).
+    sim : path-like
+        sim.h5 to write; the checkpoint ``<stem>.ckpt.h5`` goes beside it.
+    config : dict
+        The whole validated configuration (:func:`ctdem.config.load_config` or
+        :func:`ctdem.config.validate_config`); ``material`` and ``dem`` are used,
+        ``dem.preset`` and ``dem.guard.convergence_check`` included.
+    resume : bool
+        Continue from the checkpoint beside ``sim`` if present.
+    threads : int, optional
+        Numba threads (default: as set).
+    progress : bool, optional
+        Progress bar on stderr (default: when stderr is a terminal).
+
+    Returns
+    -------
+    dict
+        ``output``, ``steps``, ``p_max``, ``reason``, ``wall_s`` (and ``convergence`` when
+        the convergence check ran).
+
+    Raises
+    ------
+    InputError
+        A bad thread count, specimen or parameter, or a run that became unstable.
+    """
+    if threads is not None:
+        if threads < 1 or threads > numba.config.NUMBA_NUM_THREADS:
+            raise InputError(None, "--threads", f"{threads} threads asked, "
+                             f"{numba.config.NUMBA_NUM_THREADS} available",
+                             f"give 1..{numba.config.NUMBA_NUM_THREADS}")
+        numba.set_num_threads(int(threads))
+    scene = load_specimen(specimen, config["material"])
+    result = run_scene(scene, config, sim, resume=resume, inputs=[specimen], progress=progress)
+    if config["dem"].get("guard", {}).get("convergence_check"):
+        result["convergence"] = _guard.convergence_check(scene, config, sim, inputs=[specimen])
+    return result

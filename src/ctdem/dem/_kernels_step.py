@@ -13,7 +13,7 @@ The step kernels (here, ``_kernels_law`` and ``_kernels_integrate``) compile wit
 ``error_model="numpy"``: a division by zero gives inf or nan, as IEEE arithmetic does,
 instead of a test before every division (about 3 % faster; the same bits for finite
 values).  The run loop stops with a one-line error on non-finite values
-(:mod:`ctdem.dem.run`).
+(:mod:`ctdem.dem.driver`).
 """
 
 from numba import njit, prange

@@ -1,6 +1,6 @@
 """Guards around a run: what is checked before the first step and said after the last.
 
-Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
+Before the run (:func:`before_run`, called by :func:`ctdem.dem.driver.run_scene`):
 
 - **size**: a disc must hold at least ``dem.guard.min_particles_across`` mean specimen
   particle diameters across D and a CMOD gauge sphere on each side, else
@@ -440,8 +440,8 @@ def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> di
     import json
     from pathlib import Path
 
+    from ctdem.dem.driver import run_scene
     from ctdem.dem.presets import apply_preset
-    from ctdem.dem.run import run_scene
 
     output = Path(output)
     cfg = copy.deepcopy(apply_preset(config))

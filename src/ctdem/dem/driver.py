@@ -1,4 +1,4 @@
-"""The driver: a Brazilian test from a scene to sim.h5.
+"""The driver: the run loop of a Brazilian test, from a scene to sim.h5.
 
 ``run_scene`` makes the bonds, picks the time step, then advances the step kernel
 from event to event: a time-series row every ``output_every_steps``, a progress line
@@ -33,7 +33,7 @@ from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import write_h5
 
-__all__ = ["run_scene", "simulate", "checkpoint_path"]
+__all__ = ["run_scene", "checkpoint_path"]
 
 log = logging.getLogger(__name__)
 
@@ -345,46 +345,3 @@ def _write_sim(output, state, rec, config, inputs, params, wall, reason):
         "series/energy_band/band_width_m": 1e-3 * config["dem"]["band_width_mm"],
     })
     write_h5(output, ds, attrs, inputs=inputs, parameters=params)
-
-
-def simulate(specimen, output, config_path=None, *, config=None, resume=False, threads=None,
-             overrides=None) -> dict:
-    """``ctdem simulate``: read a specimen file and the configuration, run, write sim.h5.
-
-    Parameters
-    ----------
-    specimen : path-like
-        Specimen file (docs/file-formats.md).
-    output : path-like
-        sim.h5 to write.
-    config_path : path-like, optional
-        YAML configuration (defaults for every missing key).
-    config : dict, optional
-        A (partial) configuration instead of ``config_path`` (the workflow's sections).
-    resume : bool
-        Continue from ``<output stem>.ckpt.h5`` if present.
-    threads : int, optional
-        Numba threads.
-    overrides : dict, optional
-        Nested config keys replacing the file's.
-    """
-    from ctdem.config import load_config
-    from ctdem.dem.scene import load_specimen
-
-    if threads is not None:
-        if threads < 1 or threads > numba.config.NUMBA_NUM_THREADS:
-            raise InputError(None, "--threads", f"{threads} threads asked, "
-                             f"{numba.config.NUMBA_NUM_THREADS} available",
-                             f"give 1..{numba.config.NUMBA_NUM_THREADS}")
-        numba.set_num_threads(int(threads))
-    if config is not None:
-        from ctdem.config import validate_config
-
-        config = validate_config(dict(config), source="workflow config")
-    else:
-        config = load_config(config_path, overrides)
-    scene = load_specimen(specimen, config["material"])
-    result = run_scene(scene, config, output, resume=resume, inputs=[specimen])
-    if config["dem"].get("guard", {}).get("convergence_check"):
-        result["convergence"] = guard.convergence_check(scene, config, output, inputs=[specimen])
-    return result
