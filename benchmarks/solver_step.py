@@ -27,7 +27,7 @@ from ctdem.config import validate_config
 from ctdem.dem._kernels_integrate import integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import law_scatter
 from ctdem.dem._kernels_step import _reduce_step, _top_velocity
-from ctdem.dem.driver import _setup
+from ctdem.dem.driver import prepare
 from ctdem.dem.scene import load_specimen, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 
@@ -91,7 +91,7 @@ def main():
         scene = lattice_disc(0.15, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02)
     else:
         scene = load_specimen(args.specimen, cfg["material"])
-    st = _setup(scene, cfg)
+    st = prepare(scene, cfg)
     st.run(args.warm)
     walls = []
     for _ in range(args.blocks):

@@ -28,7 +28,7 @@ import time
 import numba
 
 from ctdem.config import validate_config
-from ctdem.dem.driver import _setup
+from ctdem.dem.driver import prepare
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 
@@ -41,7 +41,7 @@ def bench(D, steps, threads, repeat, clusters=0):
                                    "parallel_min_particles": 0 if threads > 1 else 10 ** 9}})
     scene = lattice_disc(D, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02,
                          clusters=clusters)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     state.run(20)
     walls, cpus = [], []
     for _ in range(repeat):

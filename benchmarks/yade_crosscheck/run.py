@@ -44,6 +44,7 @@ import pandas as pd
 from ctdem.config import validate_config
 from ctdem.dem.driver import run_scene
 from ctdem.dem.scene import build_scene, materials_from_config
+from ctdem.dem.state import SC
 
 #: the reference scene in the shared data folder beside the checkout
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "yade-d07-seed2"
@@ -77,8 +78,8 @@ def load(ref):
     return scene, cfg
 
 
-def with_bonding_step(setup):
-    """Wrap ``ctdem.dem.driver._setup`` to start as the reference run started (see result.md).
+def bonding_step(state, cfg):
+    """Start as the reference run started (see result.md): a ``prepared`` hook of run_scene.
 
     The reference made its bonds by running YADE's step 0 with ``setCohesionNow`` and
     ``unp = 0`` (every bond pushes with ``kn * u0`` for one step: a velocity kick), and set
@@ -86,18 +87,11 @@ def with_bonding_step(setup):
     way (``u0 = 0`` on the bonds for one step, the top loader already moving), then restores
     u0.  The step counts as step 1, as in YADE.
     """
-    from ctdem.dem.state import SC
-
-    def wrapped(scene, cfg):
-        state = setup(scene, cfg)
-        u0 = state.inter["u0"].copy()
-        state.inter["u0"][state.inter["bond"] >= 0] = 0.0
-        state.sc[SC["v_top"]] = cfg["dem"]["velocity_m_s"]
-        state.advance(1)
-        state.inter["u0"][:] = u0
-        return state
-
-    return wrapped
+    u0 = state.inter["u0"].copy()
+    state.inter["u0"][state.inter["bond"] >= 0] = 0.0
+    state.sc[SC["v_top"]] = cfg["dem"]["velocity_m_s"]
+    state.advance(1)
+    state.inter["u0"][:] = u0
 
 
 def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
@@ -110,12 +104,11 @@ def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
     return zone[bonds["i"]] & zone[bonds["j"]]
 
 
-def with_bearing(setup, h_mm, factor, x_mm):
-    """Wrap ``ctdem.dem.driver._setup``: F x strength on the bonds of the bearing zones."""
+def bearing(h_mm, factor, x_mm):
+    """A ``prepared`` hook of run_scene: F x strength on the bonds of the bearing zones."""
 
-    def wrapped(scene, cfg):
-        state = setup(scene, cfg)
-        strong = bearing_mask(scene, state.bonds, h_mm, x_mm)
+    def strengthen(state, cfg):
+        strong = bearing_mask(state.scene, state.bonds, h_mm, x_mm)
         state.bonds["tensile_strength"][strong] *= factor
         state.bonds["shear_cohesion"][strong] *= factor
         it = state.inter
@@ -123,9 +116,8 @@ def with_bearing(setup, h_mm, factor, x_mm):
         it["an"][has] = state.bonds["tensile_strength"][it["bond"][has]]
         it["as_"][has] = state.bonds["shear_cohesion"][it["bond"][has]]
         logging.info("bearing zones: %d strong bonds (x%g)", int(strong.sum()), factor)
-        return state
 
-    return wrapped
+    return strengthen
 
 
 def compare_yade_bonds(sim_path, path, ref):
@@ -222,21 +214,23 @@ def main():
     CONFIG["dem"]["dt_s"] *= args.dt_factor
     CONFIG["dem"]["max_displacement_mm"] = args.max_mm
     CONFIG["dem"]["stop_fraction"] = args.stop_fraction
-    scene, cfg = load(ref)
-    if args.bearing_mm > 0:
-        import ctdem.dem.driver as dem_run
-
-        dem_run._setup = with_bearing(dem_run._setup, args.bearing_mm, args.bearing_factor,
-                                      args.bearing_x_mm)
     if args.bonding_step:
-        import ctdem.dem.driver as dem_run
+        # the kick's energy enters without external work: no energy check in this mode
+        CONFIG["dem"]["residual_limit"] = None
+    scene, cfg = load(ref)
+    hooks = []
+    if args.bearing_mm > 0:
+        hooks.append(bearing(args.bearing_mm, args.bearing_factor, args.bearing_x_mm))
+    if args.bonding_step:
+        hooks.append(bonding_step)
 
-        dem_run._setup = with_bonding_step(dem_run._setup)
-        # the kick's energy enters without external work: no residual guard in this mode
-        dem_run._check = lambda *a: None
+    def prepared(state, cfg):
+        for hook in hooks:
+            hook(state, cfg)
+
     out = HERE / f"sim{args.tag}.h5"
     t0 = time.monotonic()
-    res = run_scene(scene, cfg, out)
+    res = run_scene(scene, cfg, out, prepared=prepared)
     wall = time.monotonic() - t0
     import h5py
 

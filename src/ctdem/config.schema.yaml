@@ -616,8 +616,8 @@ properties:
         maximum: 10000
         default: 4.0
       residual_limit:
-        description: Stop (with a checkpoint) when |W - sum of energies| exceeds this fraction of W.
-        type: number
+        description: Stop (with a checkpoint) when |W - sum of energies| exceeds this fraction of W (null - no energy check, as in the YADE cross-check's bonding step).
+        type: [number, "null"]
         exclusiveMinimum: 0
         maximum: 10
         default: 0.1

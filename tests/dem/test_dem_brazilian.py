@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ctdem.config import validate_config
-from ctdem.dem.driver import _setup
+from ctdem.dem.driver import prepare
 from ctdem.dem.loading import top_displacement
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.state import SC
@@ -18,7 +18,7 @@ def _load(velocity, v_end):
     cfg = validate_config({"material": {"matrix_T_MPa": 10000.0, "matrix_C_MPa": 10000.0},
                            "dem": {"control": "velocity", "velocity_m_s": velocity}})
     scene = lattice_disc(D, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02, seed=1)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     v, P = [], []
     while top_displacement(state) < v_end:
         state.run(200)

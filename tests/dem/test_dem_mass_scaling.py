@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ctdem.config import validate_config
-from ctdem.dem.driver import _setup, run_scene
+from ctdem.dem.driver import prepare, run_scene
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.errors import InputError
@@ -24,8 +24,8 @@ def _disc():
 
 def test_masses_inertias_and_dt_scale():
     scene = _disc()
-    base = _setup(scene, validate_config({"dem": FAST}))
-    scaled = _setup(scene, validate_config({"dem": {**FAST, "mass_scaling": 9.0}}))
+    base = prepare(scene, validate_config({"dem": FAST}))
+    scaled = prepare(scene, validate_config({"dem": {**FAST, "mass_scaling": 9.0}}))
     assert np.allclose(scaled.scene.m, 9.0 * scene.m, rtol=1e-15, atol=0)
     assert np.allclose(scaled.scene.inertia, 9.0 * scene.inertia, rtol=1e-15, atol=0)
     assert np.allclose(scaled.scene.cl_m, 9.0 * scene.cl_m, rtol=1e-15, atol=0)

@@ -15,7 +15,8 @@ import pytest
 
 from ctdem.config import validate_config
 from ctdem.dem import guard
-from ctdem.dem.driver import _setup, checkpoint_path, run_scene
+from ctdem.dem.driver import checkpoint_path, prepare, run_scene
+from ctdem.dem.driver import prepare as _setup  # the name in a test another change owns
 from ctdem.dem.energy import ledger
 from ctdem.dem.loading import top_displacement
 from ctdem.dem.scene import build_scene, materials_from_config
@@ -71,7 +72,7 @@ def test_dt_095_critical_stays_bounded_over_1e5_undamped_steps():
 def test_dt_above_critical_is_refused_before_any_output(tmp_path):
     cfg = _cfg(velocity_m_s=0.05)
     scene = _disc(cfg)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     crit = state.dt / cfg["dem"]["dt_safety"]
     out = tmp_path / "sim.h5"
     with pytest.raises(InputError, match="above the critical step"):
@@ -95,7 +96,7 @@ def test_step_that_becomes_unstable_stops_with_checkpoint_in_bounded_steps(tmp_p
     gap, v = 0.3e-3, 0.5
     cfg = _cfg(material, velocity_m_s=v)
     scene = _gapped_disc(cfg, gap)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     crit0 = state.dt / cfg["dem"]["dt_safety"]
     dt = 0.95 * crit0  # stable for the matrix; the 1000x stiffer rod contact is not
     out = tmp_path / "sim.h5"
@@ -123,7 +124,7 @@ def test_damping_0_conserves_energy_of_a_loaded_elastic_disc_to_1e_6():
     # (the on-step energy estimate errs by O(dt^2): 3.6e-6 at 0.8)
     cfg = _cfg(ELASTIC, velocity_m_s=0.02, damping=0.0, dt_safety=0.3)
     scene = lattice_disc(0.008, R, materials_from_config(cfg["material"]), jitter=0.0, seed=0)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     while top_displacement(state) < 4e-6:
         state.run(200)
     state.prm[PRM["velocity"]] = 0.0  # loaders held: no more external work
@@ -203,7 +204,7 @@ def test_step_shrinks_as_sqrt_of_loader_stiffness():
     dts = {}
     for factor in (100.0, 1000.0):
         cfg = _cfg({"loading_stiffness_factor": factor})
-        dts[factor] = _setup(_disc(cfg), cfg).dt
+        dts[factor] = prepare(_disc(cfg), cfg).dt
     # rod contact dominates the sphere under it: dt ~ 1/sqrt(k_rod), within the share of
     # that sphere's own bonds
     assert dts[1000.0] / dts[100.0] == pytest.approx(1 / math.sqrt(10), rel=0.15)
@@ -315,7 +316,7 @@ def test_huge_strength_no_break_and_linear_p_v_at_the_elastic_stiffness(tmp_path
     r2 = 1 - np.sum((P[sel] - fit) ** 2) / np.sum((P[sel] - P[sel].mean()) ** 2)
     assert r2 > 0.998
     # the elastic stiffness: hold the top at two displacements, relax, P/v of the statics
-    state = _setup(scene, _cfg(ELASTIC, velocity_m_s=0.02))
+    state = prepare(scene, _cfg(ELASTIC, velocity_m_s=0.02))
     static = []
     for target in (6e-6, 10e-6):
         while top_displacement(state) < target:
@@ -405,7 +406,7 @@ def test_memory_predicted_before_the_run_bounds_what_it_allocates(D):
     cfg = _cfg()
     scene = _disc(cfg, D=D, clusters=2)
     predicted = guard.predict_memory_bytes(scene.n, n_rows=1, n_clusters=scene.n_clusters)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     state.run(50)
     used = _state_bytes(state)
     arrays = predicted - guard.BASE_BYTES

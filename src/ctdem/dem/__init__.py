@@ -27,7 +27,7 @@ _drop_stale()
 
 import numba  # noqa: E402
 
-from ctdem.dem import guard as _guard  # noqa: E402
+from ctdem.dem.convergence import convergence_check  # noqa: E402
 from ctdem.dem.driver import run_scene  # noqa: E402
 from ctdem.dem.scene import load_specimen  # noqa: E402
 from ctdem.errors import InputError  # noqa: E402
@@ -75,5 +75,5 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> 
     scene = load_specimen(specimen, config["material"])
     result = run_scene(scene, config, sim, resume=resume, inputs=[specimen], progress=progress)
     if config["dem"].get("guard", {}).get("convergence_check"):
-        result["convergence"] = _guard.convergence_check(scene, config, sim, inputs=[specimen])
+        result["convergence"] = convergence_check(scene, config, sim, inputs=[specimen])
     return result

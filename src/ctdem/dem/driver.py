@@ -33,7 +33,7 @@ from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import write_h5
 
-__all__ = ["run_scene", "checkpoint_path"]
+__all__ = ["prepare", "run_scene", "checkpoint_path"]
 
 log = logging.getLogger(__name__)
 
@@ -61,7 +61,27 @@ def _scale_masses(scene, factor):
                                cl_m=scene.cl_m * factor, cl_inertia=scene.cl_inertia * factor)
 
 
-def _setup(scene, config):
+def prepare(scene, config):
+    """The state of a run before its first step: bonds, neighbour list, loading and dt.
+
+    Parameters
+    ----------
+    scene : Scene
+    config : dict
+        The validated configuration, its preset applied (``material`` and ``dem``).
+
+    Returns
+    -------
+    SimState
+        Masses scaled by ``dem.mass_scaling``, the law and loading parameters set, and dt
+        ``dem.dt_s`` or ``dem.dt_safety`` times the critical step.
+
+    Raises
+    ------
+    InputError
+        No loading bodies, no CMOD gauge under CMOD control, a fixed dt above the critical
+        one, or no contact at all.
+    """
     dem, material = config["dem"], config["material"]
     scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
     spec_r = scene.r[scene.kind < 2]
@@ -138,12 +158,15 @@ class _Progress:
 
 
 def _check(state, rec, row, dem):
-    """A reason to stop with an error, or None."""
+    """A reason to stop with an error, or None (no energy check when residual_limit is null)."""
     e = row["energy"]
     if not (np.all(np.isfinite(state.sc)) and math.isfinite(float(np.sum(state.p["x"])))):
         return f"non-finite values at step {state.step}"
     w = e["W"]
-    if rec.p_max > 0 and w > 1e-9 and abs(e["residual"]) > dem["residual_limit"] * w:
+    limit = dem["residual_limit"]
+    if limit is None:
+        return None
+    if rec.p_max > 0 and w > 1e-9 and abs(e["residual"]) > limit * w:
         return (f"energy residual {e['residual']:.3g} J is {abs(e['residual']) / w:.1%} of W at "
                 f"step {state.step}")
     return None
@@ -175,7 +198,7 @@ def _stop(state, rec, row, dem):
 
 
 def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
-              stop_at_step=None) -> dict:
+              stop_at_step=None, prepared=None) -> dict:
     """Run the Brazilian test of ``scene`` and write ``output`` (sim.h5).
 
     Parameters
@@ -193,6 +216,10 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
         Progress bar on stderr (default: when stderr is a terminal).
     stop_at_step : int, optional
         Write a checkpoint and return at this step without writing ``output`` (tests).
+    prepared : callable, optional
+        ``prepared(state, config)``, called on the state :func:`prepare` made (its config,
+        the preset applied) before the rate guard and the first step, to change it in place
+        (the YADE cross-check's bearing zones and bonding step).
 
     Returns
     -------
@@ -210,7 +237,9 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     ckpt = checkpoint_path(output)
     params = {"material": config["material"], "dem": config["dem"]}
     guard_info = guard.before_run(scene, config)  # size, memory, inertial number
-    state = _setup(scene, config)
+    state = prepare(scene, config)
+    if prepared is not None:
+        prepared(state, config)
     config = guard.apply_rate_guard(state, config, guard_info)
     dem = config["dem"]
     rec = Recorder()

@@ -40,7 +40,7 @@ from ctdem.errors import InputError
 
 __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
            "available_memory_bytes", "estimate_steps", "before_run", "annotate",
-           "GuardInfo", "check_size", "apply_rate_guard", "convergence_check"]
+           "GuardInfo", "check_size", "apply_rate_guard"]
 
 log = logging.getLogger(__name__)
 
@@ -409,67 +409,3 @@ def annotate(output, info, scene, config):
                     "energy %.2g of W along the rising branch (median)", attrs["inertial_number"],
                     i_peak, i_max, share_loading)
     return attrs
-
-
-def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> dict:
-    """The quasi-static check: rerun at half the loading rate, report the change in sigma_max.
-
-    The preset (if any) is applied first, then the loading rate (top speed, CMOD rate and
-    the servo's speed limit) is halved and the scene run again into
-    ``<output stem>.half_rate.h5``; ``<output stem>.convergence.json`` gets both strengths
-    and their relative change, and sim.h5 the attributes ``convergence_change_sigma_max`` and
-    ``convergence_ok`` (|change| <= ``tolerance``).
-
-    Parameters
-    ----------
-    scene : Scene
-    config : dict
-        Validated configuration of the first run.
-    output : path-like
-        sim.h5 of the first run (already written).
-    inputs : sequence of path-like
-        Provenance of the rerun.
-    tolerance : float
-        Largest relative change in sigma_max that passes (default 1 %, the accurate preset's).
-
-    Returns
-    -------
-    dict
-        ``sigma_max_MPa``, ``sigma_max_half_rate_MPa``, ``change``, ``ok``, ``half_rate_sim``.
-    """
-    import json
-    from pathlib import Path
-
-    from ctdem.dem.driver import run_scene
-    from ctdem.dem.presets import apply_preset
-
-    output = Path(output)
-    cfg = copy.deepcopy(apply_preset(config))
-    cfg["dem"]["preset"] = None
-    d = cfg["dem"]
-    for key in ("velocity_m_s", "cmod_rate_m_s", "servo_max_velocity_m_s"):
-        d[key] = 0.5 * d[key]
-    d["max_steps"] = 2 * d["max_steps"]
-    d.setdefault("guard", {})["convergence_check"] = False
-    half = output.with_name(output.stem + ".half_rate.h5")
-    run_scene(scene, cfg, half, inputs=inputs)
-    area = math.pi * scene.diameter_m * scene.thickness_m
-    with h5py.File(output, "r") as h5:
-        s1 = 2 * float(h5.attrs["p_max_N"]) / area
-    with h5py.File(half, "r") as h5:
-        s2 = 2 * float(h5.attrs["p_max_N"]) / area
-    change = (s1 - s2) / s2 if s2 > 0 else math.inf
-    result = {"sigma_max_MPa": s1 / 1e6, "sigma_max_half_rate_MPa": s2 / 1e6,
-              "change": change, "tolerance": tolerance, "ok": bool(abs(change) <= tolerance),
-              "half_rate_sim": str(half)}
-    path = output.with_name(output.stem + ".convergence.json")
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=2))
-    tmp.replace(path)
-    with h5py.File(output, "r+") as h5:
-        h5.attrs["convergence_change_sigma_max"] = change
-        h5.attrs["convergence_ok"] = result["ok"]
-    (log.info if result["ok"] else log.warning)(
-        "convergence check: sigma_max %.4g MPa, at half the rate %.4g MPa: change %+.2f %% "
-        "(tolerance %.1f %%)", s1 / 1e6, s2 / 1e6, 100 * change, 100 * tolerance)
-    return result
