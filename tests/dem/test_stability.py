@@ -228,31 +228,26 @@ def test_100x_default_rate_warns_and_the_result_says_not_quasi_static(tmp_path, 
     assert fast["inertial_number"] == pytest.approx(100 * slow["inertial_number"], rel=1e-9)
 
 
-def _series_file(path, kinetic_share):
-    """A sim.h5 with a rising branch of 20 rows and a kinetic share per row."""
+def _series(kinetic_share):
+    """A rising branch of 20 rows and a kinetic share per row: (series, energy)."""
     t = np.linspace(0.0, 1e-3, 21)
     P = np.concatenate([np.linspace(0.0, 100.0, 20), [10.0]])
     W = np.linspace(0.0, 1e-3, 21)
-    with h5py.File(path, "w") as h5:
-        s = h5.create_group("series")
-        s["t"], s["P"], s["v_top"] = t, P, 0.05 * t
-        s["energy/W"], s["energy/kinetic"] = W, kinetic_share * W
-    return path
+    return {"t": t, "P": P, "v_top": 0.05 * t}, {"W": W, "kinetic": kinetic_share * W}
 
 
-def test_quasi_static_is_judged_on_the_rising_branch_not_on_the_breaking_row(tmp_path):
+def test_quasi_static_is_judged_on_the_rising_branch_not_on_the_breaking_row():
     cfg = _cfg(velocity_m_s=0.05)
     scene = _disc(cfg)
     info = guard.before_run(scene, cfg)
     burst = np.full(21, 1e-4)
     burst[19] = 0.03  # the peak row: bonds breaking release 3 % of W as kinetic energy
-    attrs = guard.annotate(_series_file(tmp_path / "burst.h5", burst), info, scene, cfg)
+    attrs = guard.annotate(*_series(burst), info, scene, cfg)
     assert attrs["kinetic_share_peak"] == pytest.approx(0.03)
     assert attrs["kinetic_share_loading"] == pytest.approx(1e-4)
     assert attrs["quasi_static"]
     # inertia all along the rising branch is not quasi-static
-    attrs = guard.annotate(_series_file(tmp_path / "inert.h5", np.full(21, 0.03)), info,
-                           scene, cfg)
+    attrs = guard.annotate(*_series(np.full(21, 0.03)), info, scene, cfg)
     assert not attrs["quasi_static"]
 
 

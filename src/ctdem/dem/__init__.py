@@ -27,7 +27,7 @@ _drop_stale()
 
 import numba  # noqa: E402
 
-from ctdem.dem.convergence import convergence_check  # noqa: E402
+from ctdem.dem.convergence import convergence_attrs, convergence_check  # noqa: E402
 from ctdem.dem.driver import run_scene  # noqa: E402
 from ctdem.dem.scene import load_specimen  # noqa: E402
 from ctdem.errors import InputError  # noqa: E402
@@ -73,7 +73,11 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> 
                              f"give 1..{numba.config.NUMBA_NUM_THREADS}")
         numba.set_num_threads(int(threads))
     scene = load_specimen(specimen, config["material"])
-    result = run_scene(scene, config, sim, resume=resume, inputs=[specimen], progress=progress)
+    convergence = None
     if config["dem"].get("guard", {}).get("convergence_check"):
-        result["convergence"] = convergence_check(scene, config, sim, inputs=[specimen])
-    return result
+        def convergence(first):  # the rerun at half the rate, before sim.h5 is written
+            first["convergence"] = convergence_check(scene, config, first, sim,
+                                                     inputs=[specimen])
+            return convergence_attrs(first["convergence"])
+    return run_scene(scene, config, sim, resume=resume, inputs=[specimen], progress=progress,
+                     more_attrs=convergence)

@@ -13,32 +13,33 @@ import logging
 import math
 from pathlib import Path
 
-import h5py
-
 from ctdem.dem.driver import run_scene
 from ctdem.dem.presets import apply_preset
 
-__all__ = ["convergence_check"]
+__all__ = ["convergence_check", "convergence_attrs"]
 
 log = logging.getLogger(__name__)
 
 
-def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> dict:
+def convergence_check(scene, config, first, output, *, inputs=(), tolerance=0.01) -> dict:
     """The quasi-static check: rerun at half the loading rate, report the change in sigma_max.
 
     The preset (if any) is applied first, then the loading rate (top speed, CMOD rate and
     the servo's speed limit) is halved and the scene run again into
     ``<output stem>.half_rate.h5``; ``<output stem>.convergence.json`` gets both strengths
-    and their relative change, and sim.h5 the attributes ``convergence_change_sigma_max`` and
-    ``convergence_ok`` (|change| <= ``tolerance``).
+    and their relative change; :func:`convergence_attrs` gives the attributes
+    ``convergence_change_sigma_max`` and ``convergence_ok`` (|change| <= ``tolerance``) of
+    the first run's sim.h5.
 
     Parameters
     ----------
     scene : Scene
     config : dict
         Validated configuration of the first run.
+    first : dict
+        The first run's result (:func:`ctdem.dem.driver.run_scene`: ``p_max`` in N).
     output : path-like
-        sim.h5 of the first run (already written).
+        sim.h5 of the first run (the rerun and the JSON go beside it).
     inputs : sequence of path-like
         Provenance of the rerun.
     tolerance : float
@@ -47,7 +48,8 @@ def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> di
     Returns
     -------
     dict
-        ``sigma_max_MPa``, ``sigma_max_half_rate_MPa``, ``change``, ``ok``, ``half_rate_sim``.
+        ``sigma_max_MPa``, ``sigma_max_half_rate_MPa``, ``change``, ``tolerance``, ``ok``,
+        ``half_rate_sim``.
     """
     output = Path(output)
     cfg = copy.deepcopy(apply_preset(config))
@@ -58,12 +60,10 @@ def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> di
     d["max_steps"] = 2 * d["max_steps"]
     d.setdefault("guard", {})["convergence_check"] = False
     half = output.with_name(output.stem + ".half_rate.h5")
-    run_scene(scene, cfg, half, inputs=inputs)
+    second = run_scene(scene, cfg, half, inputs=inputs)
     area = math.pi * scene.diameter_m * scene.thickness_m
-    with h5py.File(output, "r") as h5:
-        s1 = 2 * float(h5.attrs["p_max_N"]) / area
-    with h5py.File(half, "r") as h5:
-        s2 = 2 * float(h5.attrs["p_max_N"]) / area
+    s1 = 2 * float(first["p_max"]) / area
+    s2 = 2 * float(second["p_max"]) / area
     change = (s1 - s2) / s2 if s2 > 0 else math.inf
     result = {"sigma_max_MPa": s1 / 1e6, "sigma_max_half_rate_MPa": s2 / 1e6,
               "change": change, "tolerance": tolerance, "ok": bool(abs(change) <= tolerance),
@@ -72,10 +72,12 @@ def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> di
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(result, indent=2))
     tmp.replace(path)
-    with h5py.File(output, "r+") as h5:
-        h5.attrs["convergence_change_sigma_max"] = change
-        h5.attrs["convergence_ok"] = result["ok"]
     (log.info if result["ok"] else log.warning)(
         "convergence check: sigma_max %.4g MPa, at half the rate %.4g MPa: change %+.2f %% "
         "(tolerance %.1f %%)", s1 / 1e6, s2 / 1e6, 100 * change, 100 * tolerance)
     return result
+
+
+def convergence_attrs(result) -> dict:
+    """The root attributes of the first run's sim.h5 from :func:`convergence_check`'s result."""
+    return {"convergence_change_sigma_max": result["change"], "convergence_ok": result["ok"]}

@@ -27,11 +27,11 @@ from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
 from ctdem.dem.presets import apply_preset
-from ctdem.dem.record import SERIES, Recorder
+from ctdem.dem.record import Recorder
 from ctdem.dem.state import PRM, SC, SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
-from ctdem.formats.hdf5 import write_h5
+from ctdem.formats import sim as sim_format
 
 __all__ = ["prepare", "run_scene", "checkpoint_path"]
 
@@ -198,7 +198,7 @@ def _stop(state, rec, row, dem):
 
 
 def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
-              stop_at_step=None, prepared=None) -> dict:
+              stop_at_step=None, prepared=None, more_attrs=None) -> dict:
     """Run the Brazilian test of ``scene`` and write ``output`` (sim.h5).
 
     Parameters
@@ -220,6 +220,10 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
         ``prepared(state, config)``, called on the state :func:`prepare` made (its config,
         the preset applied) before the rate guard and the first step, to change it in place
         (the YADE cross-check's bearing zones and bonding step).
+    more_attrs : callable, optional
+        ``more_attrs(result) -> dict``: root attributes of sim.h5 computed once the run has
+        ended, before sim.h5 is written (the convergence study); should it raise, sim.h5 is
+        written without them and the error passes on.
 
     Returns
     -------
@@ -313,10 +317,16 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     wall = wall_before + time.monotonic() - t0
     log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
              rec.p_max, wall)
-    _write_sim(output, state, rec, config, inputs, params, wall, reason)
-    guard.annotate(output, guard_info, scene, config)
-    return {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
-            "wall_s": wall}
+    sim = _sim(output, state, rec, config, wall, reason)
+    sim.attrs.update(guard.annotate(sim.series, sim.energy, guard_info, scene, config))
+    result = {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
+              "wall_s": wall}
+    try:
+        if more_attrs is not None:
+            sim.attrs.update(more_attrs(result))
+    finally:  # sim.h5 is written once, whatever more_attrs did
+        sim_format.write_sim(output, sim, inputs=inputs, parameters=params)
+    return result
 
 
 def _canon(params):
@@ -325,52 +335,28 @@ def _canon(params):
     return json.dumps(params, sort_keys=True)
 
 
-def _write_sim(output, state, rec, config, inputs, params, wall, reason):
+def _sim(output, state, rec, config, wall, reason):
+    """The run as a :class:`~ctdem.formats.sim.Sim`, in memory (the guard's attrs to come)."""
     scene = state.scene
-    ds = {}
-    units = {"step": "1", "t": "s", "dt": "s", "v_top": "m", "P": "N", "P_bottom": "N",
-             "cmod": "m", "broken_bonds": "1", "coordination": "1"}
-    for name in SERIES:
-        arr = np.asarray(rec.rows[name])
-        if name in ("matrix_tension", "matrix_shear", "itz_tension", "itz_shear"):
-            ds[f"series/broken/{name}"] = (arr.astype(np.int64), "1")
-        elif name in ("step", "broken_bonds"):
-            ds[f"series/{name}"] = (arr.astype(np.int64), "1")
-        else:
-            ds[f"series/{name}"] = (arr.astype(np.float64), units[name])
-    for region, group in (("whole", "energy"), ("band", "energy_band"), ("rest", "energy_rest")):
-        for term in TERMS:
-            ds[f"series/{group}/{term}"] = (np.asarray(rec.energy[region][term]), "J")
-    b = state.bonds
-    for name, units_ in (("i", "1"), ("j", "1"), ("kind", "label"), ("u0", "m"), ("kn", "N/m"),
-                         ("ks", "N/m"), ("tensile_strength", "N"), ("shear_cohesion", "N"),
-                         ("break_step", "1"), ("break_mode", "label")):
-        ds[f"bonds/{name}"] = (b[name], units_)
-    ds["particles/x0"] = (scene.x, "m")
-    ds["particles/y0"] = (scene.y, "m")
-    ds["particles/r"] = (scene.r, "m")
-    ds["particles/phase"] = (scene.phase, "label")
-    ds["particles/cluster"] = (scene.cluster.astype(np.int32), "label")
-    snap_units = {"x": "m", "y": "m", "theta": "rad", "ux": "m", "uy": "m", "bond_state": "label",
-                  "contact_i": "1", "contact_j": "1", "fn": "N", "fs_x": "N", "fs_y": "N",
-                  "contact_bonded": "1"}
-    attrs = {}
-    for name, snap in rec.finish(state).items():
-        for key, value in snap.items():
-            if key == "attrs":
-                for a, v in value.items():
-                    attrs[f"snapshots/{name}/{a}"] = v
-            else:
-                arr = value.astype(np.uint8) if key == "bond_state" else value
-                ds[f"snapshots/{name}/{key}"] = (arr, snap_units[key])
+    series = {f.name: np.asarray(rec.rows[f.name]) for f in sim_format.SERIES}
+    broken = {f.name: np.asarray(rec.rows[f.name]) for f in sim_format.BROKEN}
+    energy = {region: {term: np.asarray(rec.energy[region][term]) for term in TERMS}
+              for region in ("whole", "band", "rest")}
+    particles = {"x0": scene.x, "y0": scene.y, "r": scene.r, "phase": scene.phase,
+                 "cluster": scene.cluster}
+    snapshots = {name: sim_format.Snapshot(name, snap["attrs"], {k: v for k, v in snap.items()
+                                                      if k != "attrs"})
+                 for name, snap in rec.finish(state).items()}
     spec = int(np.count_nonzero(scene.kind < 2))
-    attrs.update({
+    attrs = {
         "dt": state.dt, "particle_steps": spec * state.step, "wall_s": wall,
         "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,
         "loading_kind": scene.loading_kind, "control": config["dem"]["control"],
-        "stop_reason": reason or "", "p_max_N": rec.p_max, "yade_compat": config["dem"]["yade_compat"],
+        "stop_reason": reason or "", "p_max_N": rec.p_max,
+        "yade_compat": config["dem"]["yade_compat"],
         "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
-        "series/energy_band/band_width_m": 1e-3 * config["dem"]["band_width_mm"],
-    })
-    write_h5(output, ds, attrs, inputs=inputs, parameters=params)
+    }
+    return sim_format.Sim(Path(output), attrs, series, broken, energy["whole"], energy["band"],
+               energy["rest"], 1e-3 * config["dem"]["band_width_mm"], dict(state.bonds),
+               particles, snapshots)

@@ -19,11 +19,11 @@ Before the run (:func:`before_run`, called by :func:`ctdem.dem.driver.run_scene`
   inertial-number limit: then the run is refused), so a very slow rate still finishes
   (switched on by ``dem.guard.rate_guard``; off, the run is only warned about).
 
-After the run (:func:`annotate`): ``inertial_number``, ``inertial_number_peak`` (from the
-measured top speed before the peak), ``kinetic_share_loading`` (median kinetic energy over
-external work along the rising branch), ``kinetic_share_peak`` (the same at the peak row),
-``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes`` are written as
-attributes of sim.h5, so the result itself says whether it is quasi-static.
+After the run (:func:`annotate`, from the series in memory): ``inertial_number``,
+``inertial_number_peak`` (from the measured top speed before the peak),
+``kinetic_share_loading`` (median kinetic energy over external work along the rising branch), ``kinetic_share_peak`` (the same at the peak row),
+``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes``, which the driver
+writes as attributes of sim.h5, so the result itself says whether it is quasi-static.
 """
 
 from __future__ import annotations
@@ -33,7 +33,6 @@ import logging
 import math
 import os
 
-import h5py
 import numpy as np
 
 from ctdem.errors import InputError
@@ -354,8 +353,8 @@ def apply_rate_guard(state, config, info):
     return config
 
 
-def annotate(output, info, scene, config):
-    """Write the guard's attributes into sim.h5 and return them.
+def annotate(series, energy, info, scene, config):
+    """The guard's attributes of sim.h5, from the run's series (nothing is written).
 
     ``inertial_number_peak`` is computed from the mean top speed over the rows before the
     peak, ``kinetic_share_loading`` = the median of kinetic energy / W over the rows up to
@@ -366,8 +365,10 @@ def annotate(output, info, scene, config):
 
     Parameters
     ----------
-    output : path-like
-        sim.h5, already written.
+    series : dict of str to (K,) ndarray
+        ``t`` (s), ``P`` (N), ``v_top`` (m) of the output rows.
+    energy : dict of str to (K,) ndarray
+        ``W`` and ``kinetic`` (J) of the whole specimen at the same rows.
     info : GuardInfo
         From :func:`before_run` (and :func:`apply_rate_guard`).
     scene : Scene
@@ -377,33 +378,31 @@ def annotate(output, info, scene, config):
     Returns
     -------
     dict
-        The attributes written.
+        The attributes: ``inertial_number``, ``inertial_number_peak``,
+        ``kinetic_share_loading``, ``kinetic_share_peak``, ``quasi_static``,
+        ``rate_guard_factor``, ``memory_predicted_bytes``.
     """
     dem, material = config["dem"], config["material"]
-    with h5py.File(output, "r+") as h5:
-        s = h5["series"]
-        P = s["P"][()]
-        t = s["t"][()]
-        v = s["v_top"][()]
-        ipk = int(np.argmax(P)) if P.size else 0
-        rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
-            else _rate(dem)
-        i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
-        W = s["energy/W"][:ipk + 1]
-        ke = s["energy/kinetic"][:ipk + 1]
-        share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
-        loading = W > 0
-        share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
-        i_max = info.get("max_inertial_number", math.inf)
-        qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
-                  and share_loading <= KINETIC_SHARE_LIMIT)
-        attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
-                 "inertial_number_peak": i_peak, "kinetic_share_loading": share_loading,
-                 "kinetic_share_peak": share,
-                 "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
-                 "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
-        for key, value in attrs.items():
-            h5.attrs[key] = value
+    P = np.asarray(series["P"], dtype=np.float64)
+    t = np.asarray(series["t"], dtype=np.float64)
+    v = np.asarray(series["v_top"], dtype=np.float64)
+    ipk = int(np.argmax(P)) if P.size else 0
+    rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
+        else _rate(dem)
+    i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
+    W = np.asarray(energy["W"], dtype=np.float64)[:ipk + 1]
+    ke = np.asarray(energy["kinetic"], dtype=np.float64)[:ipk + 1]
+    share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
+    loading = W > 0
+    share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
+    i_max = info.get("max_inertial_number", math.inf)
+    qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
+              and share_loading <= KINETIC_SHARE_LIMIT)
+    attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
+             "inertial_number_peak": i_peak, "kinetic_share_loading": share_loading,
+             "kinetic_share_peak": share,
+             "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
+             "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
     if not qs:
         log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
                     "energy %.2g of W along the rising branch (median)", attrs["inertial_number"],
