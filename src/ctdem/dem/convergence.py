@@ -51,6 +51,10 @@ def convergence_check(scene, config, first, output, *, inputs=(), tolerance=0.01
         ``sigma_max_MPa``, ``sigma_max_half_rate_MPa``, ``change``, ``tolerance``, ``ok``,
         ``half_rate_sim``.
     """
+    # sigma = 2P/(pi D L) is defined once, in the analysis; imported here, where it is
+    # used, so that importing the solver does not load the analysis package
+    from ctdem.analysis.strength import nominal_stress
+
     output = Path(output)
     cfg = copy.deepcopy(apply_preset(config))
     cfg["dem"]["preset"] = None
@@ -61,9 +65,8 @@ def convergence_check(scene, config, first, output, *, inputs=(), tolerance=0.01
     d.setdefault("guard", {})["convergence_check"] = False
     half = output.with_name(output.stem + ".half_rate.h5")
     second = run_scene(scene, cfg, half, inputs=inputs)
-    area = math.pi * scene.diameter_m * scene.thickness_m
-    s1 = 2 * float(first["p_max"]) / area
-    s2 = 2 * float(second["p_max"]) / area
+    s1, s2 = (float(nominal_stress(float(run["p_max"]), scene.diameter_m, scene.thickness_m))
+              for run in (first, second))
     change = (s1 - s2) / s2 if s2 > 0 else math.inf
     result = {"sigma_max_MPa": s1 / 1e6, "sigma_max_half_rate_MPa": s2 / 1e6,
               "change": change, "tolerance": tolerance, "ok": bool(abs(change) <= tolerance),
