@@ -26,7 +26,8 @@ import yaml
 from ctdem.config import validate_config
 from ctdem.dem._kernels_integrate import integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import law_scatter
-from ctdem.dem._kernels_step import _reduce_step, _top_velocity
+from ctdem.dem._kernels_loading import top_velocity
+from ctdem.dem._kernels_step import _reduce_step
 from ctdem.dem.driver import prepare
 from ctdem.dem.scene import load_specimen, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
@@ -49,7 +50,7 @@ def split_step(st, nsteps):
                     s.r, st.bonds["break_step"], st.bonds["break_mode"], dt, step, prm[1],
                     prm[8] != 0.0, st.acc, p["fx"], p["fy"], p["tq"])
         t1 = time.perf_counter()
-        v = _top_velocity(sc, prm, p["x"], s.cmod_left, s.cmod_right, dt)
+        v = top_velocity(sc, prm, p["x"], s.cmod_left, s.cmod_right, dt)
         t2 = time.perf_counter()
         integrate_gathered(st.acc.shape[0], s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"],
                            p["w"], s.m, s.inertia, p["fx"], p["fy"], p["tq"], p["xref"],

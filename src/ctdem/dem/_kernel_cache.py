@@ -16,7 +16,8 @@ from pathlib import Path
 __all__ = ["drop_stale"]
 
 #: the kernel modules that compile each other's functions into themselves
-MODULES = ("_kernels_contacts", "_kernels_integrate", "_kernels_law", "_kernels_step")
+MODULES = ("_kernels_contacts", "_kernels_integrate", "_kernels_law", "_kernels_loading",
+           "_kernels_step")
 STAMP = "kernels.sha256"
 
 

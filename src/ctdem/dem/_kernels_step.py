@@ -20,39 +20,9 @@ from numba import njit, prange
 
 from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import _law_chunk, law_scatter
+from ctdem.dem._kernels_loading import top_velocity
 
 __all__ = ["advance", "advance_parallel"]
-
-
-@njit(cache=True, error_model="numpy")
-def _top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
-    """The loading control: the top body's downward speed for this step.
-
-    Stores the gauge's CMOD in ``sc[19]`` and the speed in ``sc[2]``; CMOD control
-    (``prm[2] == 1``) is a proportional servo on CMOD(t) = rate t, clipped to +-``prm[6]``.
-    """
-    nl = cmod_left.shape[0]
-    nr = cmod_right.shape[0]
-    cmod = 0.0
-    if nl > 0 and nr > 0:
-        sl = 0.0
-        for e in range(nl):
-            sl += x[cmod_left[e]]
-        sr = 0.0
-        for e in range(nr):
-            sr += x[cmod_right[e]]
-        cmod = sr / nr - sl / nl - prm[10]
-    sc[19] = cmod
-    if int(prm[2]) == 1:
-        v = prm[5] * (prm[4] * (sc[0] + dt) - cmod)
-        if v > prm[6]:
-            v = prm[6]
-        elif v < -prm[6]:
-            v = -prm[6]
-    else:
-        v = prm[3]
-    sc[2] = v
-    return v
 
 
 @njit(cache=True, error_model="numpy")
@@ -122,7 +92,7 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
                     fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
                     b_mode, dt, step, band_half, yade_compat, acc, fx, fy, tq)
-        v = _top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
+        v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                            xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
@@ -161,7 +131,7 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
                        fsy, cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy,
                        w, r, b_step, b_mode, dt, step, band_half, yade_compat, acc, False,
                        slot_fx, slot_fy, slot_tq)
-        v = _top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
+        v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
             _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
                              x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,

@@ -14,7 +14,8 @@ Before the run (:func:`before_run`, called by :func:`ctdem.dem.driver.run_scene`
   ``dem.guard.max_inertial_number`` a warning is logged and the result is marked not
   quasi-static;
 - **rate guard**: the number of steps the test will take is estimated from the strain at
-  the peak of a disc of this material (``u_peak ~ PEAK_STRAIN_FACTOR D T / E``) and the rate;
+  the peak of a disc of this material (``u_peak ~ peak_strain_factor D T / E``, per control:
+  :data:`ctdem.dem.controls.CONTROLS`) and the rate;
   when it exceeds ``dem.max_steps`` the rate is raised until the test fits (never beyond the
   inertial-number limit: then the run is refused), so a very slow rate still finishes
   (switched on by ``dem.guard.rate_guard``; off, the run is only warned about).
@@ -35,6 +36,7 @@ import os
 
 import numpy as np
 
+from ctdem.dem.controls import CONTROLS, nominal_rate
 from ctdem.errors import InputError
 
 __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
@@ -43,12 +45,6 @@ __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
 
 log = logging.getLogger(__name__)
 
-#: The peak displacement of the top body (velocity control) or the CMOD at the peak (CMOD
-#: control) over ``D T / E_matrix``: upper bounds, used only to size the rate guard. Measured
-#: (velocity control): v_peak/D = 0.6-11.8 T/E, v_end/D = 0.6-12.1 T/E and CMOD_end/D up to
-#: 10 T/E on the lattice discs of the tests, the CT D25 disc and the random D40 discs of
-#: benchmarks/trade (BENCHMARKS.md "trade").
-PEAK_STRAIN_FACTOR = {"velocity": 5.0, "cmod": 4.0}
 #: A whole test (to the stop criterion) over the displacement to the peak, an upper bound.
 END_OVER_PEAK = 3.0
 #: The rate guard aims at this fraction of dem.max_steps less (room for the estimate).
@@ -85,10 +81,6 @@ class GuardInfo(dict):
 
 def _guard(dem):
     return dem.get("guard") or {}
-
-
-def _rate(dem):
-    return dem["velocity_m_s"] if dem["control"] == "velocity" else dem["cmod_rate_m_s"]
 
 
 def _spec(scene):
@@ -128,7 +120,7 @@ def inertial_number(rate_m_s, diameter_m, d_mean_m, density_kg_m3, strength_pa) 
 def _scene_inertial(scene, dem, material, rate=None):
     spec = _spec(scene)
     d_mean = 2.0 * float(np.mean(scene.r[spec]))
-    rate = _rate(dem) if rate is None else rate
+    rate = nominal_rate(dem) if rate is None else rate
     # mass scaling multiplies the density, hence the inertia the number measures
     rho = material["density_kg_m3"] * float(dem.get("mass_scaling", 1.0))
     return inertial_number(rate, _diameter(scene), d_mean, rho, material["matrix_T_MPa"] * 1e6)
@@ -214,11 +206,12 @@ def available_memory_bytes() -> int:
 def estimate_steps(scene, dem, material, dt, rate=None) -> float:
     """Steps a test will take at most (to the stop criterion), from the peak strain.
 
-    ``steps = END_OVER_PEAK * PEAK_STRAIN_FACTOR[control] * D * T / E / (rate * dt)``.
+    ``steps = END_OVER_PEAK * peak_strain_factor * D * T / E / (rate * dt)``, the factor of
+    the control (:data:`ctdem.dem.controls.CONTROLS`).
     """
-    rate = _rate(dem) if rate is None else rate
+    rate = nominal_rate(dem) if rate is None else rate
     strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
-    u_peak = PEAK_STRAIN_FACTOR[dem["control"]] * _diameter(scene) * strain
+    u_peak = CONTROLS[dem["control"]].peak_strain_factor * _diameter(scene) * strain
     return END_OVER_PEAK * u_peak / (rate * dt)
 
 
@@ -338,7 +331,7 @@ def apply_rate_guard(state, config, info):
                                  f"{i_max:g}", "raise dem.max_steps")
             config = copy.deepcopy(config)
             d = config["dem"]
-            key = "velocity_m_s" if d["control"] == "velocity" else "cmod_rate_m_s"
+            key = CONTROLS[d["control"]].rate_key
             d[key] = d[key] * factor
             d["servo_max_velocity_m_s"] = max(d["servo_max_velocity_m_s"],
                                               dem["servo_max_velocity_m_s"] * factor)
@@ -388,7 +381,7 @@ def annotate(series, energy, info, scene, config):
     v = np.asarray(series["v_top"], dtype=np.float64)
     ipk = int(np.argmax(P)) if P.size else 0
     rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
-        else _rate(dem)
+        else nominal_rate(dem)
     i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
     W = np.asarray(energy["W"], dtype=np.float64)[:ipk + 1]
     ke = np.asarray(energy["kinetic"], dtype=np.float64)[:ipk + 1]

@@ -1,6 +1,7 @@
 """Loading of the Brazilian test: the top body moves, the bottom one is fixed.
 
-Two controls (the servo itself runs inside the step kernel, once per step):
+The controls of :data:`ctdem.dem.controls.CONTROLS` (the servo itself runs inside the
+step kernel, ``_kernels_loading``, once per step):
 
 - ``velocity``: the top body moves down at ``velocity_m_s``.
 - ``cmod``: the top body's downward speed is ``gain (cmod_rate t - CMOD)``, clipped to
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ctdem.dem.controls import CONTROLS
 from ctdem.dem.state import PRM
 from ctdem.errors import InputError
 
@@ -29,12 +31,12 @@ def configure(state, dem: dict) -> None:
     if scene.top.size == 0 or scene.bottom.size == 0:
         raise InputError(scene.source, "/loading/top", "no loading bodies",
                          "cut the specimen with loading bodies (ctdem cut / import)")
-    control = dem["control"]
-    if control == "cmod" and (scene.cmod_left.size == 0 or scene.cmod_right.size == 0):
+    control = CONTROLS[dem["control"]]
+    if control.needs_gauge and (scene.cmod_left.size == 0 or scene.cmod_right.size == 0):
         raise InputError(scene.source, "/cmod/left", "no CMOD gauge for CMOD control",
                          "add /cmod/{left,right} or set dem.control: velocity")
     prm = state.prm
-    prm[PRM["control"]] = 1.0 if control == "cmod" else 0.0
+    prm[PRM["control"]] = float(control.kernel_id)
     prm[PRM["velocity"]] = dem["velocity_m_s"]
     prm[PRM["cmod_rate"]] = dem["cmod_rate_m_s"]
     prm[PRM["cmod_gain"]] = dem["cmod_gain_per_s"]
