@@ -238,94 +238,143 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     """
     config = apply_preset(config)
     output = Path(output)
-    ckpt = checkpoint_path(output)
     params = {"material": config["material"], "dem": config["dem"]}
+    state, config, guard_info = _prepare_run(scene, config, prepared)
+    run = _Run(state, config["dem"], params, checkpoint_path(output), inputs)
+    if resume:
+        _resume(run)
+    bar = _Progress(run.dem, sys.stderr.isatty() if progress is None else progress)
+    run.t0 = time.monotonic()
+    try:
+        reason = _loop(run, bar, stop_at_step)
+    except KeyboardInterrupt:
+        run.save()
+        raise
+    if reason is None:
+        return {"output": None, "steps": state.step, "p_max": run.rec.p_max,
+                "reason": "stop_at_step", "wall_s": time.monotonic() - run.t0}
+    if bar.enabled:
+        sys.stderr.write("\n")
+    return _finish(run, output, config, reason, guard_info, more_attrs)
+
+
+class _Run:
+    """A run in progress: its state, recorder, checkpoint and wall clock."""
+
+    def __init__(self, state, dem, params, ckpt, inputs):
+        self.state = state
+        self.dem = dem
+        self.params = params
+        self.ckpt = ckpt
+        self.inputs = inputs
+        self.rec = Recorder()
+        self.wall_before = 0.0  # wall time of the runs before a resume
+        self.t0 = time.monotonic()
+
+    def wall(self) -> float:
+        return self.wall_before + time.monotonic() - self.t0
+
+    def save(self):
+        extra = {"parameters": _canon(self.params), "n": self.state.scene.n,
+                 "wall_s": self.wall()}
+        write_checkpoint(self.ckpt, self.state, self.rec, extra, self.inputs, self.params)
+
+
+def _prepare_run(scene, config, prepared):
+    """Guard checks, the prepared state, the hook, the rate guard: (state, config, info)."""
     guard_info = guard.before_run(scene, config)  # size, memory, inertial number
     state = prepare(scene, config)
     if prepared is not None:
         prepared(state, config)
     config = guard.apply_rate_guard(state, config, guard_info)
-    dem = config["dem"]
-    rec = Recorder()
-    wall_before = 0.0
-    if resume and ckpt.is_file():
-        extra = read_checkpoint(ckpt, state, rec)
-        if extra.get("parameters") != _canon(params) or extra.get("n") != scene.n:
-            raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
-                             "another specimen", "delete it or run without --resume")
-        wall_before = extra["wall_s"]
-        log.info("resumed from %s at step %d", ckpt, state.step)
-    elif resume:
+    return state, config, guard_info
+
+
+def _resume(run):
+    """Continue from the checkpoint if there is one (same parameters and specimen)."""
+    ckpt = run.ckpt
+    if not ckpt.is_file():
         log.info("no checkpoint %s: starting from step 0", ckpt)
-    bar = _Progress(dem, sys.stderr.isatty() if progress is None else progress)
-    t0 = time.monotonic()
+        return
+    extra = read_checkpoint(ckpt, run.state, run.rec)
+    if extra.get("parameters") != _canon(run.params) or extra.get("n") != run.state.scene.n:
+        raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
+                         "another specimen", "delete it or run without --resume")
+    run.wall_before = extra["wall_s"]
+    log.info("resumed from %s at step %d", ckpt, run.state.step)
 
-    def save():
-        extra = {"parameters": _canon(params), "n": scene.n,
-                 "wall_s": wall_before + time.monotonic() - t0}
-        write_checkpoint(ckpt, state, rec, extra, inputs, params)
 
+def _loop(run, bar, stop_at_step):
+    """Advance from event to event until a stop reason (None: stopped at ``stop_at_step``).
+
+    Events: a row every ``output_every_steps`` (checked, then the stop rule), a progress
+    line every ``progress_every_steps``, a checkpoint every ``checkpoint_every_steps``.
+    """
+    state, rec, dem, ckpt = run.state, run.rec, run.dem, run.ckpt
     if state.step == 0 and not rec.rows["step"]:
         rec.record(state)
     reason = None
     every = {"out": dem["output_every_steps"], "prog": dem["progress_every_steps"],
              "ckpt": dem["checkpoint_every_steps"]}
-    try:
-        while reason is None:
-            step = state.step
-            target = min((step // e + 1) * e for e in every.values())
-            target = min(target, dem["max_steps"])
-            if stop_at_step is not None:
-                target = min(target, stop_at_step)
-            _, rebuilt = state.advance(target - step)
-            if rebuilt:
-                problem = _reestimate(state, dem, "dem.dt_s")
-                if problem:
-                    save()
-                    raise InputError(None, "dem.dt_s", problem + f"; checkpoint {ckpt}",
-                                     "lower dem.dt_s (or leave it null)")
-            step = state.step
-            if step % every["out"] == 0 or step >= dem["max_steps"]:
-                row = rec.record(state)
-                problem = _check(state, rec, row, dem)
-                if problem:
-                    save()
-                    raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
-                                     "lower dem.dt_safety or the loading rate")
-                reason = _stop(state, rec, row, dem)
-                wall = wall_before + time.monotonic() - t0
-                bar.bar(state, rec, row, wall)
-                if step % every["prog"] == 0 or reason:
-                    e = row["energy"]
-                    res = e["residual"] / e["W"] if e["W"] > 0 else 0.0
-                    log.info("step %d t %.5g s v %.5g mm P %.5g N CMOD %.5g mm broken %d "
-                             "dt %.4g residual %.3g%% wall %.0f s", step, state.t,
-                             1e3 * row["v_top"], row["P"], 1e3 * row["cmod"],
-                             row["broken_bonds"], state.dt, 100 * res, wall)
-            if step % every["ckpt"] == 0 and reason is None:
-                save()
-            if stop_at_step is not None and step >= stop_at_step and reason is None:
-                save()
-                return {"output": None, "steps": step, "p_max": rec.p_max,
-                        "reason": "stop_at_step", "wall_s": time.monotonic() - t0}
-    except KeyboardInterrupt:
-        save()
-        raise
-    if bar.enabled:
-        sys.stderr.write("\n")
-    save()
-    wall = wall_before + time.monotonic() - t0
+    while reason is None:
+        step = state.step
+        target = min((step // e + 1) * e for e in every.values())
+        target = min(target, dem["max_steps"])
+        if stop_at_step is not None:
+            target = min(target, stop_at_step)
+        _, rebuilt = state.advance(target - step)
+        if rebuilt:
+            problem = _reestimate(state, dem, "dem.dt_s")
+            if problem:
+                run.save()
+                raise InputError(None, "dem.dt_s", problem + f"; checkpoint {ckpt}",
+                                 "lower dem.dt_s (or leave it null)")
+        step = state.step
+        if step % every["out"] == 0 or step >= dem["max_steps"]:
+            row = rec.record(state)
+            problem = _check(state, rec, row, dem)
+            if problem:
+                run.save()
+                raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
+                                 "lower dem.dt_safety or the loading rate")
+            reason = _stop(state, rec, row, dem)
+            wall = run.wall()
+            bar.bar(state, rec, row, wall)
+            if step % every["prog"] == 0 or reason:
+                _log_row(state, row, wall)
+        if step % every["ckpt"] == 0 and reason is None:
+            run.save()
+        if stop_at_step is not None and step >= stop_at_step and reason is None:
+            run.save()
+            return None
+    return reason
+
+
+def _log_row(state, row, wall):
+    e = row["energy"]
+    res = e["residual"] / e["W"] if e["W"] > 0 else 0.0
+    log.info("step %d t %.5g s v %.5g mm P %.5g N CMOD %.5g mm broken %d "
+             "dt %.4g residual %.3g%% wall %.0f s", state.step, state.t,
+             1e3 * row["v_top"], row["P"], 1e3 * row["cmod"],
+             row["broken_bonds"], state.dt, 100 * res, wall)
+
+
+def _finish(run, output, config, reason, guard_info, more_attrs):
+    """The last checkpoint, the guard's attributes and the one write of sim.h5."""
+    state, rec = run.state, run.rec
+    run.save()
+    wall = run.wall()
     log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
              rec.p_max, wall)
     sim = _sim(output, state, rec, config, wall, reason)
-    sim.attrs.update(guard.annotate(sim.series, sim.energy, guard_info, scene, config))
+    sim.attrs.update(guard.annotate(sim.series, sim.energy, guard_info, state.scene, config))
     result = {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
               "wall_s": wall}
     try:
         if more_attrs is not None:
             sim.attrs.update(more_attrs(result))
     finally:  # sim.h5 is written once, whatever more_attrs did
-        sim_format.write_sim(output, sim, inputs=inputs, parameters=params)
+        sim_format.write_sim(output, sim, inputs=run.inputs, parameters=run.params)
     return result
 
 
