@@ -15,9 +15,10 @@ import pytest
 
 from ctdem.config import validate_config
 from ctdem.dem import guard
+from ctdem.dem.driver import checkpoint_path, prepare, run_scene
+from ctdem.dem.driver import prepare as _setup  # the name in a test another change owns
 from ctdem.dem.energy import ledger
 from ctdem.dem.loading import top_displacement
-from ctdem.dem.run import _setup, checkpoint_path, run_scene
 from ctdem.dem.scene import build_scene, materials_from_config
 from ctdem.dem.state import PRM, SC
 from ctdem.dem.synthetic import lattice_disc
@@ -71,7 +72,7 @@ def test_dt_095_critical_stays_bounded_over_1e5_undamped_steps():
 def test_dt_above_critical_is_refused_before_any_output(tmp_path):
     cfg = _cfg(velocity_m_s=0.05)
     scene = _disc(cfg)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     crit = state.dt / cfg["dem"]["dt_safety"]
     out = tmp_path / "sim.h5"
     with pytest.raises(InputError, match="above the critical step"):
@@ -95,7 +96,7 @@ def test_step_that_becomes_unstable_stops_with_checkpoint_in_bounded_steps(tmp_p
     gap, v = 0.3e-3, 0.5
     cfg = _cfg(material, velocity_m_s=v)
     scene = _gapped_disc(cfg, gap)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     crit0 = state.dt / cfg["dem"]["dt_safety"]
     dt = 0.95 * crit0  # stable for the matrix; the 1000x stiffer rod contact is not
     out = tmp_path / "sim.h5"
@@ -123,7 +124,7 @@ def test_damping_0_conserves_energy_of_a_loaded_elastic_disc_to_1e_6():
     # (the on-step energy estimate errs by O(dt^2): 3.6e-6 at 0.8)
     cfg = _cfg(ELASTIC, velocity_m_s=0.02, damping=0.0, dt_safety=0.3)
     scene = lattice_disc(0.008, R, materials_from_config(cfg["material"]), jitter=0.0, seed=0)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     while top_displacement(state) < 4e-6:
         state.run(200)
     state.prm[PRM["velocity"]] = 0.0  # loaders held: no more external work
@@ -203,7 +204,7 @@ def test_step_shrinks_as_sqrt_of_loader_stiffness():
     dts = {}
     for factor in (100.0, 1000.0):
         cfg = _cfg({"loading_stiffness_factor": factor})
-        dts[factor] = _setup(_disc(cfg), cfg).dt
+        dts[factor] = prepare(_disc(cfg), cfg).dt
     # rod contact dominates the sphere under it: dt ~ 1/sqrt(k_rod), within the share of
     # that sphere's own bonds
     assert dts[1000.0] / dts[100.0] == pytest.approx(1 / math.sqrt(10), rel=0.15)
@@ -227,31 +228,26 @@ def test_100x_default_rate_warns_and_the_result_says_not_quasi_static(tmp_path, 
     assert fast["inertial_number"] == pytest.approx(100 * slow["inertial_number"], rel=1e-9)
 
 
-def _series_file(path, kinetic_share):
-    """A sim.h5 with a rising branch of 20 rows and a kinetic share per row."""
+def _series(kinetic_share):
+    """A rising branch of 20 rows and a kinetic share per row: (series, energy)."""
     t = np.linspace(0.0, 1e-3, 21)
     P = np.concatenate([np.linspace(0.0, 100.0, 20), [10.0]])
     W = np.linspace(0.0, 1e-3, 21)
-    with h5py.File(path, "w") as h5:
-        s = h5.create_group("series")
-        s["t"], s["P"], s["v_top"] = t, P, 0.05 * t
-        s["energy/W"], s["energy/kinetic"] = W, kinetic_share * W
-    return path
+    return {"t": t, "P": P, "v_top": 0.05 * t}, {"W": W, "kinetic": kinetic_share * W}
 
 
-def test_quasi_static_is_judged_on_the_rising_branch_not_on_the_breaking_row(tmp_path):
+def test_quasi_static_is_judged_on_the_rising_branch_not_on_the_breaking_row():
     cfg = _cfg(velocity_m_s=0.05)
     scene = _disc(cfg)
     info = guard.before_run(scene, cfg)
     burst = np.full(21, 1e-4)
     burst[19] = 0.03  # the peak row: bonds breaking release 3 % of W as kinetic energy
-    attrs = guard.annotate(_series_file(tmp_path / "burst.h5", burst), info, scene, cfg)
+    attrs = guard.annotate(*_series(burst), info, scene, cfg)
     assert attrs["kinetic_share_peak"] == pytest.approx(0.03)
     assert attrs["kinetic_share_loading"] == pytest.approx(1e-4)
     assert attrs["quasi_static"]
     # inertia all along the rising branch is not quasi-static
-    attrs = guard.annotate(_series_file(tmp_path / "inert.h5", np.full(21, 0.03)), info,
-                           scene, cfg)
+    attrs = guard.annotate(*_series(np.full(21, 0.03)), info, scene, cfg)
     assert not attrs["quasi_static"]
 
 
@@ -315,7 +311,7 @@ def test_huge_strength_no_break_and_linear_p_v_at_the_elastic_stiffness(tmp_path
     r2 = 1 - np.sum((P[sel] - fit) ** 2) / np.sum((P[sel] - P[sel].mean()) ** 2)
     assert r2 > 0.998
     # the elastic stiffness: hold the top at two displacements, relax, P/v of the statics
-    state = _setup(scene, _cfg(ELASTIC, velocity_m_s=0.02))
+    state = prepare(scene, _cfg(ELASTIC, velocity_m_s=0.02))
     static = []
     for target in (6e-6, 10e-6):
         while top_displacement(state) < target:
@@ -405,7 +401,7 @@ def test_memory_predicted_before_the_run_bounds_what_it_allocates(D):
     cfg = _cfg()
     scene = _disc(cfg, D=D, clusters=2)
     predicted = guard.predict_memory_bytes(scene.n, n_rows=1, n_clusters=scene.n_clusters)
-    state = _setup(scene, cfg)
+    state = prepare(scene, cfg)
     state.run(50)
     used = _state_bytes(state)
     arrays = predicted - guard.BASE_BYTES

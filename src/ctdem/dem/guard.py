@@ -1,6 +1,6 @@
 """Guards around a run: what is checked before the first step and said after the last.
 
-Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
+Before the run (:func:`before_run`, called by :func:`ctdem.dem.driver.run_scene`):
 
 - **size**: a disc must hold at least ``dem.guard.min_particles_across`` mean specimen
   particle diameters across D and a CMOD gauge sphere on each side, else
@@ -14,16 +14,17 @@ Before the run (:func:`before_run`, called by :func:`ctdem.dem.run.run_scene`):
   ``dem.guard.max_inertial_number`` a warning is logged and the result is marked not
   quasi-static;
 - **rate guard**: the number of steps the test will take is estimated from the strain at
-  the peak of a disc of this material (``u_peak ~ PEAK_STRAIN_FACTOR D T / E``) and the rate;
+  the peak of a disc of this material (``u_peak ~ peak_strain_factor D T / E``, per control:
+  :data:`ctdem.dem.controls.CONTROLS`) and the rate;
   when it exceeds ``dem.max_steps`` the rate is raised until the test fits (never beyond the
   inertial-number limit: then the run is refused), so a very slow rate still finishes
   (switched on by ``dem.guard.rate_guard``; off, the run is only warned about).
 
-After the run (:func:`annotate`): ``inertial_number``, ``inertial_number_peak`` (from the
-measured top speed before the peak), ``kinetic_share_loading`` (median kinetic energy over
-external work along the rising branch), ``kinetic_share_peak`` (the same at the peak row),
-``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes`` are written as
-attributes of sim.h5, so the result itself says whether it is quasi-static.
+After the run (:func:`annotate`, from the series in memory): ``inertial_number``,
+``inertial_number_peak`` (from the measured top speed before the peak),
+``kinetic_share_loading`` (median kinetic energy over external work along the rising branch), ``kinetic_share_peak`` (the same at the peak row),
+``quasi_static``, ``rate_guard_factor`` and ``memory_predicted_bytes``, which the driver
+writes as attributes of sim.h5, so the result itself says whether it is quasi-static.
 """
 
 from __future__ import annotations
@@ -33,23 +34,17 @@ import logging
 import math
 import os
 
-import h5py
 import numpy as np
 
+from ctdem.dem.controls import CONTROLS, nominal_rate
 from ctdem.errors import InputError
 
 __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
            "available_memory_bytes", "estimate_steps", "before_run", "annotate",
-           "GuardInfo", "check_size", "apply_rate_guard", "convergence_check"]
+           "GuardInfo", "check_size", "apply_rate_guard"]
 
 log = logging.getLogger(__name__)
 
-#: The peak displacement of the top body (velocity control) or the CMOD at the peak (CMOD
-#: control) over ``D T / E_matrix``: upper bounds, used only to size the rate guard. Measured
-#: (velocity control): v_peak/D = 0.6-11.8 T/E, v_end/D = 0.6-12.1 T/E and CMOD_end/D up to
-#: 10 T/E on the lattice discs of the tests, the CT D25 disc and the random D40 discs of
-#: benchmarks/trade (BENCHMARKS.md "trade").
-PEAK_STRAIN_FACTOR = {"velocity": 5.0, "cmod": 4.0}
 #: A whole test (to the stop criterion) over the displacement to the peak, an upper bound.
 END_OVER_PEAK = 3.0
 #: The rate guard aims at this fraction of dem.max_steps less (room for the estimate).
@@ -86,10 +81,6 @@ class GuardInfo(dict):
 
 def _guard(dem):
     return dem.get("guard") or {}
-
-
-def _rate(dem):
-    return dem["velocity_m_s"] if dem["control"] == "velocity" else dem["cmod_rate_m_s"]
 
 
 def _spec(scene):
@@ -129,7 +120,7 @@ def inertial_number(rate_m_s, diameter_m, d_mean_m, density_kg_m3, strength_pa) 
 def _scene_inertial(scene, dem, material, rate=None):
     spec = _spec(scene)
     d_mean = 2.0 * float(np.mean(scene.r[spec]))
-    rate = _rate(dem) if rate is None else rate
+    rate = nominal_rate(dem) if rate is None else rate
     # mass scaling multiplies the density, hence the inertia the number measures
     rho = material["density_kg_m3"] * float(dem.get("mass_scaling", 1.0))
     return inertial_number(rate, _diameter(scene), d_mean, rho, material["matrix_T_MPa"] * 1e6)
@@ -215,11 +206,12 @@ def available_memory_bytes() -> int:
 def estimate_steps(scene, dem, material, dt, rate=None) -> float:
     """Steps a test will take at most (to the stop criterion), from the peak strain.
 
-    ``steps = END_OVER_PEAK * PEAK_STRAIN_FACTOR[control] * D * T / E / (rate * dt)``.
+    ``steps = END_OVER_PEAK * peak_strain_factor * D * T / E / (rate * dt)``, the factor of
+    the control (:data:`ctdem.dem.controls.CONTROLS`).
     """
-    rate = _rate(dem) if rate is None else rate
+    rate = nominal_rate(dem) if rate is None else rate
     strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
-    u_peak = PEAK_STRAIN_FACTOR[dem["control"]] * _diameter(scene) * strain
+    u_peak = CONTROLS[dem["control"]].peak_strain_factor * _diameter(scene) * strain
     return END_OVER_PEAK * u_peak / (rate * dt)
 
 
@@ -339,7 +331,7 @@ def apply_rate_guard(state, config, info):
                                  f"{i_max:g}", "raise dem.max_steps")
             config = copy.deepcopy(config)
             d = config["dem"]
-            key = "velocity_m_s" if d["control"] == "velocity" else "cmod_rate_m_s"
+            key = CONTROLS[d["control"]].rate_key
             d[key] = d[key] * factor
             d["servo_max_velocity_m_s"] = max(d["servo_max_velocity_m_s"],
                                               dem["servo_max_velocity_m_s"] * factor)
@@ -354,8 +346,8 @@ def apply_rate_guard(state, config, info):
     return config
 
 
-def annotate(output, info, scene, config):
-    """Write the guard's attributes into sim.h5 and return them.
+def annotate(series, energy, info, scene, config):
+    """The guard's attributes of sim.h5, from the run's series (nothing is written).
 
     ``inertial_number_peak`` is computed from the mean top speed over the rows before the
     peak, ``kinetic_share_loading`` = the median of kinetic energy / W over the rows up to
@@ -366,8 +358,10 @@ def annotate(output, info, scene, config):
 
     Parameters
     ----------
-    output : path-like
-        sim.h5, already written.
+    series : dict of str to (K,) ndarray
+        ``t`` (s), ``P`` (N), ``v_top`` (m) of the output rows.
+    energy : dict of str to (K,) ndarray
+        ``W`` and ``kinetic`` (J) of the whole specimen at the same rows.
     info : GuardInfo
         From :func:`before_run` (and :func:`apply_rate_guard`).
     scene : Scene
@@ -377,99 +371,33 @@ def annotate(output, info, scene, config):
     Returns
     -------
     dict
-        The attributes written.
+        The attributes: ``inertial_number``, ``inertial_number_peak``,
+        ``kinetic_share_loading``, ``kinetic_share_peak``, ``quasi_static``,
+        ``rate_guard_factor``, ``memory_predicted_bytes``.
     """
     dem, material = config["dem"], config["material"]
-    with h5py.File(output, "r+") as h5:
-        s = h5["series"]
-        P = s["P"][()]
-        t = s["t"][()]
-        v = s["v_top"][()]
-        ipk = int(np.argmax(P)) if P.size else 0
-        rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
-            else _rate(dem)
-        i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
-        W = s["energy/W"][:ipk + 1]
-        ke = s["energy/kinetic"][:ipk + 1]
-        share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
-        loading = W > 0
-        share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
-        i_max = info.get("max_inertial_number", math.inf)
-        qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
-                  and share_loading <= KINETIC_SHARE_LIMIT)
-        attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
-                 "inertial_number_peak": i_peak, "kinetic_share_loading": share_loading,
-                 "kinetic_share_peak": share,
-                 "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
-                 "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
-        for key, value in attrs.items():
-            h5.attrs[key] = value
+    P = np.asarray(series["P"], dtype=np.float64)
+    t = np.asarray(series["t"], dtype=np.float64)
+    v = np.asarray(series["v_top"], dtype=np.float64)
+    ipk = int(np.argmax(P)) if P.size else 0
+    rate_peak = float(v[ipk] - v[0]) / float(t[ipk] - t[0]) if ipk > 0 and t[ipk] > t[0] \
+        else nominal_rate(dem)
+    i_peak = _scene_inertial(scene, dem, material, rate=abs(rate_peak))
+    W = np.asarray(energy["W"], dtype=np.float64)[:ipk + 1]
+    ke = np.asarray(energy["kinetic"], dtype=np.float64)[:ipk + 1]
+    share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
+    loading = W > 0
+    share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
+    i_max = info.get("max_inertial_number", math.inf)
+    qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
+              and share_loading <= KINETIC_SHARE_LIMIT)
+    attrs = {"inertial_number": float(info.get("inertial_number", math.nan)),
+             "inertial_number_peak": i_peak, "kinetic_share_loading": share_loading,
+             "kinetic_share_peak": share,
+             "quasi_static": qs, "rate_guard_factor": float(info.get("rate_guard_factor", 1)),
+             "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
     if not qs:
         log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
                     "energy %.2g of W along the rising branch (median)", attrs["inertial_number"],
                     i_peak, i_max, share_loading)
     return attrs
-
-
-def convergence_check(scene, config, output, *, inputs=(), tolerance=0.01) -> dict:
-    """The quasi-static check: rerun at half the loading rate, report the change in sigma_max.
-
-    The preset (if any) is applied first, then the loading rate (top speed, CMOD rate and
-    the servo's speed limit) is halved and the scene run again into
-    ``<output stem>.half_rate.h5``; ``<output stem>.convergence.json`` gets both strengths
-    and their relative change, and sim.h5 the attributes ``convergence_change_sigma_max`` and
-    ``convergence_ok`` (|change| <= ``tolerance``).
-
-    Parameters
-    ----------
-    scene : Scene
-    config : dict
-        Validated configuration of the first run.
-    output : path-like
-        sim.h5 of the first run (already written).
-    inputs : sequence of path-like
-        Provenance of the rerun.
-    tolerance : float
-        Largest relative change in sigma_max that passes (default 1 %, the accurate preset's).
-
-    Returns
-    -------
-    dict
-        ``sigma_max_MPa``, ``sigma_max_half_rate_MPa``, ``change``, ``ok``, ``half_rate_sim``.
-    """
-    import json
-    from pathlib import Path
-
-    from ctdem.dem.presets import apply_preset
-    from ctdem.dem.run import run_scene
-
-    output = Path(output)
-    cfg = copy.deepcopy(apply_preset(config))
-    cfg["dem"]["preset"] = None
-    d = cfg["dem"]
-    for key in ("velocity_m_s", "cmod_rate_m_s", "servo_max_velocity_m_s"):
-        d[key] = 0.5 * d[key]
-    d["max_steps"] = 2 * d["max_steps"]
-    d.setdefault("guard", {})["convergence_check"] = False
-    half = output.with_name(output.stem + ".half_rate.h5")
-    run_scene(scene, cfg, half, inputs=inputs)
-    area = math.pi * scene.diameter_m * scene.thickness_m
-    with h5py.File(output, "r") as h5:
-        s1 = 2 * float(h5.attrs["p_max_N"]) / area
-    with h5py.File(half, "r") as h5:
-        s2 = 2 * float(h5.attrs["p_max_N"]) / area
-    change = (s1 - s2) / s2 if s2 > 0 else math.inf
-    result = {"sigma_max_MPa": s1 / 1e6, "sigma_max_half_rate_MPa": s2 / 1e6,
-              "change": change, "tolerance": tolerance, "ok": bool(abs(change) <= tolerance),
-              "half_rate_sim": str(half)}
-    path = output.with_name(output.stem + ".convergence.json")
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=2))
-    tmp.replace(path)
-    with h5py.File(output, "r+") as h5:
-        h5.attrs["convergence_change_sigma_max"] = change
-        h5.attrs["convergence_ok"] = result["ok"]
-    (log.info if result["ok"] else log.warning)(
-        "convergence check: sigma_max %.4g MPa, at half the rate %.4g MPa: change %+.2f %% "
-        "(tolerance %.1f %%)", s1 / 1e6, s2 / 1e6, 100 * change, 100 * tolerance)
-    return result

@@ -1,4 +1,4 @@
-"""The driver: a Brazilian test from a scene to sim.h5.
+"""The driver: the run loop of a Brazilian test, from a scene to sim.h5.
 
 ``run_scene`` makes the bonds, picks the time step, then advances the step kernel
 from event to event: a time-series row every ``output_every_steps``, a progress line
@@ -27,13 +27,13 @@ from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
 from ctdem.dem.presets import apply_preset
-from ctdem.dem.record import SERIES, Recorder
+from ctdem.dem.record import Recorder
 from ctdem.dem.state import PRM, SC, SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
-from ctdem.formats.hdf5 import write_h5
+from ctdem.formats import sim as sim_format
 
-__all__ = ["run_scene", "simulate", "checkpoint_path"]
+__all__ = ["prepare", "run_scene", "checkpoint_path"]
 
 log = logging.getLogger(__name__)
 
@@ -61,7 +61,27 @@ def _scale_masses(scene, factor):
                                cl_m=scene.cl_m * factor, cl_inertia=scene.cl_inertia * factor)
 
 
-def _setup(scene, config):
+def prepare(scene, config):
+    """The state of a run before its first step: bonds, neighbour list, loading and dt.
+
+    Parameters
+    ----------
+    scene : Scene
+    config : dict
+        The validated configuration, its preset applied (``material`` and ``dem``).
+
+    Returns
+    -------
+    SimState
+        Masses scaled by ``dem.mass_scaling``, the law and loading parameters set, and dt
+        ``dem.dt_s`` or ``dem.dt_safety`` times the critical step.
+
+    Raises
+    ------
+    InputError
+        No loading bodies, no CMOD gauge under CMOD control, a fixed dt above the critical
+        one, or no contact at all.
+    """
     dem, material = config["dem"], config["material"]
     scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
     spec_r = scene.r[scene.kind < 2]
@@ -138,12 +158,15 @@ class _Progress:
 
 
 def _check(state, rec, row, dem):
-    """A reason to stop with an error, or None."""
+    """A reason to stop with an error, or None (no energy check when residual_limit is null)."""
     e = row["energy"]
     if not (np.all(np.isfinite(state.sc)) and math.isfinite(float(np.sum(state.p["x"])))):
         return f"non-finite values at step {state.step}"
     w = e["W"]
-    if rec.p_max > 0 and w > 1e-9 and abs(e["residual"]) > dem["residual_limit"] * w:
+    limit = dem["residual_limit"]
+    if limit is None:
+        return None
+    if rec.p_max > 0 and w > 1e-9 and abs(e["residual"]) > limit * w:
         return (f"energy residual {e['residual']:.3g} J is {abs(e['residual']) / w:.1%} of W at "
                 f"step {state.step}")
     return None
@@ -175,7 +198,7 @@ def _stop(state, rec, row, dem):
 
 
 def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
-              stop_at_step=None) -> dict:
+              stop_at_step=None, prepared=None, more_attrs=None) -> dict:
     """Run the Brazilian test of ``scene`` and write ``output`` (sim.h5).
 
     Parameters
@@ -193,6 +216,14 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
         Progress bar on stderr (default: when stderr is a terminal).
     stop_at_step : int, optional
         Write a checkpoint and return at this step without writing ``output`` (tests).
+    prepared : callable, optional
+        ``prepared(state, config)``, called on the state :func:`prepare` made (its config,
+        the preset applied) before the rate guard and the first step, to change it in place
+        (the YADE cross-check's bearing zones and bonding step).
+    more_attrs : callable, optional
+        ``more_attrs(result) -> dict``: root attributes of sim.h5 computed once the run has
+        ended, before sim.h5 is written (the convergence study); should it raise, sim.h5 is
+        written without them and the error passes on.
 
     Returns
     -------
@@ -207,87 +238,144 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     """
     config = apply_preset(config)
     output = Path(output)
-    ckpt = checkpoint_path(output)
     params = {"material": config["material"], "dem": config["dem"]}
+    state, config, guard_info = _prepare_run(scene, config, prepared)
+    run = _Run(state, config["dem"], params, checkpoint_path(output), inputs)
+    if resume:
+        _resume(run)
+    bar = _Progress(run.dem, sys.stderr.isatty() if progress is None else progress)
+    run.t0 = time.monotonic()
+    try:
+        reason = _loop(run, bar, stop_at_step)
+    except KeyboardInterrupt:
+        run.save()
+        raise
+    if reason is None:
+        return {"output": None, "steps": state.step, "p_max": run.rec.p_max,
+                "reason": "stop_at_step", "wall_s": time.monotonic() - run.t0}
+    if bar.enabled:
+        sys.stderr.write("\n")
+    return _finish(run, output, config, reason, guard_info, more_attrs)
+
+
+class _Run:
+    """A run in progress: its state, recorder, checkpoint and wall clock."""
+
+    def __init__(self, state, dem, params, ckpt, inputs):
+        self.state = state
+        self.dem = dem
+        self.params = params
+        self.ckpt = ckpt
+        self.inputs = inputs
+        self.rec = Recorder()
+        self.wall_before = 0.0  # wall time of the runs before a resume
+        self.t0 = time.monotonic()
+
+    def wall(self) -> float:
+        return self.wall_before + time.monotonic() - self.t0
+
+    def save(self):
+        extra = {"parameters": _canon(self.params), "n": self.state.scene.n,
+                 "wall_s": self.wall()}
+        write_checkpoint(self.ckpt, self.state, self.rec, extra, self.inputs, self.params)
+
+
+def _prepare_run(scene, config, prepared):
+    """Guard checks, the prepared state, the hook, the rate guard: (state, config, info)."""
     guard_info = guard.before_run(scene, config)  # size, memory, inertial number
-    state = _setup(scene, config)
+    state = prepare(scene, config)
+    if prepared is not None:
+        prepared(state, config)
     config = guard.apply_rate_guard(state, config, guard_info)
-    dem = config["dem"]
-    rec = Recorder()
-    wall_before = 0.0
-    if resume and ckpt.is_file():
-        extra = read_checkpoint(ckpt, state, rec)
-        if extra.get("parameters") != _canon(params) or extra.get("n") != scene.n:
-            raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
-                             "another specimen", "delete it or run without --resume")
-        wall_before = extra["wall_s"]
-        log.info("resumed from %s at step %d", ckpt, state.step)
-    elif resume:
+    return state, config, guard_info
+
+
+def _resume(run):
+    """Continue from the checkpoint if there is one (same parameters and specimen)."""
+    ckpt = run.ckpt
+    if not ckpt.is_file():
         log.info("no checkpoint %s: starting from step 0", ckpt)
-    bar = _Progress(dem, sys.stderr.isatty() if progress is None else progress)
-    t0 = time.monotonic()
+        return
+    extra = read_checkpoint(ckpt, run.state, run.rec)
+    if extra.get("parameters") != _canon(run.params) or extra.get("n") != run.state.scene.n:
+        raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
+                         "another specimen", "delete it or run without --resume")
+    run.wall_before = extra["wall_s"]
+    log.info("resumed from %s at step %d", ckpt, run.state.step)
 
-    def save():
-        extra = {"parameters": _canon(params), "n": scene.n,
-                 "wall_s": wall_before + time.monotonic() - t0}
-        write_checkpoint(ckpt, state, rec, extra, inputs, params)
 
+def _loop(run, bar, stop_at_step):
+    """Advance from event to event until a stop reason (None: stopped at ``stop_at_step``).
+
+    Events: a row every ``output_every_steps`` (checked, then the stop rule), a progress
+    line every ``progress_every_steps``, a checkpoint every ``checkpoint_every_steps``.
+    """
+    state, rec, dem, ckpt = run.state, run.rec, run.dem, run.ckpt
     if state.step == 0 and not rec.rows["step"]:
         rec.record(state)
     reason = None
     every = {"out": dem["output_every_steps"], "prog": dem["progress_every_steps"],
              "ckpt": dem["checkpoint_every_steps"]}
-    try:
-        while reason is None:
-            step = state.step
-            target = min((step // e + 1) * e for e in every.values())
-            target = min(target, dem["max_steps"])
-            if stop_at_step is not None:
-                target = min(target, stop_at_step)
-            _, rebuilt = state.advance(target - step)
-            if rebuilt:
-                problem = _reestimate(state, dem, "dem.dt_s")
-                if problem:
-                    save()
-                    raise InputError(None, "dem.dt_s", problem + f"; checkpoint {ckpt}",
-                                     "lower dem.dt_s (or leave it null)")
-            step = state.step
-            if step % every["out"] == 0 or step >= dem["max_steps"]:
-                row = rec.record(state)
-                problem = _check(state, rec, row, dem)
-                if problem:
-                    save()
-                    raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
-                                     "lower dem.dt_safety or the loading rate")
-                reason = _stop(state, rec, row, dem)
-                wall = wall_before + time.monotonic() - t0
-                bar.bar(state, rec, row, wall)
-                if step % every["prog"] == 0 or reason:
-                    e = row["energy"]
-                    res = e["residual"] / e["W"] if e["W"] > 0 else 0.0
-                    log.info("step %d t %.5g s v %.5g mm P %.5g N CMOD %.5g mm broken %d "
-                             "dt %.4g residual %.3g%% wall %.0f s", step, state.t,
-                             1e3 * row["v_top"], row["P"], 1e3 * row["cmod"],
-                             row["broken_bonds"], state.dt, 100 * res, wall)
-            if step % every["ckpt"] == 0 and reason is None:
-                save()
-            if stop_at_step is not None and step >= stop_at_step and reason is None:
-                save()
-                return {"output": None, "steps": step, "p_max": rec.p_max,
-                        "reason": "stop_at_step", "wall_s": time.monotonic() - t0}
-    except KeyboardInterrupt:
-        save()
-        raise
-    if bar.enabled:
-        sys.stderr.write("\n")
-    save()
-    wall = wall_before + time.monotonic() - t0
+    while reason is None:
+        step = state.step
+        target = min((step // e + 1) * e for e in every.values())
+        target = min(target, dem["max_steps"])
+        if stop_at_step is not None:
+            target = min(target, stop_at_step)
+        _, rebuilt = state.advance(target - step)
+        if rebuilt:
+            problem = _reestimate(state, dem, "dem.dt_s")
+            if problem:
+                run.save()
+                raise InputError(None, "dem.dt_s", problem + f"; checkpoint {ckpt}",
+                                 "lower dem.dt_s (or leave it null)")
+        step = state.step
+        if step % every["out"] == 0 or step >= dem["max_steps"]:
+            row = rec.record(state)
+            problem = _check(state, rec, row, dem)
+            if problem:
+                run.save()
+                raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
+                                 "lower dem.dt_safety or the loading rate")
+            reason = _stop(state, rec, row, dem)
+            wall = run.wall()
+            bar.bar(state, rec, row, wall)
+            if step % every["prog"] == 0 or reason:
+                _log_row(state, row, wall)
+        if step % every["ckpt"] == 0 and reason is None:
+            run.save()
+        if stop_at_step is not None and step >= stop_at_step and reason is None:
+            run.save()
+            return None
+    return reason
+
+
+def _log_row(state, row, wall):
+    e = row["energy"]
+    res = e["residual"] / e["W"] if e["W"] > 0 else 0.0
+    log.info("step %d t %.5g s v %.5g mm P %.5g N CMOD %.5g mm broken %d "
+             "dt %.4g residual %.3g%% wall %.0f s", state.step, state.t,
+             1e3 * row["v_top"], row["P"], 1e3 * row["cmod"],
+             row["broken_bonds"], state.dt, 100 * res, wall)
+
+
+def _finish(run, output, config, reason, guard_info, more_attrs):
+    """The last checkpoint, the guard's attributes and the one write of sim.h5."""
+    state, rec = run.state, run.rec
+    run.save()
+    wall = run.wall()
     log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
              rec.p_max, wall)
-    _write_sim(output, state, rec, config, inputs, params, wall, reason)
-    guard.annotate(output, guard_info, scene, config)
-    return {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
-            "wall_s": wall}
+    sim = _sim(output, state, rec, config, wall, reason)
+    sim.attrs.update(guard.annotate(sim.series, sim.energy, guard_info, state.scene, config))
+    result = {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
+              "wall_s": wall}
+    try:
+        if more_attrs is not None:
+            sim.attrs.update(more_attrs(result))
+    finally:  # sim.h5 is written once, whatever more_attrs did
+        sim_format.write_sim(output, sim, inputs=run.inputs, parameters=run.params)
+    return result
 
 
 def _canon(params):
@@ -296,95 +384,28 @@ def _canon(params):
     return json.dumps(params, sort_keys=True)
 
 
-def _write_sim(output, state, rec, config, inputs, params, wall, reason):
+def _sim(output, state, rec, config, wall, reason):
+    """The run as a :class:`~ctdem.formats.sim.Sim`, in memory (the guard's attrs to come)."""
     scene = state.scene
-    ds = {}
-    units = {"step": "1", "t": "s", "dt": "s", "v_top": "m", "P": "N", "P_bottom": "N",
-             "cmod": "m", "broken_bonds": "1", "coordination": "1"}
-    for name in SERIES:
-        arr = np.asarray(rec.rows[name])
-        if name in ("matrix_tension", "matrix_shear", "itz_tension", "itz_shear"):
-            ds[f"series/broken/{name}"] = (arr.astype(np.int64), "1")
-        elif name in ("step", "broken_bonds"):
-            ds[f"series/{name}"] = (arr.astype(np.int64), "1")
-        else:
-            ds[f"series/{name}"] = (arr.astype(np.float64), units[name])
-    for region, group in (("whole", "energy"), ("band", "energy_band"), ("rest", "energy_rest")):
-        for term in TERMS:
-            ds[f"series/{group}/{term}"] = (np.asarray(rec.energy[region][term]), "J")
-    b = state.bonds
-    for name, units_ in (("i", "1"), ("j", "1"), ("kind", "label"), ("u0", "m"), ("kn", "N/m"),
-                         ("ks", "N/m"), ("tensile_strength", "N"), ("shear_cohesion", "N"),
-                         ("break_step", "1"), ("break_mode", "label")):
-        ds[f"bonds/{name}"] = (b[name], units_)
-    ds["particles/x0"] = (scene.x, "m")
-    ds["particles/y0"] = (scene.y, "m")
-    ds["particles/r"] = (scene.r, "m")
-    ds["particles/phase"] = (scene.phase, "label")
-    ds["particles/cluster"] = (scene.cluster.astype(np.int32), "label")
-    snap_units = {"x": "m", "y": "m", "theta": "rad", "ux": "m", "uy": "m", "bond_state": "label",
-                  "contact_i": "1", "contact_j": "1", "fn": "N", "fs_x": "N", "fs_y": "N",
-                  "contact_bonded": "1"}
-    attrs = {}
-    for name, snap in rec.finish(state).items():
-        for key, value in snap.items():
-            if key == "attrs":
-                for a, v in value.items():
-                    attrs[f"snapshots/{name}/{a}"] = v
-            else:
-                arr = value.astype(np.uint8) if key == "bond_state" else value
-                ds[f"snapshots/{name}/{key}"] = (arr, snap_units[key])
+    series = {f.name: np.asarray(rec.rows[f.name]) for f in sim_format.SERIES}
+    broken = {f.name: np.asarray(rec.rows[f.name]) for f in sim_format.BROKEN}
+    energy = {region: {term: np.asarray(rec.energy[region][term]) for term in TERMS}
+              for region in ("whole", "band", "rest")}
+    particles = {"x0": scene.x, "y0": scene.y, "r": scene.r, "phase": scene.phase,
+                 "cluster": scene.cluster}
+    snapshots = {name: sim_format.Snapshot(name, snap["attrs"], {k: v for k, v in snap.items()
+                                                      if k != "attrs"})
+                 for name, snap in rec.finish(state).items()}
     spec = int(np.count_nonzero(scene.kind < 2))
-    attrs.update({
+    attrs = {
         "dt": state.dt, "particle_steps": spec * state.step, "wall_s": wall,
         "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,
         "loading_kind": scene.loading_kind, "control": config["dem"]["control"],
-        "stop_reason": reason or "", "p_max_N": rec.p_max, "yade_compat": config["dem"]["yade_compat"],
+        "stop_reason": reason or "", "p_max_N": rec.p_max,
+        "yade_compat": config["dem"]["yade_compat"],
         "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
-        "series/energy_band/band_width_m": 1e-3 * config["dem"]["band_width_mm"],
-    })
-    write_h5(output, ds, attrs, inputs=inputs, parameters=params)
-
-
-def simulate(specimen, output, config_path=None, *, config=None, resume=False, threads=None,
-             overrides=None) -> dict:
-    """``ctdem simulate``: read a specimen file and the configuration, run, write sim.h5.
-
-    Parameters
-    ----------
-    specimen : path-like
-        Specimen file (docs/file-formats.md).
-    output : path-like
-        sim.h5 to write.
-    config_path : path-like, optional
-        YAML configuration (defaults for every missing key).
-    config : dict, optional
-        A (partial) configuration instead of ``config_path`` (the workflow's sections).
-    resume : bool
-        Continue from ``<output stem>.ckpt.h5`` if present.
-    threads : int, optional
-        Numba threads.
-    overrides : dict, optional
-        Nested config keys replacing the file's.
-    """
-    from ctdem.config import load_config
-    from ctdem.dem.scene import load_specimen
-
-    if threads is not None:
-        if threads < 1 or threads > numba.config.NUMBA_NUM_THREADS:
-            raise InputError(None, "--threads", f"{threads} threads asked, "
-                             f"{numba.config.NUMBA_NUM_THREADS} available",
-                             f"give 1..{numba.config.NUMBA_NUM_THREADS}")
-        numba.set_num_threads(int(threads))
-    if config is not None:
-        from ctdem.config import validate_config
-
-        config = validate_config(dict(config), source="workflow config")
-    else:
-        config = load_config(config_path, overrides)
-    scene = load_specimen(specimen, config["material"])
-    result = run_scene(scene, config, output, resume=resume, inputs=[specimen])
-    if config["dem"].get("guard", {}).get("convergence_check"):
-        result["convergence"] = guard.convergence_check(scene, config, output, inputs=[specimen])
-    return result
+    }
+    return sim_format.Sim(Path(output), attrs, series, broken, energy["whole"], energy["band"],
+               energy["rest"], 1e-3 * config["dem"]["band_width_mm"], dict(state.bonds),
+               particles, snapshots)
