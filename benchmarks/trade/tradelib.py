@@ -93,7 +93,7 @@ def setting_dem(study, setting):
 
 def run_setting(specimen, setting, dem, sim, metrics):
     """``ctdem simulate`` + ``ctdem analyze`` of one setting (config/config.yaml + ``dem``)."""
-    from ctdem.analysis import analyze_file
+    import ctdem.analysis
     from ctdem.config import load_config
     from ctdem.dem.run import simulate
     from ctdem.errors import InputError
@@ -112,7 +112,7 @@ def run_setting(specimen, setting, dem, sim, metrics):
             h5.attrs["failed"] = str(exc)
         Path(metrics).write_text(json.dumps({"failed": str(exc)}))
         return
-    analyze_file(sim, metrics, load_config(cfg_path))
+    ctdem.analysis.run(sim, metrics, load_config(cfg_path))
 
 
 def _row(study, spec, setting, out):

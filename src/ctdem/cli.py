@@ -274,10 +274,10 @@ def _add_analyze(subparsers):
 
 
 def _run_analyze(args):
-    from ctdem.analysis import analyze_file
+    import ctdem.analysis
     from ctdem.config import load_config
 
-    analyze_file(args.sim, args.output, load_config(args.config))
+    ctdem.analysis.run(args.sim, args.output, load_config(args.config))
 
 
 @verb
@@ -303,11 +303,11 @@ def _add_report(subparsers):
 
 
 def _run_report(args):
+    import ctdem.report
     from ctdem.config import load_config
-    from ctdem.report import make_report
 
-    make_report(args.metrics, args.output, load_config(args.config), sims=args.sims,
-                extra_figures=args.figure, input_tables=args.table)
+    ctdem.report.run(args.metrics, args.output, load_config(args.config), sims=args.sims,
+                     extra_figures=args.figure, input_tables=args.table)
 
 
 if __name__ == "__main__":  # pragma: no cover

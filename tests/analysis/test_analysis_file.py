@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from ctdem.analysis import analyze_file
+import ctdem.analysis
 from ctdem.cli import main
 from ctdem.config import defaults
 from ctdem.errors import InputError
@@ -29,7 +29,7 @@ def sims(tmp_path_factory):
 def test_metrics_match_the_constructed_answers(sims, tmp_path, which):
     known = sims[which]
     out = tmp_path / "metrics.json"
-    m = analyze_file(known["path"], out)
+    m = ctdem.analysis.run(known["path"], out, defaults())
     assert m["D_mm"] == pytest.approx(known["D_mm"])
     assert m["particles"] == known["particles"]
     assert m["sigma_max_MPa"] == pytest.approx(known["sigma_max_MPa"], rel=1e-9)
@@ -65,7 +65,7 @@ def test_metrics_match_the_constructed_answers(sims, tmp_path, which):
 
 def test_absorbed_released_follow_the_band_fractions(sims, tmp_path):
     known = sims[0]
-    m = analyze_file(known["path"], tmp_path / "m.json")
+    m = ctdem.analysis.run(known["path"], tmp_path / "m.json", defaults())
     sim = load_sim(known["path"])
     k = known["states"]["peak"]
     absorbed = sum(BAND_FRACTIONS[t] * sim.energy[t][k] for t in BAND_FRACTIONS)
@@ -78,7 +78,7 @@ def test_absorbed_released_follow_the_band_fractions(sims, tmp_path):
 def test_thickness_from_config_overrides_the_file(sims, tmp_path):
     config = defaults()
     config["analysis"]["thickness_mm"] = 2.0
-    m = analyze_file(sims[0]["path"], tmp_path / "m.json", config)
+    m = ctdem.analysis.run(sims[0]["path"], tmp_path / "m.json", config)
     assert m["sigma_max_MPa"] == pytest.approx(sims[0]["sigma_max_MPa"] / 2.0)
 
 
@@ -113,7 +113,7 @@ def test_wrong_units_and_bad_window_are_input_errors(sims, tmp_path):
     config = defaults()
     config["analysis"].update(alpha_lower=0.9, alpha_upper=0.8)
     with pytest.raises(InputError, match="alpha_lower"):
-        analyze_file(src, tmp_path / "m.json", config)
+        ctdem.analysis.run(src, tmp_path / "m.json", config)
     assert not (tmp_path / "m.json").exists()
 
 
@@ -123,7 +123,7 @@ def test_missing_optional_groups_give_nan_not_a_crash(sims, tmp_path):
     with h5py.File(copy, "a") as h5:
         for group in ("snapshots", "series/energy", "series/energy_band", "series/energy_rest"):
             del h5[group]
-    m = analyze_file(copy, tmp_path / "m.json")
+    m = ctdem.analysis.run(copy, tmp_path / "m.json", defaults())
     assert math.isnan(m["fpz_width_mm"]) and m["energy_shares_peak"] == {}
     assert m["sigma_max_MPa"] == pytest.approx(sims[0]["sigma_max_MPa"])
     assert json.loads((tmp_path / "m.json").read_text())["fpz_width_mm"] is None

@@ -11,11 +11,11 @@ import pytest
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ctdem.analysis import analyze_file  # noqa: E402
+import ctdem.analysis  # noqa: E402
+import ctdem.report  # noqa: E402
 from ctdem.cli import main  # noqa: E402
 from ctdem.config import defaults  # noqa: E402
 from ctdem.errors import InputError  # noqa: E402
-from ctdem.report import make_report  # noqa: E402
 from simfactory import make_sim  # noqa: E402
 
 PER_SPECIMEN = ("fig07_energy", "fig08_energy_band", "fig10_broken_map", "fig12_forces",
@@ -32,7 +32,7 @@ def inputs(tmp_path_factory):
         folder = root / f"D{D:g}"
         folder.mkdir()
         make_sim(folder / "sim.h5", D_mm=D, P_max=P, snap_back=snap)
-        analyze_file(folder / "sim.h5", folder / "metrics.json")
+        ctdem.analysis.run(folder / "sim.h5", folder / "metrics.json", defaults())
         metrics.append(folder / "metrics.json")
     fig, ax = plt.subplots(figsize=(3, 2))
     ax.imshow(np.random.default_rng(0).uniform(size=(20, 30)))
@@ -60,7 +60,7 @@ def report(inputs):
     fig.savefig(root / "figures" / "pareto_sigma_max.png")  # as benchmarks/trade writes it
     plt.close(fig)
     out = root / "results"
-    result = make_report(metrics, out, config, extra_figures=[root / "overlay.png"],
+    result = ctdem.report.run(metrics, out, config, extra_figures=[root / "overlay.png"],
                          input_tables=[root / "phase_fractions.csv"])
     return out, result, metrics
 
@@ -143,7 +143,7 @@ def test_cli_report_and_bad_input_writes_nothing(inputs, tmp_path, capsys):
     pd.DataFrame({"D": [50]}).to_csv(tmp_path / "exp.csv", index=False)
     config["report"]["experiments_csv"] = str(tmp_path / "exp.csv")
     with pytest.raises(InputError, match="D_mm"):
-        make_report(metrics, out, config)
+        ctdem.report.run(metrics, out, config)
     assert not out.exists()
 
 
@@ -153,7 +153,7 @@ def test_one_diameter_without_its_simulation_still_reports(inputs, tmp_path):
     lone.write_text(metrics[0].read_text().replace('"sim_file": "sim.h5"', '"sim_file": "gone.h5"'))
     config = defaults()
     config["report"]["dpi"] = 40
-    result = make_report([lone], tmp_path / "out", config)
+    result = ctdem.report.run([lone], tmp_path / "out", config)
     names = {p.stem for p in result["figures"]}
     assert {"fig05_sigma_vD", "fig14_P_CMOD", "fig15_size_effect"} <= names
     assert not any(n.startswith("fig10") for n in names)  # maps need the simulation
@@ -164,11 +164,9 @@ def test_one_diameter_without_its_simulation_still_reports(inputs, tmp_path):
     assert 4 + len(names) <= pages <= 6 + len(names)  # text pages (inputs may take two)
 
 
-def test_report_cli_arguments_reach_make_report(monkeypatch, tmp_path):
-    import ctdem.report
-
+def test_report_cli_arguments_reach_run(monkeypatch, tmp_path):
     seen = {}
-    monkeypatch.setattr(ctdem.report, "make_report",
+    monkeypatch.setattr(ctdem.report, "run",
                         lambda metrics, out, config, **kw: seen.update(metrics=metrics, out=out,
                                                                        config=config, **kw))
     code = main(["report", "a.json", "b.json", "--sims", "a.h5", "b.h5", "--figure", "o.png",

@@ -5,9 +5,9 @@ import logging
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
-from ctdem.analysis import analyze_file  # noqa: E402
+import ctdem.analysis  # noqa: E402
 from ctdem.config import validate_config  # noqa: E402
 
-analyze_file(snakemake.input.sim, snakemake.output.metrics,  # noqa: F821
-             validate_config(snakemake.params.config),  # noqa: F821
-             csv_path=snakemake.output.row)  # noqa: F821
+ctdem.analysis.run(snakemake.input.sim, snakemake.output.metrics,  # noqa: F821
+                   validate_config(snakemake.params.config),  # noqa: F821
+                   metrics_csv=snakemake.output.row)  # noqa: F821

@@ -6,11 +6,11 @@ from pathlib import Path
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
+import ctdem.report  # noqa: E402
 from ctdem.config import validate_config  # noqa: E402
-from ctdem.report import make_report  # noqa: E402
 
 inp = snakemake.input  # noqa: F821
-make_report(list(inp.metrics), Path(snakemake.output.pdf).parent,  # noqa: F821
-            validate_config(snakemake.params.config), sims=list(inp.sims),  # noqa: F821
-            extra_figures=[inp.overlay, inp.assembly, inp.grading],
-            input_tables=[inp.phase_fractions], sample=snakemake.params.sample)  # noqa: F821
+ctdem.report.run(list(inp.metrics), Path(snakemake.output.pdf).parent,  # noqa: F821
+                 validate_config(snakemake.params.config), sims=list(inp.sims),  # noqa: F821
+                 extra_figures=[inp.overlay, inp.assembly, inp.grading],
+                 input_tables=[inp.phase_fractions], sample=snakemake.params.sample)  # noqa: F821

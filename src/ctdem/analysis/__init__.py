@@ -1,6 +1,7 @@
 """Stage 5, analyze: ``sim.h5 -> metrics.json`` (and a one-row CSV beside it).
 
-:func:`analyze` computes every metric of one Brazilian test from a simulation file:
+:func:`run` is the stage's one entry point. :func:`.metrics.analyze` computes every metric of
+one Brazilian test from a simulation, section by section (:data:`.metrics.SECTIONS`):
 strength (:mod:`.strength`), fracture process zone and crack displacements
 (:mod:`.fpz`), energy (:mod:`.energy`), bonds and contacts (:mod:`.contacts`).
 Key names follow DESIGN.md (``D_mm, particles, sigma_max_MPa, v_over_D_peak,
@@ -21,34 +22,37 @@ from ctdem.formats.hdf5 import file_sha256
 from ctdem.formats.metrics import write_metrics
 from ctdem.formats.sim import load_sim
 
-__all__ = ["analyze_file"]
+__all__ = ["run"]
 
 
 log = logging.getLogger(__name__)
 
 
-def analyze_file(sim_path, json_path, config: dict | None = None, csv_path=None) -> dict:
-    """Read ``sim_path``, compute the metrics, write them; return the metrics.
+def run(sim, metrics_json, config: dict, *, metrics_csv=None) -> dict:
+    """Stage 5: read ``sim``, compute its metrics, write ``metrics_json``; return the metrics.
 
     Parameters
     ----------
-    sim_path, json_path : path-like
-        Input ``sim.h5`` and output ``metrics.json`` (a CSV row is written beside it).
-    config : dict, optional
+    sim, metrics_json : path-like
+        Input ``sim.h5`` and output ``metrics.json``.
+    config : dict
         The whole validated configuration (its ``analysis`` section is used).
-    """
-    from ctdem.config import defaults
+    metrics_csv : path-like, optional
+        The one-row CSV; by default ``metrics_json`` with the suffix ``.csv``.
 
-    config = config or defaults()
-    sim = load_sim(sim_path)
-    metrics = analyze(sim, config["analysis"])
-    metrics["sim_file"] = os.path.relpath(Path(sim_path).resolve(),
-                                          Path(json_path).resolve().parent)
-    metrics["sim_sha256"] = file_sha256(sim_path)
+    Returns
+    -------
+    dict
+        The metrics as written (before NaN became ``null``).
+    """
+    metrics = analyze(load_sim(sim), config["analysis"])
+    metrics["sim_file"] = os.path.relpath(Path(sim).resolve(),
+                                          Path(metrics_json).resolve().parent)
+    metrics["sim_sha256"] = file_sha256(sim)
     metrics["ctdem_version"] = __version__
     metrics["analysis_options"] = dict(config["analysis"])
-    write_metrics(metrics, json_path, csv_path)
+    write_metrics(metrics, metrics_json, metrics_csv)
     log.info("%s: D = %.1f mm, sigma_max = %.3f MPa, alpha = %.1f deg, FPZ = %.2f mm",
-             json_path, metrics["D_mm"], metrics["sigma_max_MPa"], metrics["alpha_deg"],
+             metrics_json, metrics["D_mm"], metrics["sigma_max_MPa"], metrics["alpha_deg"],
              metrics["fpz_width_mm"])
     return metrics

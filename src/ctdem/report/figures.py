@@ -1,29 +1,30 @@
-"""Figures of the report that plot curves: the paper's Figs. 5, 7, 8, 9, 11, 13, 14, 15.
+"""The figures of the report (:data:`FIGURES`) and those that plot curves: the paper's
+Figs. 5, 7, 8, 9, 11, 13, 14, 15 (the maps, Figs. 6/16, 10 and 12, are in :mod:`.maps`).
 
-Every function takes the specimens (:class:`Specimen`: metrics plus the simulation, if
-read) and returns ``(name, figure, caption)`` tuples; :mod:`ctdem.report` writes them as
-PNG and into the PDF.  Energies are normalised as in the paper, by ``0.25 pi D^2``
-(J/m^2, for the out-of-plane length of the model); v/D in percent.
+Every figure function takes the :class:`~ctdem.report.inputs.ReportData` (its ``specs``:
+metrics plus the simulation, if read; the size-effect fit; the measured strengths) and
+returns a list of ``(name, figure, caption)``; :func:`ctdem.report.run` writes each as
+``figures/<name>.png`` and as a page of the PDF, in the order of :data:`FIGURES`.  A new
+figure is one such function and one entry of :data:`FIGURES`.  Energies are normalised as
+in the paper, by ``0.25 pi D^2`` (J/m^2, for the out-of-plane length of the model); v/D in
+percent.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import textwrap
 
-import matplotlib
 import matplotlib.ticker
 import numpy as np
-from matplotlib.figure import Figure
 
 from ctdem.analysis.energy import internal_total
+from ctdem.report import maps
+from ctdem.report.canvas import add_caption, colours, new_figure
 
-__all__ = ["Specimen", "new_figure", "fig_sigma_vd", "fig_p_cmod", "fig_energy",
+__all__ = ["FIGURES", "make_figures", "fig_sigma_vd", "fig_p_cmod", "fig_energy",
            "fig_energy_split", "fig_broken_bonds", "fig_coordination", "fig_crack_displacements",
-           "fig_size_effect", "CAPTION_WIDTH"]
+           "fig_size_effect"]
 
-CAPTION_WIDTH = 110
 ENERGY_LABELS = {"W": "W external work", "E": "E total internal",
                  "elastic_normal": "E_e(n) normal elastic",
                  "elastic_shear": "E_e(s) tangential elastic",
@@ -32,59 +33,17 @@ ENERGY_LABELS = {"W": "W external work", "E": "E total internal",
                  "untracked": "untracked (YADE-compatible re-contacts)"}
 
 
-@dataclasses.dataclass
-class Specimen:
-    """One simulated specimen as the report sees it.
-
-    Attributes
-    ----------
-    label : str
-        ``D50`` (with ``#2`` etc. for replicates).
-    metrics : dict
-        Its metrics.json.
-    sim : ctdem.analysis.Sim or None
-        The simulation, when it could be read.
-    """
-
-    label: str
-    metrics: dict
-    sim: object = None
-
-    @property
-    def D_mm(self) -> float:
-        return float(self.metrics["D_mm"])
-
-
-def new_figure(width=8.0, height=5.5, caption_lines=3):
-    """A figure with room for a caption of ``caption_lines`` lines at the bottom."""
-    fig = Figure(figsize=(width, height))
-    bottom = (0.6 + 0.16 * caption_lines) / height + 0.06
-    fig.subplots_adjust(bottom=bottom, top=1.0 - 0.75 / height, left=0.1, right=0.97,
-                        wspace=0.3, hspace=0.3)
-    return fig
-
-
-def add_caption(fig, caption: str):
-    """Write ``caption`` wrapped at the bottom of ``fig``."""
-    fig.text(0.05, 0.015, textwrap.fill(caption, CAPTION_WIDTH), ha="left", va="bottom",
-             fontsize=8.5, wrap=True)
-
-
-def _colours(n):
-    cmap = matplotlib.colormaps["viridis"]
-    return [cmap(0.85 * k / max(n - 1, 1)) for k in range(n)]
-
-
 def _curve(spec):
     c = spec.metrics.get("curves") or {}
     return {k: np.asarray(v, dtype=float) for k, v in c.items()}
 
 
-def fig_sigma_vd(specs):
+def fig_sigma_vd(report):
     """Fig. 5: nominal stress against v/D, every diameter."""
+    specs = report.specs
     fig = new_figure()
     ax = fig.add_subplot()
-    for spec, colour in zip(specs, _colours(len(specs))):
+    for spec, colour in zip(specs, colours(len(specs))):
         c = _curve(spec)
         if not c:
             continue
@@ -104,11 +63,12 @@ def fig_sigma_vd(specs):
     return [("fig05_sigma_vD", fig, caption)]
 
 
-def fig_p_cmod(specs):
+def fig_p_cmod(report):
     """Fig. 14: force against CMOD, every diameter."""
+    specs = report.specs
     fig = new_figure()
     ax = fig.add_subplot()
-    for spec, colour in zip(specs, _colours(len(specs))):
+    for spec, colour in zip(specs, colours(len(specs))):
         c = _curve(spec)
         if c:
             ax.plot(1000 * c["cmod_mm"], c["P_N"], color=colour, label=spec.label)
@@ -147,10 +107,10 @@ def _norm(spec):
     return 0.25 * math.pi * D**2
 
 
-def fig_energy(specs):
+def fig_energy(report):
     """Fig. 7: every energy term over v/D, one figure per specimen."""
     out = []
-    for spec in specs:
+    for spec in report.specs:
         sim = spec.sim
         if sim is None or not sim.energy:
             continue
@@ -181,10 +141,10 @@ def _pct(value):
     return "n/a" if value is None or not math.isfinite(value) else f"{100 * value:.2f} %"
 
 
-def fig_energy_split(specs):
+def fig_energy_split(report):
     """Fig. 8: energy in the fractured band and in the rest, one figure per specimen."""
     out = []
-    for spec in specs:
+    for spec in report.specs:
         sim = spec.sim
         if sim is None or not sim.energy_band or not sim.energy_rest:
             continue
@@ -226,13 +186,14 @@ def _num(value, fmt):
     return "n/a" if value is None or not math.isfinite(float(value)) else format(float(value), fmt)
 
 
-def fig_broken_bonds(specs):
+def fig_broken_bonds(report):
     """Fig. 9: broken bonds over v/D by kind and by mode."""
+    specs = report.specs
     if all(spec.sim is None for spec in specs):
         return []
     fig = new_figure(width=10.0, height=5.0)
     axes = fig.subplots(1, 2, sharey=True)
-    for spec, colour in zip(specs, _colours(len(specs))):
+    for spec, colour in zip(specs, colours(len(specs))):
         sim = spec.sim
         if sim is None:
             continue
@@ -269,13 +230,14 @@ def fig_broken_bonds(specs):
     return [("fig09_broken_bonds", fig, caption)]
 
 
-def fig_coordination(specs):
+def fig_coordination(report):
     """Fig. 11: coordination number over v/D."""
+    specs = report.specs
     if all(spec.sim is None for spec in specs):
         return []
     fig = new_figure()
     ax = fig.add_subplot()
-    for spec, colour in zip(specs, _colours(len(specs))):
+    for spec, colour in zip(specs, colours(len(specs))):
         sim = spec.sim
         if sim is not None:
             ax.plot(100 * sim.series["v_top"] / sim.diameter_m, sim.series["coordination"],
@@ -294,12 +256,13 @@ def fig_coordination(specs):
     return [("fig11_coordination", fig, caption)]
 
 
-def fig_crack_displacements(specs):
+def fig_crack_displacements(report):
     """Fig. 13: crack opening and sliding at mid-height at the stored states."""
+    specs = report.specs
     fig = new_figure()
     ax = fig.add_subplot()
     any_data = False
-    for spec, colour in zip(specs, _colours(len(specs))):
+    for spec, colour in zip(specs, colours(len(specs))):
         crack = spec.metrics.get("crack_displacements") or {}
         order = ("pre80", "peak", "post80", "end")  # in time, not in v (snap-back)
         pts = [(0.0, 0.0, 0.0)] + [(crack[k]["v_over_D"], crack[k]["normal_mm"],
@@ -327,8 +290,9 @@ def fig_crack_displacements(specs):
     return [("fig13_crack_displacements", fig, caption)]
 
 
-def fig_size_effect(specs, fit, experiments=None):
+def fig_size_effect(report):
     """Fig. 15: strength and brittleness angle against D (log axis) with the fit."""
+    specs, fit, experiments = report.specs, report.fit, report.experiments
     fig = new_figure(width=11.0, height=5.0, caption_lines=4)
     ax_s, ax_a = fig.subplots(1, 2)
     D = np.array([s.D_mm for s in specs])
@@ -381,3 +345,24 @@ def fig_size_effect(specs, fit, experiments=None):
         caption += " Red triangles: measured strengths."
     add_caption(fig, caption)
     return [("fig15_size_effect", fig, caption)]
+
+
+#: Every figure of the report, in the order of its pages.
+FIGURES = [
+    fig_sigma_vd,
+    fig_p_cmod,
+    fig_size_effect,
+    fig_energy,
+    fig_energy_split,
+    fig_broken_bonds,
+    maps.fig_broken_map,
+    fig_coordination,
+    maps.fig_force_network,
+    fig_crack_displacements,
+    maps.fig_deformed,
+]
+
+
+def make_figures(report) -> list:
+    """Every figure of :data:`FIGURES` for ``report``: a list of ``(name, figure, caption)``."""
+    return [figure for make in FIGURES for figure in make(report)]

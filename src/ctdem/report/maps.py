@@ -1,8 +1,10 @@
 """Figures of the report that draw the specimen: the paper's Figs. 6/16, 10 and 12.
 
-Particles are drawn as circles of their true radius (matplotlib ``EllipseCollection``
-in data units), bonds and contacts as segments between particle centres.  Coordinates
-in mm.
+Each ``fig_*`` function is an entry of :data:`ctdem.report.figures.FIGURES`: it takes the
+:class:`~ctdem.report.inputs.ReportData` and returns one ``(name, figure, caption)`` per
+specimen whose simulation holds what it draws.  Particles are drawn as circles of their
+true radius (matplotlib ``EllipseCollection`` in data units), bonds and contacts as
+segments between particle centres.  Coordinates in mm.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import numpy as np
 from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.patches import Rectangle
 
-from ctdem.report.figures import add_caption, new_figure
+from ctdem.report.canvas import add_caption, new_figure
 
 __all__ = ["fig_deformed", "fig_broken_map", "fig_force_network", "auto_magnification"]
 
@@ -57,8 +59,16 @@ def _bond_segments(x, y, i, j):
     return np.stack([np.c_[x[i], y[i]], np.c_[x[j], y[j]]], axis=1)
 
 
-def fig_deformed(spec, magnification=None):
-    """Figs. 6 and 16: deformed specimen with magnified displacements, cracks and FPZ."""
+def fig_deformed(report):
+    """Figs. 6 and 16: deformed specimen with magnified displacements, cracks and FPZ.
+
+    ``report.magnification`` fixes the factor; None chooses it per state
+    (:func:`auto_magnification`).
+    """
+    return [f for spec in report.specs for f in _deformed(spec, report.magnification)]
+
+
+def _deformed(spec, magnification):
     sim = spec.sim
     if sim is None:
         return []
@@ -109,8 +119,12 @@ def fig_deformed(spec, magnification=None):
     return [(f"fig16_deformed_{spec.label}", fig, caption)]
 
 
-def fig_broken_map(spec):
+def fig_broken_map(report):
     """Fig. 10: broken bonds up to the peak and after it."""
+    return [f for spec in report.specs for f in _broken_map(spec)]
+
+
+def _broken_map(spec):
     sim = spec.sim
     if sim is None or not {"i", "j", "break_step"} <= set(sim.bonds):
         return []
@@ -145,8 +159,17 @@ def fig_broken_map(spec):
     return [(f"fig10_broken_map_{spec.label}", fig, caption)]
 
 
-def fig_force_network(spec, fraction=0.5):
-    """Fig. 12: compressive and tensile normal force networks at the peak and the end."""
+def fig_force_network(report):
+    """Fig. 12: compressive and tensile normal force networks at the peak and the end.
+
+    Strong forces are those above ``report.strong_force_fraction`` of the largest of their
+    sign.
+    """
+    fraction = report.strong_force_fraction
+    return [f for spec in report.specs for f in _force_network(spec, fraction)]
+
+
+def _force_network(spec, fraction):
     sim = spec.sim
     if sim is None:
         return []

@@ -1,34 +1,29 @@
-"""The pages of the PDF report: summary, tables, text and figure pages."""
+"""The PDF report (:func:`write_pdf`) and its pages: summary, text, tables and figures."""
 
 from __future__ import annotations
 
-import collections
 import datetime as _dt
-import logging
+import json
 import math
 import textwrap
 from pathlib import Path
 
 import matplotlib
-import matplotlib.image as mpimg  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.image as mpimg
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_pdf import PdfPages
 
-from ctdem.errors import InputError  # noqa: E402
-from ctdem.formats.metrics import load_metrics  # noqa: E402
-from ctdem.formats.sim import load_sim  # noqa: E402
-from ctdem.report import figures as rf  # noqa: E402
-from ctdem.report import tables as rt  # noqa: E402
-from ctdem.report.sizeeffect import fit_size_effect  # noqa: E402
+from ctdem.formats.hdf5 import atomic_path
+from ctdem.formats.speed_accuracy import pareto_metric
+from ctdem.report.canvas import add_caption
 
-__all__ = ["EXTRA_CAPTIONS", "load_specimens", "read_experiments", "speed_figures"]
+__all__ = ["EXTRA_CAPTIONS", "METHODS", "PAGE", "write_pdf", "summary_page", "text_pages",
+           "input_lines", "image_page", "display_name"]
 
 
 matplotlib.use("Agg")
-
-
-log = logging.getLogger(__name__)
 
 
 EXTRA_CAPTIONS = {
@@ -42,116 +37,6 @@ EXTRA_CAPTIONS = {
 
 
 PAGE = (8.27, 11.69)  # A4 portrait, inches
-
-
-def _labels(D_values):
-    """``D50`` per specimen (D rounded to mm, or to 0.1 mm below 10 mm); ``D50_2`` for the
-    second specimen of the same label (replicates, seeds)."""
-    bases = [f"D{D:.0f}" if D >= 10 else f"D{D:.1f}" for D in D_values]
-    counts = collections.Counter(bases)
-    seen = collections.Counter()
-    labels = []
-    for base in bases:
-        seen[base] += 1
-        labels.append(base if counts[base] == 1 else f"{base}_{seen[base]}")
-    return labels
-
-
-def load_specimens(metrics_paths, sims=None):
-    """Read every metrics file and, where it can be found, its simulation.
-
-    Parameters
-    ----------
-    metrics_paths : list of path-like
-    sims : list of path-like, optional
-        The simulations in the same order; by default each metrics file's ``sim_file``
-        (relative to it), or ``sim.h5`` beside it.
-
-    Returns
-    -------
-    list of report_figures.Specimen
-        Sorted by D.
-
-    Raises
-    ------
-    InputError
-        For a missing or malformed metrics file, a ``sims`` list of another length, or a
-        given simulation that cannot be read.
-    """
-    if not metrics_paths:
-        raise InputError(None, "METRICS", "no metrics file given",
-                         "pass one metrics.json per specimen")
-    metrics = [load_metrics(p) for p in metrics_paths]
-    if sims is not None and len(sims) != len(metrics):
-        raise InputError(None, "--sims", f"{len(sims)} simulations for {len(metrics)} metrics",
-                         "give one sim.h5 per metrics.json, in the same order")
-    specs = []
-    for k, m in enumerate(metrics):
-        if sims is not None:
-            sim = load_sim(sims[k])
-        else:
-            base = Path(m["_path"]).parent
-            candidates = [base / m["sim_file"]] if m.get("sim_file") else []
-            candidates.append(base / "sim.h5")
-            path = next((c for c in candidates if c.is_file()), None)
-            sim = load_sim(path) if path is not None else None
-            if sim is None:
-                log.warning("%s: simulation not found; its maps and series are left out",
-                            m["_path"])
-        specs.append(rf.Specimen("", m, sim))
-    specs.sort(key=lambda s: s.D_mm)
-    for spec, label in zip(specs, _labels([s.D_mm for s in specs])):
-        spec.label = label
-    return specs
-
-
-def read_experiments(path):
-    """Measured strengths: a CSV with columns ``D_mm`` and ``sigma_MPa``."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(path, "report.experiments_csv", "file not found",
-                         "give a CSV of D_mm, sigma_MPa or set report.experiments_csv: null")
-    try:
-        table = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(path, None, f"not a readable CSV ({exc.__class__.__name__})",
-                         "write columns D_mm, sigma_MPa") from None
-    for col in ("D_mm", "sigma_MPa"):
-        if col not in table.columns:
-            raise InputError(path, col, "column missing", "write columns D_mm, sigma_MPa")
-        if not pd.api.types.is_numeric_dtype(table[col]) or not np.all(table[col] > 0):
-            raise InputError(path, col, "not all positive numbers", "give D in mm and sigma in MPa")
-    return table
-
-
-def speed_figures(speed_csv) -> list[Path]:
-    """The Pareto figures of the speed/accuracy study beside its table.
-
-    ``benchmarks/trade`` writes ``figures/pareto_<metric>.png`` next to
-    ``speed_accuracy.csv``; the report puts each on a page after the table.
-    """
-    if not speed_csv:
-        return []
-    return sorted((Path(speed_csv).parent / "figures").glob("pareto_*.png"))
-
-
-def _read_csv(path, field):
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(path, field, "file not found", f"give an existing CSV or set {field}: null")
-    try:
-        return pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(path, field, f"not a readable CSV ({exc.__class__.__name__})",
-                         "write a CSV with a header row") from None
-
-
-def _fit(specs, model):
-    D = [s.D_mm for s in specs]
-    if len(set(D)) < 2:
-        log.warning("one diameter only: no size-effect fit")
-        return None
-    return fit_size_effect(D, [s.metrics["sigma_max_MPa"] for s in specs], model=model)
 
 
 def _fmt(value):
@@ -197,13 +82,14 @@ def _table_on(ax, frame: pd.DataFrame, transpose=False, fontsize=7.5, col_width=
     table.scale(1.0, 1.25)
 
 
-def _page_summary(pdf, specs, fit, title):
+def summary_page(pdf, tables, fit, title):
+    """The first page: the size-effect table (one column per specimen), the fit, notes."""
     fig = plt.figure(figsize=PAGE)
     fig.text(0.5, 0.965, title, ha="center", fontsize=15, weight="bold")
     fig.text(0.5, 0.945, f"ctdem size-effect report, {_dt.date.today().isoformat()}",
              ha="center", fontsize=9)
-    table = rt.size_effect_table(specs).drop(columns=["D_mm"])
-    n = len(specs)
+    table = tables["size_effect"].drop(columns=["D_mm"])
+    n = len(table)
     ax = fig.add_axes([0.36, 0.45, 0.6, 0.47])
     _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6,
               col_width=[min(0.9 / n, 0.25)] * n)
@@ -216,7 +102,7 @@ def _page_summary(pdf, specs, fit, title):
         ax2.axis("off")
         ax2.text(0, 0.8, "No fit: fewer than two diameters.", fontsize=9)
     else:
-        _table_on(ax2, rt.fit_table(fit), fontsize=8)
+        _table_on(ax2, tables["size_effect_fit"], fontsize=8)
     notes = ("sigma_max = 2 P_max / (pi D L); v/D and CMOD at the peak; alpha: angle to the "
              "horizontal of the initial softening branch of sigma [MPa] against CMOD/D; FPZ width "
              "from the jump of the horizontal displacement at mid-height (bond band: the broken "
@@ -227,7 +113,8 @@ def _page_summary(pdf, specs, fit, title):
     plt.close(fig)
 
 
-def _text_pages(pdf, title, lines, per_page=78):
+def text_pages(pdf, title, lines, per_page=78):
+    """``lines`` of monospaced text under ``title``, ``per_page`` lines a page."""
     for start in range(0, max(len(lines), 1), per_page):
         fig = plt.figure(figsize=PAGE)
         fig.text(0.06, 0.965, title + (" (continued)" if start else ""), fontsize=13,
@@ -238,7 +125,8 @@ def _text_pages(pdf, title, lines, per_page=78):
         plt.close(fig)
 
 
-def _input_lines(inputs: pd.DataFrame, input_tables) -> list[str]:
+def input_lines(inputs: pd.DataFrame, input_tables) -> list[str]:
+    """The inputs page's text: the ``inputs`` table by section, then each of ``input_tables``."""
     lines = []
     headings = {"sample": "Image and sample", "segment": "Segmentation",
                 "pack": "Packing (phases, grading)", "specimen": "Specimens",
@@ -298,7 +186,8 @@ residual term sigma_r (the large-size asymptote) from 4 diameters on (report.siz
 """
 
 
-def _image_page(pdf, path, caption):
+def image_page(pdf, path, caption):
+    """A page holding the image ``path`` (landscape when wide) and its caption."""
     image = mpimg.imread(path)
     wide = image.shape[1] > image.shape[0]
     fig = plt.figure(figsize=PAGE[::-1] if wide else PAGE)  # landscape for a wide image
@@ -306,6 +195,64 @@ def _image_page(pdf, path, caption):
     ax.imshow(image)
     ax.axis("off")
     ax.set_title(Path(path).name, fontsize=10)
-    rf.add_caption(fig, caption)
+    add_caption(fig, caption)
     pdf.savefig(fig)
     plt.close(fig)
+
+
+def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
+    """Write ``report.pdf`` under ``out_dir``, and each figure as ``figures/<name>.png``.
+
+    Pages: the summary, the inputs, the methods, the speed and accuracy of the runs (and
+    of the numerical knobs, with their Pareto figures, when given), the earlier stages'
+    figures, then ``figures`` in order, each written as PNG as its page is.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The report's folder.
+    report : ctdem.report.inputs.ReportData
+    tables : dict of str to pandas.DataFrame
+        The report's tables (:func:`ctdem.report.tables.report_tables`).
+    figures : list of (str, Figure, str)
+        Name, figure and caption (:func:`ctdem.report.figures.make_figures`).
+
+    Returns
+    -------
+    (Path, list of Path)
+        The PDF and the PNGs.
+    """
+    written_figures = []
+    dpi = report.options["dpi"]
+    pdf_path = out_dir / "report.pdf"
+    title = f"Size effect in the Brazilian test: {report.sample.get('name', 'specimens')}"
+    with atomic_path(pdf_path) as tmp_pdf:
+        with PdfPages(tmp_pdf) as pdf:
+            summary_page(pdf, tables, report.fit, title)
+            text_pages(pdf, "Inputs", input_lines(tables["inputs"], report.input_tables))
+            text_pages(pdf, "Methods", METHODS.splitlines())
+            text_pages(pdf, "Speed and accuracy of the runs",
+                       tables["numerics"].T.to_string(header=False).splitlines())
+            if report.speed is not None:
+                text_pages(pdf, "Speed and accuracy of the numerical knobs (benchmarks)",
+                           report.speed.to_string(index=False).splitlines())
+                for path in report.speed_figures:
+                    image_page(pdf, path, f"Speed against accuracy of the numerical knobs "
+                               f"({pareto_metric(path)}): for each setting, |mean error| + "
+                               "standard error over the seeds against the mean wall time, CT "
+                               "and random discs; dashed, the Pareto fronts (benchmarks/trade).")
+            for path in report.extra_figures:
+                caption = EXTRA_CAPTIONS.get(Path(path).stem, f"Figure of an earlier stage: "
+                                             f"{Path(path).name}.")
+                image_page(pdf, path, caption)
+            for name, fig, _caption in figures:
+                png = out_dir / "figures" / f"{name}.png"
+                with atomic_path(png) as tmp:
+                    fig.savefig(tmp, dpi=dpi, format="png")
+                written_figures.append(png)
+                pdf.savefig(fig, dpi=dpi)  # the resolution of the rasterized particle maps
+                plt.close(fig)
+            info = pdf.infodict()
+            info["Title"] = title
+            info["Subject"] = json.dumps([s.label for s in report.specs])
+    return pdf_path, written_figures

@@ -1,7 +1,8 @@
 """Tables of the report: size effect, fit, energy, contacts, numerics, inputs, curves.
 
-Each function returns a :class:`pandas.DataFrame` with units in the column names; the
-report writes them to ``tables/<name>.csv`` and shows the first on the PDF's first page.
+Each function returns a :class:`pandas.DataFrame` with units in the column names;
+:func:`report_tables` gathers them by name, the report writes each to ``tables/<name>.csv``
+and shows the first on the PDF's first page.
 """
 
 from __future__ import annotations
@@ -10,10 +11,11 @@ import math
 import platform
 from importlib import metadata
 
-import numpy as np
 import pandas as pd
 
-__all__ = ["size_effect_table", "fit_table", "energy_table", "contacts_table",
+from ctdem.analysis.strength import nominal_stress
+
+__all__ = ["report_tables", "size_effect_table", "fit_table", "energy_table", "contacts_table",
            "numerics_table", "inputs_table", "curves_table", "versions"]
 
 
@@ -28,6 +30,32 @@ def _get(metrics, *keys, default=math.nan):
 
 def _pct(value):
     return 100.0 * value if isinstance(value, (int, float)) and math.isfinite(value) else math.nan
+
+
+def report_tables(report) -> dict:
+    """Every table of the report by name, in the order they are written.
+
+    Parameters
+    ----------
+    report : ctdem.report.inputs.ReportData
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``size_effect``, ``size_effect_fit``, ``energy``, ``contacts``, ``numerics``,
+        ``inputs``, ``speed_accuracy`` (when the report has that table), then
+        ``curves_<label>`` per specimen.
+    """
+    specs = report.specs
+    tables = {"size_effect": size_effect_table(specs), "size_effect_fit": fit_table(report.fit),
+              "energy": energy_table(specs), "contacts": contacts_table(specs),
+              "numerics": numerics_table(specs),
+              "inputs": inputs_table(report.sample, report.config, specs)}
+    if report.speed is not None:
+        tables["speed_accuracy"] = report.speed
+    for spec in specs:
+        tables[f"curves_{spec.label}"] = curves_table(spec)
+    return tables
 
 
 def size_effect_table(specs) -> pd.DataFrame:
@@ -173,7 +201,7 @@ def curves_table(spec) -> pd.DataFrame:
         D, L = sim.diameter_m, spec.metrics.get("thickness_mm", sim.thickness_m * 1e3) / 1e3
         s = sim.series
         return pd.DataFrame({"t_s": s["t"], "v_over_D": s["v_top"] / D,
-                             "sigma_MPa": 2 * s["P"] / (np.pi * D * L) / 1e6, "P_N": s["P"],
+                             "sigma_MPa": nominal_stress(s["P"], D, L) / 1e6, "P_N": s["P"],
                              "cmod_mm": s["cmod"] * 1e3, "broken_bonds": s["broken_bonds"],
                              "coordination": s["coordination"]})
     c = spec.metrics.get("curves") or {}

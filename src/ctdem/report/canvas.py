@@ -1,0 +1,45 @@
+"""The canvas every report figure is drawn on: its size, its caption, its colours."""
+
+from __future__ import annotations
+
+import textwrap
+
+import matplotlib
+from matplotlib.figure import Figure
+
+__all__ = ["CAPTION_WIDTH", "new_figure", "add_caption", "colours"]
+
+CAPTION_WIDTH = 110  # characters per caption line
+
+
+def new_figure(width=8.0, height=5.5, caption_lines=3):
+    """A figure with room for a caption of ``caption_lines`` lines at the bottom.
+
+    Parameters
+    ----------
+    width, height : float
+        Figure size in inches.
+    caption_lines : int
+        Lines kept free below the axes for :func:`add_caption`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(width, height))
+    bottom = (0.6 + 0.16 * caption_lines) / height + 0.06
+    fig.subplots_adjust(bottom=bottom, top=1.0 - 0.75 / height, left=0.1, right=0.97,
+                        wspace=0.3, hspace=0.3)
+    return fig
+
+
+def add_caption(fig, caption: str):
+    """Write ``caption`` wrapped at the bottom of ``fig``."""
+    fig.text(0.05, 0.015, textwrap.fill(caption, CAPTION_WIDTH), ha="left", va="bottom",
+             fontsize=8.5, wrap=True)
+
+
+def colours(n):
+    """``n`` colours of the viridis map, one per specimen in order of D."""
+    cmap = matplotlib.colormaps["viridis"]
+    return [cmap(0.85 * k / max(n - 1, 1)) for k in range(n)]

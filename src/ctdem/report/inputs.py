@@ -1,0 +1,253 @@
+"""What the report is made from (:class:`ReportData`), read and checked before any output.
+
+:func:`load_inputs` reads every metrics file and its simulation, the measured strengths,
+the speed/accuracy table with its Pareto figures, the sample description, checks that
+every other input file exists, and fits the size-effect law: a bad input raises
+:class:`~ctdem.errors.InputError` here, before the report writes anything.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ctdem.config import load_sample
+from ctdem.errors import InputError
+from ctdem.formats.metrics import load_metrics
+from ctdem.formats.sim import load_sim
+from ctdem.formats.speed_accuracy import pareto_figures
+from ctdem.report.sizeeffect import fit_size_effect
+
+__all__ = ["Specimen", "ReportData", "load_inputs", "load_specimens", "read_experiments",
+           "read_table", "check_files", "fit_specimens"]
+
+
+log = logging.getLogger(__name__)
+
+
+@dataclasses.dataclass
+class Specimen:
+    """One simulated specimen as the report sees it.
+
+    Attributes
+    ----------
+    label : str
+        ``D50`` (with ``_2`` etc. for replicates).
+    metrics : dict
+        Its metrics.json.
+    sim : ctdem.formats.sim.Sim or None
+        The simulation, when it could be read.
+    """
+
+    label: str
+    metrics: dict
+    sim: object = None
+
+    @property
+    def D_mm(self) -> float:
+        return float(self.metrics["D_mm"])
+
+
+@dataclasses.dataclass
+class ReportData:
+    """Everything the tables, figures and pages of the report are made from.
+
+    Attributes
+    ----------
+    specs : list of Specimen
+        Sorted by D.
+    config : dict
+        The whole validated configuration.
+    sample : dict
+        The sample description (empty when none could be read).
+    fit : ctdem.report.sizeeffect.SizeEffectFit or None
+        The size-effect fit; None below two diameters.
+    experiments : pandas.DataFrame or None
+        Measured strengths (``D_mm``, ``sigma_MPa``), when ``report.experiments_csv`` is set.
+    speed : pandas.DataFrame or None
+        The speed/accuracy table, when ``report.speed_accuracy_csv`` is set.
+    speed_figures : list of Path
+        Its Pareto figures.
+    extra_figures, input_tables : list of path-like
+        Figures of the earlier stages; small CSVs for the inputs page.
+    """
+
+    specs: list
+    config: dict
+    sample: dict
+    fit: object
+    experiments: pd.DataFrame | None
+    speed: pd.DataFrame | None
+    speed_figures: list
+    extra_figures: list
+    input_tables: list
+
+    @property
+    def options(self) -> dict:
+        """The ``report`` section of the configuration."""
+        return self.config["report"]
+
+    @property
+    def magnification(self):
+        """Displacement magnification of the deformed specimens; None chooses it per state."""
+        return self.options.get("magnification")
+
+    @property
+    def strong_force_fraction(self) -> float:
+        """Share of the largest force of its sign above which a contact force is strong."""
+        return self.config["analysis"]["strong_force_fraction"]
+
+
+def load_inputs(metrics_paths, config, *, sims=None, extra_figures=(), input_tables=(),
+                sample=None) -> ReportData:
+    """Read and check every input of the report (see :func:`ctdem.report.run`).
+
+    Raises
+    ------
+    InputError
+        For any input that is missing or malformed.
+    """
+    options = config["report"]
+    specs = load_specimens(metrics_paths, sims)
+    experiments = None
+    if options.get("experiments_csv"):
+        experiments = read_experiments(options["experiments_csv"])
+    speed = None
+    if options.get("speed_accuracy_csv"):
+        speed = read_table(options["speed_accuracy_csv"], "report.speed_accuracy_csv")
+    check_files([*extra_figures, *input_tables])
+    if sample is None:
+        sample = _sample_description(config)
+    return ReportData(specs=specs, config=config, sample=sample,
+                      fit=fit_specimens(specs, options["size_effect_model"]),
+                      experiments=experiments, speed=speed,
+                      speed_figures=pareto_figures(options.get("speed_accuracy_csv")),
+                      extra_figures=list(extra_figures), input_tables=list(input_tables))
+
+
+def _labels(D_values):
+    """``D50`` per specimen (D rounded to mm, or to 0.1 mm below 10 mm); ``D50_2`` for the
+    second specimen of the same label (replicates, seeds)."""
+    bases = [f"D{D:.0f}" if D >= 10 else f"D{D:.1f}" for D in D_values]
+    counts = collections.Counter(bases)
+    seen = collections.Counter()
+    labels = []
+    for base in bases:
+        seen[base] += 1
+        labels.append(base if counts[base] == 1 else f"{base}_{seen[base]}")
+    return labels
+
+
+def load_specimens(metrics_paths, sims=None):
+    """Read every metrics file and, where it can be found, its simulation.
+
+    Parameters
+    ----------
+    metrics_paths : list of path-like
+    sims : list of path-like, optional
+        The simulations in the same order; by default each metrics file's ``sim_file``
+        (relative to it), or ``sim.h5`` beside it.
+
+    Returns
+    -------
+    list of Specimen
+        Sorted by D.
+
+    Raises
+    ------
+    InputError
+        For a missing or malformed metrics file, a ``sims`` list of another length, or a
+        given simulation that cannot be read.
+    """
+    if not metrics_paths:
+        raise InputError(None, "METRICS", "no metrics file given",
+                         "pass one metrics.json per specimen")
+    metrics = [load_metrics(p) for p in metrics_paths]
+    if sims is not None and len(sims) != len(metrics):
+        raise InputError(None, "--sims", f"{len(sims)} simulations for {len(metrics)} metrics",
+                         "give one sim.h5 per metrics.json, in the same order")
+    specs = []
+    for k, m in enumerate(metrics):
+        if sims is not None:
+            sim = load_sim(sims[k])
+        else:
+            base = Path(m["_path"]).parent
+            candidates = [base / m["sim_file"]] if m.get("sim_file") else []
+            candidates.append(base / "sim.h5")
+            path = next((c for c in candidates if c.is_file()), None)
+            sim = load_sim(path) if path is not None else None
+            if sim is None:
+                log.warning("%s: simulation not found; its maps and series are left out",
+                            m["_path"])
+        specs.append(Specimen("", m, sim))
+    specs.sort(key=lambda s: s.D_mm)
+    for spec, label in zip(specs, _labels([s.D_mm for s in specs])):
+        spec.label = label
+    return specs
+
+
+def read_experiments(path):
+    """Measured strengths: a CSV with columns ``D_mm`` and ``sigma_MPa``."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, "report.experiments_csv", "file not found",
+                         "give a CSV of D_mm, sigma_MPa or set report.experiments_csv: null")
+    try:
+        table = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputError(path, None, f"not a readable CSV ({exc.__class__.__name__})",
+                         "write columns D_mm, sigma_MPa") from None
+    for col in ("D_mm", "sigma_MPa"):
+        if col not in table.columns:
+            raise InputError(path, col, "column missing", "write columns D_mm, sigma_MPa")
+        if not pd.api.types.is_numeric_dtype(table[col]) or not np.all(table[col] > 0):
+            raise InputError(path, col, "not all positive numbers", "give D in mm and sigma in MPa")
+    return table
+
+
+def read_table(path, field):
+    """A CSV with a header row, shown as it is (``field``: the config key that named it)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, field, "file not found", f"give an existing CSV or set {field}: null")
+    try:
+        return pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputError(path, field, f"not a readable CSV ({exc.__class__.__name__})",
+                         "write a CSV with a header row") from None
+
+
+def check_files(paths):
+    """Raise :class:`InputError` for the first of ``paths`` that is not a file."""
+    for path in paths:
+        if not Path(path).is_file():
+            raise InputError(path, None, "file not found", "check the path given to the report")
+
+
+def _sample_description(config) -> dict:
+    """The sample description ``config["sample"]`` names; empty (with a warning) if none."""
+    try:
+        return load_sample(config["sample"])
+    except InputError as exc:
+        log.warning("no sample description for the inputs page: %s", exc)
+        return {}
+
+
+def fit_specimens(specs, model):
+    """The size-effect fit of sigma_max against D (``report.size_effect_model``).
+
+    Returns
+    -------
+    ctdem.report.sizeeffect.SizeEffectFit or None
+        None (with a warning) when the specimens have fewer than two diameters.
+    """
+    D = [s.D_mm for s in specs]
+    if len(set(D)) < 2:
+        log.warning("one diameter only: no size-effect fit")
+        return None
+    return fit_size_effect(D, [s.metrics["sigma_max_MPa"] for s in specs], model=model)
