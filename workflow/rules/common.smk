@@ -1,13 +1,14 @@
-# Configuration checks and helpers shared by every rule.
+# Configuration checks and helpers shared by every rule (no heavy imports: this runs while
+# Snakemake parses the DAG).
 import ctdem.config
-from ctdem.report.pdf import speed_figures
 
 
 config.update(ctdem.config.validate_config(config, source="config (workflow/schemas/config.schema.yaml)"))
 SAMPLE = ctdem.config.load_sample(config["sample"])
 RESULTS = f"{config['results_dir']}/{SAMPLE['name']}"
 
-# Each stage's rule file adds the outputs `rule all` must build under its own key.
+# What a user asks for, by stage: the metrics (analyze.smk) and the report (report.smk) add
+# their outputs under their own key; Snakemake finds every file they are made from.
 FINAL_TARGETS = {}
 
 

@@ -1,4 +1,5 @@
 # Stage 6: the size-effect report over every diameter (ctdem.report).
+from ctdem.formats.speed_accuracy import pareto_figures
 
 REPORT_DIR = config["results_dir"]
 REPORT_DIAMETERS = [f"{d:g}" for d in config["specimen"]["diameters_mm"]]
@@ -14,7 +15,7 @@ rule report:
         phase_fractions=f"{RESULTS}/segment/phase_fractions.csv",
         experiments=config["report"]["experiments_csv"] or [],
         speed_accuracy=config["report"]["speed_accuracy_csv"] or [],
-        speed_figures=speed_figures(config["report"]["speed_accuracy_csv"]),
+        speed_figures=pareto_figures(config["report"]["speed_accuracy_csv"]),
     output:
         pdf=report(
             f"{REPORT_DIR}/report.pdf",
@@ -44,8 +45,5 @@ rule report:
         "../scripts/report.py"
 
 
-FINAL_TARGETS["report"] = [
-    f"{REPORT_DIR}/report.pdf",
-    f"{REPORT_DIR}/tables",
-    f"{REPORT_DIR}/figures",
-]
+# tables/ and figures/ are made with it.
+FINAL_TARGETS["report"] = [f"{REPORT_DIR}/report.pdf"]
