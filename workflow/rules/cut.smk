@@ -17,13 +17,3 @@ rule cut:
         "../envs/ctdem.yaml"
     script:
         "../scripts/cut.py"
-
-
-FINAL_TARGETS["cut"] = expand(
-    f"{RESULTS}/{{kind}}",
-    kind=[
-        name
-        for d in config["specimen"]["diameters_mm"]
-        for name in (f"specimen_D{d:g}.h5", f"specimen/specimen_D{d:g}.png")
-    ],
-)

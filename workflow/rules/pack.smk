@@ -17,11 +17,3 @@ rule pack:
         "../envs/ctdem.yaml"
     script:
         "../scripts/pack.py"
-
-
-FINAL_TARGETS["pack"] = [
-    f"{RESULTS}/assembly.h5",
-    f"{RESULTS}/pack/assembly.png",
-    f"{RESULTS}/pack/grading.png",
-    f"{RESULTS}/pack/pack_report.json",
-]

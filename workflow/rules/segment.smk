@@ -20,11 +20,3 @@ rule segment:
         "../envs/ctdem.yaml"
     script:
         "../scripts/segment.py"
-
-
-FINAL_TARGETS["segment"] = [
-    f"{RESULTS}/phases.h5",
-    f"{RESULTS}/segment/overlay.png",
-    f"{RESULTS}/segment/phase_fractions.csv",
-    f"{RESULTS}/segment/aggregates.csv",
-]

@@ -22,8 +22,3 @@ rule simulate:
         "../envs/ctdem.yaml"
     script:
         "../scripts/simulate.py"
-
-
-FINAL_TARGETS["simulate"] = [
-    f"{RESULTS}/D{d:g}/sim.h5" for d in config["specimen"]["diameters_mm"]
-]
