@@ -1,6 +1,5 @@
 """`ctdem analyze` end to end on synthetic sim.h5 files with known answers."""
 
-import csv
 import json
 import math
 
@@ -12,6 +11,7 @@ import ctdem.analysis
 from ctdem.cli import main
 from ctdem.config import defaults
 from ctdem.errors import InputError
+from ctdem.formats.metrics import load_metrics_row
 from ctdem.formats.sim import load_sim
 from simfactory import BAND_FRACTIONS, make_sim
 
@@ -57,10 +57,9 @@ def test_metrics_match_the_constructed_answers(sims, tmp_path, which):
     text = out.read_text()
     assert "NaN" not in text
     assert json.loads(text)["sigma_max_MPa"] == pytest.approx(m["sigma_max_MPa"])
-    rows = list(csv.DictReader(out.with_suffix(".csv").open()))
-    assert len(rows) == 1
-    assert float(rows[0]["alpha_deg"]) == pytest.approx(m["alpha_deg"])
-    assert float(rows[0]["energy_shares_peak_elastic"]) == pytest.approx(shares["elastic"])
+    row = load_metrics_row(out.with_suffix(".csv"))
+    assert float(row["alpha_deg"]) == pytest.approx(m["alpha_deg"])
+    assert float(row["energy_shares_peak_elastic"]) == pytest.approx(shares["elastic"])
 
 
 def test_absorbed_released_follow_the_band_fractions(sims, tmp_path):

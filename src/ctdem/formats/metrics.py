@@ -12,11 +12,11 @@ import numpy as np
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import atomic_path
 
-__all__ = ["flatten", "write_metrics", "load_metrics"]
+__all__ = ["flatten", "write_metrics", "load_metrics", "load_metrics_row"]
 
 
 def _clean(value):
-    """JSON-safe copy: numpy scalars to Python, NaN and inf to None."""
+    """JSON-safe copy: numpy scalars to Python, tuples to lists, NaN and inf to None."""
     if isinstance(value, dict):
         return {str(k): _clean(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -61,7 +61,14 @@ def write_metrics(metrics: dict, json_path, csv_path=None) -> tuple[Path, Path]:
 
 
 def load_metrics(path) -> dict:
-    """Read a ``metrics.json``; ``None`` values become NaN for the numeric keys."""
+    """Read a ``metrics.json`` as written (``null`` stays None), with its path as ``_path``.
+
+    Raises
+    ------
+    InputError
+        When the file is missing, not JSON, or lacks a number for ``D_mm`` or
+        ``sigma_max_MPa``.
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(path, None, "metrics file not found", "run `ctdem analyze` first")
@@ -76,3 +83,13 @@ def load_metrics(path) -> dict:
                              "regenerate it with `ctdem analyze`")
     data["_path"] = str(path)
     return data
+
+
+def load_metrics_row(path) -> dict:
+    """Read a ``metrics.csv``: its one row, column name to text (an empty cell for None)."""
+    with open(path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    if len(rows) != 1:
+        raise InputError(path, None, f"{len(rows)} rows, not one",
+                         "regenerate it with `ctdem analyze`")
+    return rows[0]
