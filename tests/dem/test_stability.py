@@ -174,13 +174,20 @@ def _naive_critical(state):
     return math.sqrt(2 * np.min(t)), free[int(np.argmin(t))]
 
 
+def _energy_at_end(path):
+    """The ledger's W, friction and residual (J) in the last row of a sim.h5."""
+    with h5py.File(path) as h5:
+        return {k: float(h5[f"series/energy/{k}"][-1]) for k in ("W", "friction", "residual")}
+
+
 @pytest.mark.parametrize("factor", [10.0, 100.0, 1000.0])
 def test_stiff_loading_bodies_set_the_step_and_stay_stable(factor, tmp_path):
     material = {**ELASTIC, "loading_stiffness_factor": factor}
     # a 1000x stiffer rod chatters on the sphere under it while seating: W is tiny then and
-    # the ledger residual reaches ~11 % of it (decaying below 1 %), above the default stop
-    # limit of 10 %; the limit is raised here and the residual checked at the end instead
-    cfg = _cfg(material, velocity_m_s=0.05, max_displacement_mm=0.004, residual_limit=0.25)
+    # the ledger residual reaches ~11 % of it, above the default stop limit of 10 %; the
+    # limit is raised here and the ledger checked at the end instead
+    load = {"velocity_m_s": 0.05, "max_displacement_mm": 0.004, "residual_limit": 0.25}
+    cfg = _cfg(material, **load)
     scene = _disc(cfg)
     state = _setup(scene, cfg)
     crit, who = _naive_critical(state)
@@ -194,9 +201,34 @@ def test_stiff_loading_bodies_set_the_step_and_stay_stable(factor, tmp_path):
     assert res["reason"] == "displacement limit"
     assert np.all(np.isfinite(series["P"])) and series["P"].max() > 1.0
     assert attrs["dt"] == pytest.approx(state.dt, rel=0.06)  # may grow 5 % per estimate
-    with h5py.File(tmp_path / "sim.h5") as h5:
-        e = h5["series/energy"]
-        assert abs(e["residual"][-1]) < 0.01 * e["W"][-1]
+    # The ledger.  The disc is elastic (no bond breaks), so its only inexact entries are the
+    # steps at which the rod contact opens or closes (the sphere under a 1000x rod bounces
+    # off it ~600 times while seating): leapfrog's work F (x1 - x0) over such a step is not
+    # the spring's energy change.  If the contact holds a penetration a at its last closed
+    # step and moves on by b past zero in the next, the ledger books the energy it held,
+    # kn a^2 / 2, as lost (a frictional contact pulled apart: "friction"), while leapfrog has
+    # already given kn a (a + b) / 2 to the bodies; a closing step loses kn a b / 2.  So
+    # residual = -friction + sum of +-kn a b / 2: each term is below kn (v dt)^2 / 2 (v the
+    # sphere's speed against the rod), second order in dt, and its sign is set by where in
+    # the step the contact crosses zero, which the last bits of the arithmetic decide: the
+    # trajectory of a chattering contact differs from CPU to CPU (one ulp moved in x0 gives
+    # -1.6 % to -3.9 % of W at 1000x, -3.2 % on an AMD EPYC), so the residual itself is no
+    # fixed number.  The openings' and closings' kn a b / 2 nearly cancel: over 12 such
+    # perturbed runs |residual + friction| <= 0.45 % of W (1000x), 0.06 % (100x), and 0.13 %
+    # at 10x where the O(dt) error of the damping work (booked at the step-average velocity
+    # across a switch of sgn) dominates.  A ledger missing a term or booking the damping
+    # with the wrong sign is off by at least the damping, 1-6 % of W (2x that when flipped).
+    end = _energy_at_end(tmp_path / "sim.h5")
+    assert abs(end["residual"] + end["friction"]) < 0.01 * end["W"]
+    # At half the step the chattering contact's error must shrink at least first order: it
+    # is second order per opening and the number of openings converges (661 -> 583 at
+    # 1000x); measured friction ratio 0.10-0.23 (1000x), 0.22 (100x), 0.01 (10x).  The
+    # residual then is below 1 % of W however the bounces fall (at most 0.35 % measured).
+    half = _cfg(material, **load, dt_safety=0.5 * cfg["dem"]["dt_safety"])
+    assert run_scene(_disc(half), half, tmp_path / "half.h5")["reason"] == "displacement limit"
+    fine = _energy_at_end(tmp_path / "half.h5")
+    assert fine["friction"] <= 0.5 * end["friction"]
+    assert abs(fine["residual"]) < 0.01 * fine["W"]
 
 
 def test_step_shrinks_as_sqrt_of_loader_stiffness():
