@@ -202,28 +202,27 @@ def test_stiff_loading_bodies_set_the_step_and_stay_stable(factor, tmp_path):
     assert np.all(np.isfinite(series["P"])) and series["P"].max() > 1.0
     assert attrs["dt"] == pytest.approx(state.dt, rel=0.06)  # may grow 5 % per estimate
     # The ledger.  The disc is elastic (no bond breaks), so its only inexact entries are the
-    # steps at which the rod contact opens or closes (the sphere under a 1000x rod bounces
-    # off it ~600 times while seating): leapfrog's work F (x1 - x0) over such a step is not
-    # the spring's energy change.  If the contact holds a penetration a at its last closed
-    # step and moves on by b past zero in the next, the ledger books the energy it held,
-    # kn a^2 / 2, as lost (a frictional contact pulled apart: "friction"), while leapfrog has
-    # already given kn a (a + b) / 2 to the bodies; a closing step loses kn a b / 2.  So
-    # residual = -friction + sum of +-kn a b / 2: each term is below kn (v dt)^2 / 2 (v the
-    # sphere's speed against the rod), second order in dt, and its sign is set by where in
-    # the step the contact crosses zero, which the last bits of the arithmetic decide: the
-    # trajectory of a chattering contact differs from CPU to CPU (one ulp moved in x0 gives
-    # -1.6 % to -3.9 % of W at 1000x, -3.2 % on an AMD EPYC), so the residual itself is no
-    # fixed number.  The openings' and closings' kn a b / 2 nearly cancel: over 12 such
-    # perturbed runs |residual + friction| <= 0.45 % of W (1000x), 0.06 % (100x), and 0.13 %
-    # at 10x where the O(dt) error of the damping work (booked at the step-average velocity
-    # across a switch of sgn) dominates.  A ledger missing a term or booking the damping
-    # with the wrong sign is off by at least the damping, 1-6 % of W (2x that when flipped).
+    # steps at which a rod contact opens or closes (the sphere under a 1000x rod bounces off
+    # it ~600 times while seating): leapfrog's work over such a step is not the spring's
+    # energy change.  A contact at penetration a in its last closed step, b past zero in the
+    # next, has given kn a (a + b) / 2 to the bodies, and the ledger books the kn a^2 / 2 it
+    # held as lost ("friction": a frictional contact pulled apart); a closing step loses
+    # kn a b / 2.  So residual = -friction + sum(+-kn a b / 2), each term below
+    # kn (v dt)^2 / 8 (v the sphere's speed against the rod): second order in dt, its sign
+    # set by where in the step the contact crosses zero.  The last bits of the arithmetic
+    # decide that, so the residual differs from CPU to CPU (a one-ulp change of x0 gives
+    # -1.3 % to -3.9 % of W at 1000x; -3.2 % on an AMD EPYC).  Openings and closings nearly
+    # cancel: over 28 such runs |residual + friction| <= 0.51 % of W at 1000x, 0.06 % at
+    # 100x, and 0.13 % at 10x, where the O(dt) error of the damping work (booked at the
+    # step-average velocity across a switch of sgn) dominates.  Dropping the damping (1-6 %
+    # of W) or the shear spring (9 %), booking the damping with the wrong sign, or W 2 % low
+    # fails this (checked by patching the ledger).
     end = _energy_at_end(tmp_path / "sim.h5")
     assert abs(end["residual"] + end["friction"]) < 0.01 * end["W"]
-    # At half the step the chattering contact's error must shrink at least first order: it
-    # is second order per opening and the number of openings converges (661 -> 583 at
-    # 1000x); measured friction ratio 0.10-0.23 (1000x), 0.22 (100x), 0.01 (10x).  The
-    # residual then is below 1 % of W however the bounces fall (at most 0.35 % measured).
+    # At half the step the chatter's error shrinks at least first order: it is second order
+    # per opening and the number of openings converges (661 -> 583 at 1000x); measured
+    # friction ratios 0.07-0.23 (1000x), 0.13-0.22 (100x), 0.01 (10x), and |residual| at
+    # most 0.36 % of W, however the bounces fall.
     half = _cfg(material, **load, dt_safety=0.5 * cfg["dem"]["dt_safety"])
     assert run_scene(_disc(half), half, tmp_path / "half.h5")["reason"] == "displacement limit"
     fine = _energy_at_end(tmp_path / "half.h5")
