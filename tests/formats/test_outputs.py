@@ -54,3 +54,11 @@ def test_new_folders_and_none_entries_pass(tmp_path):
     claim_outputs([None, tmp_path / "in.h5"], {"-o": tmp_path / "new" / "deep" / "out.h5",
                                               "--figure": None})
     assert not (tmp_path / "new").exists()  # nothing is created by the check
+
+
+def test_an_output_folder_must_be_a_folder(tmp_path):
+    (tmp_path / "f").write_text("")
+    with pytest.raises(InputError, match="f: -o: is a file, not a folder"):
+        claim_outputs([], {}, folders={"-o": tmp_path / "f"})
+    claim_outputs([], {}, folders={"-o": tmp_path / "new"})
+    claim_outputs([], {}, folders={"-o": tmp_path})

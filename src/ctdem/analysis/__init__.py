@@ -20,6 +20,7 @@ from ctdem import __version__
 from ctdem.analysis.metrics import analyze
 from ctdem.formats.hdf5 import file_sha256
 from ctdem.formats.metrics import write_metrics
+from ctdem.formats.outputs import claim_outputs
 from ctdem.formats.sim import load_sim
 
 __all__ = ["run"]
@@ -45,6 +46,8 @@ def run(sim, metrics_json, config: dict, *, metrics_csv=None) -> dict:
     dict
         The metrics as written (before NaN became ``null``).
     """
+    csv = metrics_csv if metrics_csv is not None else Path(metrics_json).with_suffix(".csv")
+    claim_outputs([sim], {"-o": metrics_json, "metrics_csv": csv})
     metrics = analyze(load_sim(sim), config["analysis"])
     metrics["sim_file"] = os.path.relpath(Path(sim).resolve(),
                                           Path(metrics_json).resolve().parent)

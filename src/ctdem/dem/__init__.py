@@ -7,6 +7,7 @@ neighbour list), the law and integration kernels, ``timestep``, ``loading``, ``e
 """
 
 import os as _os
+from pathlib import Path
 
 # Numba's OpenMP (libgomp) threads wait for the next parallel loop of a step.  Spinning
 # without bound (libgomp's default, ~3 ms) steals the cores other jobs need on a shared
@@ -28,9 +29,10 @@ _drop_stale()
 import numba  # noqa: E402
 
 from ctdem.dem.convergence import convergence_attrs, convergence_check  # noqa: E402
-from ctdem.dem.driver import run_scene  # noqa: E402
+from ctdem.dem.driver import checkpoint_path, run_scene  # noqa: E402
 from ctdem.dem.scene import load_specimen  # noqa: E402
 from ctdem.errors import InputError  # noqa: E402
+from ctdem.formats.outputs import claim_outputs  # noqa: E402
 
 __all__ = ["run"]
 
@@ -72,6 +74,10 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> 
                              f"{numba.config.NUMBA_NUM_THREADS} available",
                              f"give 1..{numba.config.NUMBA_NUM_THREADS}")
         numba.set_num_threads(int(threads))
+    outputs = {"-o": sim, "checkpoint": checkpoint_path(sim)}
+    if config["dem"].get("guard", {}).get("convergence_check"):
+        outputs["convergence"] = Path(sim).with_name(Path(sim).stem + ".convergence.json")
+    claim_outputs([specimen], outputs)
     scene = load_specimen(specimen, config["material"])
     convergence = None
     if config["dem"].get("guard", {}).get("convergence_check"):

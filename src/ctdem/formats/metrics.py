@@ -66,7 +66,7 @@ def load_metrics(path) -> dict:
     Raises
     ------
     InputError
-        When the file is missing, not JSON, or lacks a number for ``D_mm`` or
+        When the file is missing, not JSON, not a JSON object, or lacks a number for ``D_mm`` or
         ``sigma_max_MPa``.
     """
     path = Path(path)
@@ -77,6 +77,9 @@ def load_metrics(path) -> dict:
     except json.JSONDecodeError as exc:
         raise InputError(path, None, f"not valid JSON ({exc.msg})",
                          "regenerate it with `ctdem analyze`") from None
+    if not isinstance(data, dict):
+        raise InputError(path, None, f"a JSON {type(data).__name__}, not an object of metrics",
+                         "give the metrics.json that `ctdem analyze` wrote")
     for key in ("D_mm", "sigma_max_MPa"):
         if not isinstance(data.get(key), (int, float)):
             raise InputError(path, key, "missing or not a number",

@@ -50,7 +50,13 @@ def _check_writable(path: Path, option: str) -> None:
                          "give an output path in a writable folder") from None
 
 
-def claim_outputs(inputs: Iterable, outputs: dict) -> None:
+def _check_folder(folder: Path, option: str) -> None:
+    if folder.exists() and not folder.is_dir():
+        raise InputError(folder, option, "is a file, not a folder", "give a folder")
+    _check_writable(folder / ".ctdem-write-check", option)
+
+
+def claim_outputs(inputs: Iterable, outputs: dict, folders: dict | None = None) -> None:
     """Refuse outputs that are inputs, repeat each other or cannot be written.
 
     Parameters
@@ -60,6 +66,9 @@ def claim_outputs(inputs: Iterable, outputs: dict) -> None:
     outputs : dict of str to path-like
         The files the stage writes, keyed by the option or field that names each (``"-o"``,
         ``"--report"``); ``None`` values are skipped.
+    folders : dict of str to path-like, optional
+        Output folders (a stage that writes many files into one), keyed the same way: each
+        must be a folder or not exist yet, and be writable.
 
     Raises
     ------
@@ -89,3 +98,5 @@ def claim_outputs(inputs: Iterable, outputs: dict) -> None:
                                  "give each output its own path")
         _check_writable(out, option)
         claimed.append((option, out))
+    for option, folder in (folders or {}).items():
+        _check_folder(Path(folder), option)

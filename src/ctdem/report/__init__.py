@@ -17,6 +17,7 @@ import logging
 from pathlib import Path
 
 from ctdem.formats.hdf5 import atomic_path
+from ctdem.formats.outputs import claim_outputs
 from ctdem.report.figures import make_figures
 from ctdem.report.inputs import load_inputs
 from ctdem.report.pdf import write_pdf
@@ -54,9 +55,11 @@ def run(metrics_paths, out_dir, config, *, sims=None, extra_figures=(), input_ta
     dict
         ``pdf`` (path), ``tables`` and ``figures`` (lists of paths), ``fit``.
     """
+    out_dir = Path(out_dir)
+    claim_outputs([*metrics_paths, *(sims or ()), *extra_figures, *input_tables],
+                  {"-o": out_dir / "report.pdf"}, folders={"-o": out_dir})
     report = load_inputs(metrics_paths, config, sims=sims, extra_figures=extra_figures,
                          input_tables=input_tables, sample=sample)
-    out_dir = Path(out_dir)
     tables = report_tables(report)
     written_tables = _write_tables(tables, out_dir / "tables")
     figures = make_figures(report)
