@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ctdem.errors import InputError
-from ctdem.formats.hdf5 import read_attrs, read_datasets
+from ctdem.formats.specimen import read_specimen
 
 __all__ = ["Scene", "Materials", "build_scene", "load_specimen", "materials_from_config",
            "KIND_FREE", "KIND_MEMBER", "KIND_TOP", "KIND_BOTTOM"]
@@ -257,34 +257,19 @@ def load_specimen(path, material: dict) -> Scene:
     InputError
         If a dataset or attribute of the contract is missing or has wrong units.
     """
-    names = ["particles/x", "particles/y", "particles/r", "particles/phase",
-             "particles/cluster", "loading/top", "loading/bottom", "cmod/left", "cmod/right"]
-    units = {"particles/x": "m", "particles/y": "m", "particles/r": "m"}
-    data = read_datasets(path, names, units)
-    root = read_attrs(path)
-    load_attrs = read_attrs(path, "loading")
-    for key in ("diameter_m", "thickness_m"):
-        if key not in root:
-            raise InputError(path, key, "root attribute missing", "regenerate with ctdem cut")
-    cluster = data["particles/cluster"].astype(np.int64)
-    cl = {}
-    file_rho = None
-    if cluster.size and cluster.max() >= 0:
-        cl = read_datasets(path, ["clusters/mass", "clusters/inertia", "clusters/x",
-                                  "clusters/y"],
-                           {"clusters/mass": "kg", "clusters/inertia": "kg m^2",
-                            "clusters/x": "m", "clusters/y": "m"})
-        file_rho = read_attrs(path, "clusters").get("density_kg_m3",
-                                                     root.get("density_kg_m3"))
-    mats = materials_from_config(material, float(load_attrs.get("stiffness_factor", 10.0)))
+    spec = read_specimen(path)
+    asm = spec.asm
+    clustered = asm.cluster.size > 0 and asm.cluster.max() >= 0
+    file_rho = asm.density if clustered and np.isfinite(asm.density) else None
+    mats = materials_from_config(material, spec.stiffness_factor)
     scene = build_scene(
-        data["particles/x"], data["particles/y"], data["particles/r"], data["particles/phase"],
-        cluster, materials=mats, cluster_mass=cl.get("clusters/mass"),
-        cluster_inertia=cl.get("clusters/inertia"), cluster_x=cl.get("clusters/x"),
-        cluster_y=cl.get("clusters/y"), file_density_kg_m3=file_rho,
-        top=data["loading/top"], bottom=data["loading/bottom"],
-        cmod_left=data["cmod/left"], cmod_right=data["cmod/right"],
-        diameter_m=root["diameter_m"], thickness_m=root["thickness_m"],
-        loading_kind=load_attrs.get("kind", "rod"), source=str(path))
-    scene.bond_factor_hint = 1.0 + float(root.get("bond_tolerance", 0.0))
+        asm.x, asm.y, asm.r, asm.phase, asm.cluster.astype(np.int64), materials=mats,
+        cluster_mass=asm.cluster_mass if clustered else None,
+        cluster_inertia=asm.cluster_inertia if clustered else None,
+        cluster_x=asm.cluster_x if clustered else None,
+        cluster_y=asm.cluster_y if clustered else None, file_density_kg_m3=file_rho,
+        top=spec.top, bottom=spec.bottom, cmod_left=spec.cmod_left, cmod_right=spec.cmod_right,
+        diameter_m=spec.diameter, thickness_m=asm.thickness, loading_kind=spec.loading_kind,
+        source=str(path))
+    scene.bond_factor_hint = 1.0 + float(asm.attrs.get("bond_tolerance", 0.0))
     return scene

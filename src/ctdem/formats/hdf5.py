@@ -19,7 +19,7 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Iterable, Iterator, Mapping
+from typing import Iterable, Iterator, Mapping, NamedTuple
 
 import h5py
 import numpy as np
@@ -28,6 +28,8 @@ from ctdem import __version__
 from ctdem.errors import InputError
 
 __all__ = [
+    "Dataset",
+    "table_units",
     "atomic_path",
     "file_sha256",
     "provenance",
@@ -36,6 +38,40 @@ __all__ = [
     "read_attrs",
     "require_file",
 ]
+
+
+class Dataset(NamedTuple):
+    """One dataset of a file format's table: what its writer writes and its reader checks.
+
+    Attributes
+    ----------
+    name : str
+        Path inside the file (``"particles/x"``).
+    dtype : str
+        The numpy dtype it is stored in (``"float64"``, ``"uint8"``, ...).
+    unit : str
+        Its ``units`` attribute (``"m"``, ``"kg"``, ``"1"``, ``"label"`` for integer codes).
+    required : bool
+        Whether the reader needs it (an optional one is written but not read back).
+    """
+
+    name: str
+    dtype: str
+    unit: str
+    required: bool = True
+
+
+def table_units(table: Iterable[Dataset], labels: bool = True) -> dict:
+    """The ``units`` each required dataset of ``table`` must carry, by name.
+
+    Parameters
+    ----------
+    table : iterable of Dataset
+    labels : bool
+        Include the datasets of unit ``"label"`` (integer codes); ``False`` checks only the
+        physical units, for readers that accept files written by hand.
+    """
+    return {d.name: d.unit for d in table if d.required and (labels or d.unit != "label")}
 
 
 def file_sha256(path, chunk_bytes=1 << 20):

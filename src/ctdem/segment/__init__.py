@@ -82,8 +82,8 @@ def run_segment(image_path, output, pixel_size_mm=None, slice_index=None, config
     -------
     Segmentation
     """
-    from ctdem.formats.hdf5 import write_h5
     from ctdem.formats.image import read_image
+    from ctdem.formats.phases import write_phases
     from ctdem.segment.tables import write_tables
 
     output = Path(output)
@@ -103,18 +103,17 @@ def run_segment(image_path, output, pixel_size_mm=None, slice_index=None, config
     write_tables(seg, fractions, aggregates)
     write_overlay(seg, overlay, raw=image, title=Path(image_path).name)
     seg.timings_s["side_outputs"] = time.perf_counter() - start
-    write_h5(
+    write_phases(
         output,
-        {"phase": (seg.phase, "label"), "aggregate_label": (seg.aggregate_label, "label"),
-         "image": (seg.image, "1")},
-        attrs={"pixel_size_m": size_mm * 1e-3,
-               "pixel_size_is_assumption": bool(pixel_size_is_assumption),
-               "pixel_size_origin": origin,
-               "source_image": str(image_path),
-               "slice": info.slice,
-               "threshold_void_matrix": seg.thresholds[0],
-               "threshold_matrix_aggregate": seg.thresholds[1],
-               "n_aggregates": seg.n_aggregates},
+        {"phase": seg.phase, "aggregate_label": seg.aggregate_label, "image": seg.image},
+        {"pixel_size_m": size_mm * 1e-3,
+         "pixel_size_is_assumption": bool(pixel_size_is_assumption),
+         "pixel_size_origin": origin,
+         "source_image": str(image_path),
+         "slice": info.slice,
+         "threshold_void_matrix": seg.thresholds[0],
+         "threshold_matrix_aggregate": seg.thresholds[1],
+         "n_aggregates": seg.n_aggregates},
         inputs=[image_path], parameters={"segment": seg.parameters, "pixel_size_mm": size_mm,
                                          "slice": info.slice})
     logger.info("wrote %s (%d aggregates), %s, %s, %s", output, seg.n_aggregates, overlay,
