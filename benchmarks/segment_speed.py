@@ -1,7 +1,7 @@
 """Speed of ctdem segment on a 2000 x 2000 16-bit slice (target: under 15 s on 2 cores).
 
 Writes a phantom (0.03 mm pixels, 60 x 60 mm, uint16 TIFF) once, then times
-``run_segment`` (read, segment, overlay, CSVs, phases.h5) and ``segment_image`` alone,
+``ctdem.segment.run`` (read, segment, overlay, CSVs, phases.h5) and ``segment_image`` alone,
 several runs each, and prints the medians and the per-step times of the last run.
 
     python benchmarks/segment_speed.py [--runs 3] [--size 2000]
@@ -15,9 +15,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from ctdem import segment
+from ctdem.codes import PHASE_AGGREGATE
 from ctdem.errors import InputError
 from ctdem.formats.image import read_image
-from ctdem.segment import run_segment
 from ctdem.segment.phantom import make_phantom, write_phantom
 from ctdem.segment.segmentation import segment_image
 
@@ -43,18 +44,18 @@ def main():
     full, core = [], []
     for k in range(args.runs):
         start = time.perf_counter()
-        seg = run_segment(image_path, work / f"phases_{k}.h5")
+        seg = segment.run(image_path, work / f"phases_{k}.h5", None)
         full.append(time.perf_counter() - start)
         start = time.perf_counter()
         segment_image(image, pixel_mm)
         core.append(time.perf_counter() - start)
-    agg_iou = ((seg.phase == 2) & (phantom.phase == 2)).sum() / ((seg.phase == 2)
-                                                                  | (phantom.phase == 2)).sum()
-    print(f"run_segment (read + segment + overlay + CSVs + h5): median "
+    agg, truth = seg.phase == PHASE_AGGREGATE, phantom.phase == PHASE_AGGREGATE
+    agg_iou = (agg & truth).sum() / (agg | truth).sum()
+    print(f"segment.run (read + segment + overlay + CSVs + h5): median "
           f"{statistics.median(full):.2f} s of {args.runs} runs {[round(t, 2) for t in full]}")
     print(f"segment_image alone: median {statistics.median(core):.2f} s "
           f"{[round(t, 2) for t in core]}")
-    print("steps of the last run_segment (s):",
+    print("steps of the last segment.run (s):",
           {k: round(v, 2) for k, v in seg.timings_s.items()})
     print(f"aggregates {seg.n_aggregates} (truth {phantom.n_aggregates}), aggregate IoU "
           f"{agg_iou:.3f}")

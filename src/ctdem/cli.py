@@ -90,11 +90,11 @@ def _add_segment(subparsers):
 
 
 def _run_segment(args):
+    from ctdem import segment
     from ctdem.config import load_config
-    from ctdem.segment import run_segment
 
-    run_segment(args.image, args.output, pixel_size_mm=args.pixel_size_mm,
-                slice_index=args.slice, config=load_config(args.config), overlay=args.overlay,
+    segment.run(args.image, args.output, load_config(args.config),
+                pixel_size_mm=args.pixel_size_mm, slice_index=args.slice, overlay=args.overlay,
                 fractions=args.fractions, aggregates=args.aggregates,
                 pixel_size_is_assumption=args.pixel_size_assumed)
 
@@ -154,8 +154,8 @@ def _add_pack(subparsers):
 
 
 def _run_pack(args):
+    from ctdem import pack
     from ctdem.config import load_config
-    from ctdem.pack import run_pack, run_pack_random
 
     config = load_config(args.config)
     if args.random:
@@ -165,13 +165,13 @@ def _run_pack(args):
         if args.diameter_mm is None:
             raise InputError(None, "--diameter-mm", "missing with --random",
                              "give the disc diameter in mm")
-        run_pack_random(args.diameter_mm * 1e-3, args.output, config, seed=args.seed,
-                        report_path=args.report, figure_dir=args.figures,
-                        source=args.config or "config")
+        pack.run(None, args.output, config, report=args.report, figure_dir=args.figures,
+                 seed=args.seed, diameter_m=args.diameter_mm * 1e-3,
+                 source=args.config or "config")
     else:
         if args.phases is None:
             raise InputError(None, "PHASES.h5", "missing", "give a phase map, or --random")
-        run_pack(args.phases, args.output, config, report_path=args.report,
+        pack.run(args.phases, args.output, config, report=args.report,
                  figure_dir=args.figures, seed=args.seed)
 
 
@@ -193,13 +193,13 @@ def _add_cut(subparsers):
 
 
 def _run_cut(args):
+    from ctdem import specimen
     from ctdem.config import load_config
-    from ctdem.specimen import run_cut
 
     center = None if args.center_mm is None else (args.center_mm[0] * 1e-3,
                                                   args.center_mm[1] * 1e-3)
-    run_cut(args.assembly, args.output, args.diameter_mm * 1e-3, load_config(args.config),
-            center=center, figure_path=args.figure)
+    specimen.run(args.assembly, args.output, load_config(args.config),
+                 diameter_m=args.diameter_mm * 1e-3, center=center, figure=args.figure)
 
 
 @verb
@@ -219,11 +219,11 @@ def _add_import(subparsers):
 
 
 def _run_import(args):
+    from ctdem import specimen
     from ctdem.config import load_config
-    from ctdem.specimen import run_import
 
-    run_import(args.csv, args.output, load_config(args.config), loading=args.loading,
-               figure_path=args.figure)
+    specimen.run_import(args.csv, args.output, load_config(args.config), loading=args.loading,
+                        figure=args.figure)
 
 
 @verb

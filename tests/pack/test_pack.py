@@ -4,10 +4,10 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import pack
 from ctdem.config import defaults
 from ctdem.formats.assembly import read_assembly
 from ctdem.pack import _kernels as K
-from ctdem.pack import run_pack
 from ctdem.pack.grading import parse_grading
 from ctdem.pack.phasemap import pack_phase_map, pixel_domain
 from ctdem.pack.quality import contacts, outline_deviation, packing_report
@@ -128,7 +128,7 @@ def test_assembly_file_follows_the_contract(tmp_path, phase_map, config):
     phase, label, p = phase_map
     src = write_phases(tmp_path / "phases.h5", phase, label, p)
     out = tmp_path / "assembly.h5"
-    asm, rep = run_pack(src, out, config, report_path=tmp_path / "r.json")
+    asm, rep = pack.run(src, out, config, report=tmp_path / "r.json")
     with h5py.File(out) as h5:
         assert h5["particles/x"].attrs["units"] == "m"
         assert h5["particles/phase"].dtype == np.uint8

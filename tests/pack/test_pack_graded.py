@@ -4,9 +4,9 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import pack
 from ctdem.config import defaults, validate_config
 from ctdem.errors import InputError
-from ctdem.pack import run_pack, run_pack_random
 from ctdem.pack.front import front_pack
 from ctdem.pack.grading import clipped, parse_grading
 from ctdem.pack.phasemap import pack_phase_map, pixel_domain
@@ -170,13 +170,13 @@ def test_random_band_centred_at_zero(random_pair, config):
         pack_random(20e-3, _with_band(config["pack"], band_width_mm=5.0, outside_d_min_mm=2.0))
 
 
-def test_run_pack_takes_the_disc_centre_and_writes_the_attrs(tmp_path, phase_map, config):
+def test_pack_run_takes_the_disc_centre_and_writes_the_attrs(tmp_path, phase_map, config):
     phase, label, p = phase_map
     src = write_phases(tmp_path / "phases.h5", phase, label, p)
     cfg = dict(config, pack=_with_band(config["pack"], band_width_mm=6.0),
                specimen=dict(config["specimen"], center_mm=[9.0, 12.0]))
     out = tmp_path / "assembly.h5"
-    asm, rep = run_pack(src, out, cfg)
+    asm, rep = pack.run(src, out, cfg)
     with h5py.File(out) as h5:
         assert h5.attrs["graded_band_width_m"] == pytest.approx(6e-3)
         assert h5.attrs["graded_band_center_x_m"] == pytest.approx(9e-3)
@@ -189,10 +189,10 @@ def test_run_pack_takes_the_disc_centre_and_writes_the_attrs(tmp_path, phase_map
     assert own.attrs["graded_band_center_x_m"] == pytest.approx(14e-3)
 
 
-def test_run_pack_random_reports_the_band(tmp_path, config):
+def test_pack_run_random_reports_the_band(tmp_path, config):
     cfg = dict(config, pack=_with_band(config["pack"], band_width_mm=6.0, center_x_mm=2.0))
     out = tmp_path / "random.h5"
-    asm, rep = run_pack_random(24e-3, out, cfg)
+    asm, rep = pack.run(None, out, cfg, diameter_m=24e-3)
     with h5py.File(out) as h5:
         assert h5.attrs["graded_band_center_x_m"] == pytest.approx(2e-3)
     assert rep["band_spheres"] > 0 and rep["outside_spheres"] > 0

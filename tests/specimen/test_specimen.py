@@ -4,11 +4,11 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import specimen
 from ctdem.config import defaults
 from ctdem.formats.assembly import read_assembly, write_assembly
 from ctdem.pack.clusters import cluster_properties
 from ctdem.pack.phasemap import pack_phase_map
-from ctdem.specimen import run_cut, run_import
 from ctdem.specimen.cut import cut_disc
 from ctdem.specimen.gauge import cmod_gauge
 from ctdem.specimen.imported import import_csv
@@ -89,7 +89,7 @@ def test_cmod_gauge_is_scaled_for_small_discs(disc):
 def test_specimen_file_follows_the_contract(tmp_path, assembly):
     src = write_assembly(tmp_path / "assembly.h5", assembly)
     out = tmp_path / "specimen_D18.h5"
-    run_cut(src, out, 18e-3, defaults(), figure_path=tmp_path / "s.png")
+    specimen.run(src, out, defaults(), diameter_m=18e-3, figure=tmp_path / "s.png")
     with h5py.File(out) as h5:
         assert h5.attrs["diameter_m"] == pytest.approx(18e-3)
         assert h5["loading/top"].dtype == np.int64
@@ -117,7 +117,7 @@ def test_yade_reference_csv_imports_with_its_loading_spheres(tmp_path):
     lo = np.min(spec.asm.x[body] - spec.asm.r[body])
     hi = np.max(spec.asm.x[body] + spec.asm.r[body])
     assert lo == pytest.approx(-hi, abs=1e-9)
-    run_import(shared_file(REFERENCE_CSV), tmp_path / "ref.h5", defaults())
+    specimen.run_import(shared_file(REFERENCE_CSV), tmp_path / "ref.h5", defaults())
     with h5py.File(tmp_path / "ref.h5") as h5:
         assert h5["particles/r"].shape == (951,)
         assert h5.attrs["bond_tolerance"] == 0.0  # YADE bonds touching spheres only
@@ -242,10 +242,10 @@ def test_rod_seat_removes_a_small_sphere_sticking_out(disc):
     assert same.n == stuck.n and seat1["top"]["removed"] == 0
 
 
-def test_run_cut_cleans_and_records_the_rod_seats(tmp_path, assembly):
+def test_cut_run_cleans_and_records_the_rod_seats(tmp_path, assembly):
     write_assembly(tmp_path / "asm.h5", assembly)
     out = tmp_path / "spec.h5"
-    spec = run_cut(tmp_path / "asm.h5", out, 18e-3, defaults())
+    spec = specimen.run(tmp_path / "asm.h5", out, defaults(), diameter_m=18e-3)
     body = spec.asm.phase != 3
     assert np.all(np.bincount(spec.asm.cluster[spec.asm.cluster >= 0]) >= 5)
     with h5py.File(out) as h5:
@@ -255,12 +255,12 @@ def test_run_cut_cleans_and_records_the_rod_seats(tmp_path, assembly):
         assert h5["loading"].attrs["top_seat_depth_m"] <= 1e-3 + 1e-12
     # every body has at least two bonds to the rest and all are one connected part
     from ctdem.formats.assembly import Assembly
-    from ctdem.specimen.cut import _connected_keep
+    from ctdem.specimen.cut import connected_keep
     a = spec.asm
     only = Assembly(a.x[body], a.y[body], a.r[body], a.phase[body], a.cluster[body],
                     a.cluster_mass, a.cluster_inertia, a.cluster_x, a.cluster_y, a.density,
                     a.thickness, a.mass_rule, dict(a.attrs))
-    assert _connected_keep(only, a.attrs["bond_tolerance"], 2).all()
+    assert connected_keep(only, a.attrs["bond_tolerance"], 2).all()
 
 
 def test_coordination_counts_contacts_per_body():
@@ -284,7 +284,7 @@ def test_solver_series_uses_the_packing_reports_coordination(tmp_path, assembly)
     from ctdem.dem.state import SimState
     from ctdem.pack.quality import packing_report
     write_assembly(tmp_path / "asm.h5", assembly)
-    spec = run_cut(tmp_path / "asm.h5", tmp_path / "spec.h5", 18e-3, defaults())
+    spec = specimen.run(tmp_path / "asm.h5", tmp_path / "spec.h5", defaults(), diameter_m=18e-3)
     scene = load_specimen(tmp_path / "spec.h5", defaults()["material"])
     state = SimState(scene, bond_tolerance=scene.bond_factor_hint, skin=1e-5)
     row = Recorder().record(state)

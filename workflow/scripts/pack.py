@@ -6,8 +6,8 @@ import os
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
-from ctdem.pack import run_pack  # noqa: E402
+from ctdem import pack  # noqa: E402
 
 out = snakemake.output  # noqa: F821
-run_pack(snakemake.input.phases, out.assembly, snakemake.params.config,  # noqa: F821
-         report_path=out.report, figure_dir=os.path.dirname(out.figure))
+pack.run(snakemake.input.phases, out.assembly, snakemake.params.config,  # noqa: F821
+         report=out.report, figure_dir=os.path.dirname(out.figure))

@@ -6,11 +6,11 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 logging.captureWarnings(True)
 
-from ctdem.segment import run_segment  # noqa: E402
+from ctdem import segment  # noqa: E402
 
 out = snakemake.output  # noqa: F821
 params = snakemake.params  # noqa: F821
-run_segment(snakemake.input.image, out.phases, pixel_size_mm=params.pixel_size_mm,  # noqa: F821
-            slice_index=params.slice, config=params.config, overlay=out.overlay,
+segment.run(snakemake.input.image, out.phases, params.config,  # noqa: F821
+            pixel_size_mm=params.pixel_size_mm, slice_index=params.slice, overlay=out.overlay,
             fractions=out.fractions, aggregates=out.aggregates,
             pixel_size_is_assumption=params.pixel_size_is_assumption)

@@ -16,9 +16,9 @@ from ctdem.errors import InputError
 from ctdem.formats import hdf5
 from ctdem.formats.hdf5 import Dataset
 
-__all__ = ["Assembly", "ASSEMBLY_DATASETS", "ASSEMBLY_ROOT_ATTRS", "ASSEMBLY_ATTRS", "assembly_arrays",
-           "assembly_datasets", "assembly_attrs", "table_datasets", "write_assembly",
-           "read_assembly"]
+__all__ = ["Assembly", "ASSEMBLY_DATASETS", "ASSEMBLY_ROOT_ATTRS", "ASSEMBLY_ATTRS",
+           "assembly_arrays", "assembly_datasets", "assembly_attrs", "table_datasets",
+           "write_assembly", "read_assembly"]
 
 
 @dataclass

@@ -5,12 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ctdem.codes import PHASE_AGGREGATE, PHASE_LOAD, PHASE_MATRIX
+from ctdem.codes import PHASE_AGGREGATE, PHASE_LOAD, PHASE_MATRIX, PHASE_NAMES
 from ctdem.errors import InputError
 from ctdem.formats import hdf5
 
-CSV_PHASES = {"matrix": PHASE_MATRIX, "aggregate": PHASE_AGGREGATE, "load_top": PHASE_LOAD,
-              "load_bottom": PHASE_LOAD}
+__all__ = ["CSV_PHASES", "read_packing_csv"]
+
+# the ``phase`` column's values: the phase names of codes.py, the loaders by their pole
+CSV_PHASES = {**{PHASE_NAMES[code]: code for code in (PHASE_MATRIX, PHASE_AGGREGATE)},
+              **{f"{PHASE_NAMES[PHASE_LOAD]}_{pole}": PHASE_LOAD for pole in ("top", "bottom")}}
 
 
 def read_packing_csv(path):

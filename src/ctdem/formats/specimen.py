@@ -1,4 +1,6 @@
-"""The specimen file (``specimen_D{mm}.h5``, docs/file-formats.md): a disc, its loading bodies and its CMOD gauge.
+"""The specimen file (``specimen_D{mm}.h5``, docs/file-formats.md): a disc and its bodies.
+
+The disc's spheres and clusters (centred at (0, 0)), its loading bodies and its CMOD gauge.
 
 :data:`SPECIMEN_DATASETS` (the assembly's datasets plus the loading bodies' and the gauge's
 particle ids) and :data:`SPECIMEN_ATTRS` are the file's layout, once: :func:`write_specimen`

@@ -9,9 +9,11 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
+from ctdem.codes import PHASE_AGGREGATE, PHASE_LOAD, PHASE_OUTSIDE, PHASE_VOID  # noqa: E402
 from ctdem.formats import hdf5  # noqa: E402
 
-__all__ = ["assembly_figure", "grading_figure"]
+__all__ = ["MATRIX", "LOAD", "VOID_SPECIMEN", "draw_spheres", "save_figure", "assembly_figure",
+           "grading_figure"]
 
 
 matplotlib.use("Agg")
@@ -33,13 +35,18 @@ def _colours(asm):
     colours = np.tile(matplotlib.colors.to_rgba(MATRIX), (asm.n, 1))
     members = asm.cluster >= 0
     colours[members] = _CLUSTER_COLOURS[asm.cluster[members] % 20]
-    free_agg = (asm.phase == 2) & ~members
+    free_agg = (asm.phase == PHASE_AGGREGATE) & ~members
     colours[free_agg] = matplotlib.colors.to_rgba("#8c564b")
-    colours[asm.phase == 3] = matplotlib.colors.to_rgba(LOAD)
+    colours[asm.phase == PHASE_LOAD] = matplotlib.colors.to_rgba(LOAD)
     return colours
 
 
-def _draw(ax, asm, keep=None, scale=1e3):
+def draw_spheres(ax, asm, keep=None, scale=1e3):
+    """Draw the spheres ``keep`` (default all) of an assembly on ``ax``, coloured by phase.
+
+    Cluster members take one of 20 colours by cluster, free matrix spheres grey, free
+    aggregates brown, loading bodies red; ``scale`` converts m to the axes' unit (mm).
+    """
     keep = np.ones(asm.n, bool) if keep is None else keep
     d = 2 * asm.r[keep] * scale
     coll = EllipseCollection(d, d, np.zeros(d.size), units="xy",
@@ -49,7 +56,8 @@ def _draw(ax, asm, keep=None, scale=1e3):
     ax.add_collection(coll)
 
 
-def _save(fig, path):
+def save_figure(fig, path):
+    """Write ``fig`` as a PNG of 150 dpi atomically and close it."""
     with hdf5.atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=150)
     plt.close(fig)
@@ -60,11 +68,13 @@ def assembly_figure(asm, path, phase=None, pixel_size=None):
     fig, ax = plt.subplots(figsize=(7, 7))
     if phase is not None:
         n_rows, n_cols = phase.shape
-        shade = np.select([phase == 0, phase == 2, phase == 255], [0, 2, 3], 1)
+        # shades 0 void, 1 matrix, 2 grain pixels, 3 outside: the colours of ``cmap``
+        shade = np.select([phase == PHASE_VOID, phase == PHASE_AGGREGATE, phase == PHASE_OUTSIDE],
+                          [0, 2, 3], 1)
         cmap = ListedColormap(["#000000", "#f5f5f5", "#f2dcb3", "#7f7f7f"])
         ax.imshow(shade, cmap=cmap, vmin=0, vmax=3, interpolation="nearest",
                   extent=(0, n_cols * pixel_size * 1e3, 0, n_rows * pixel_size * 1e3))
-    _draw(ax, asm)
+    draw_spheres(ax, asm)
     field = asm.attrs.get("field_m")
     if field is not None:
         field = np.asarray(field) * 1e3
@@ -85,7 +95,7 @@ def assembly_figure(asm, path, phase=None, pixel_size=None):
     ax.set_title(f"assembly: {asm.n} spheres, {asm.cluster_mass.size} clusters, "
                  f"{n_free} free; {key}", fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def grading_figure(report, path):
@@ -112,4 +122,4 @@ def grading_figure(report, path):
     ax.set_title(f"grading: largest class error {100 * err:.1f} %" if err is not None
                  else "grading", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)

@@ -12,7 +12,7 @@ from ctdem.pack.front import Domain
 from ctdem.pack.graded import graded_pack
 from ctdem.pack.grading import parse_grading
 
-__all__ = ["pack_phase_map"]
+__all__ = ["pixel_domain", "pack_phase_map", "make_assembly", "default_thickness"]
 
 
 def _signed_distance(mask, pixel_size):
@@ -137,7 +137,7 @@ def pack_phase_map(phase, label, pixel_size, pack_cfg, seed=None, source="phases
     attrs = {"mesostructure": "ct", "field_m": [0.0, 0.0, n_cols * pixel_size,
                                                    n_rows * pixel_size],
              "pixel_size_m": pixel_size, "d_max_m": max(d_agg, float(2 * r.max())), **graded}
-    return _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs)
+    return make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs)
 
 
 def _largest_grain(label, phase, pixel_size):
@@ -148,9 +148,12 @@ def _largest_grain(label, phase, pixel_size):
     return float(np.sqrt(4 * areas.max() / np.pi) * pixel_size)
 
 
-def _default_thickness(x, r, cl, attrs):
-    """L (m): the mean diameter of the free spheres; with graded resolution, of those centred
-    in the fine band, so that sigma = 2P/(pi D L) compares with the packing without a band."""
+def default_thickness(x, r, cl, attrs):
+    """L (m): the mean diameter of the free spheres.
+
+    With graded resolution (``graded_band_*`` in ``attrs``), of those centred in the fine
+    band, so that sigma = 2P/(pi D L) compares with the packing without a band.
+    """
     free = cl < 0
     if "graded_band_width_m" in attrs:
         in_band = np.abs(x - attrs["graded_band_center_x_m"]) < attrs["graded_band_width_m"] / 2
@@ -159,9 +162,27 @@ def _default_thickness(x, r, cl, attrs):
     return float(2 * np.mean(r[free]) if free.any() else 2 * r.mean())
 
 
-def _make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs):
+def make_assembly(x, y, r, ph, cl, table, density, pack_cfg, attrs) -> Assembly:
+    """An :class:`Assembly` of packed spheres, with the thickness and hints of ``pack_cfg``.
+
+    Parameters
+    ----------
+    x, y, r : (N,) ndarray
+        Centres and radii (m).
+    ph, cl : (N,) ndarray
+        Phase codes (``PHASE_*``) and cluster indices (-1 free).
+    table : (4, C) ndarray
+        Cluster mass (kg), inertia (kg m^2), centroid x and y (m).
+    density : float
+        kg/m^3.
+    pack_cfg : dict
+        The ``pack`` section: ``thickness_mm`` (null: :func:`default_thickness`),
+        ``bond_tolerance`` and ``mass_rule``.
+    attrs : dict
+        The informative attributes (``mesostructure``, ``field_m``, ...).
+    """
     thickness = pack_cfg.get("thickness_mm")
-    thickness = 1e-3 * thickness if thickness else _default_thickness(x, r, cl, attrs)
+    thickness = 1e-3 * thickness if thickness else default_thickness(x, r, cl, attrs)
     attrs = dict(attrs, bond_tolerance=float(pack_cfg["bond_tolerance"]))
     return Assembly(x, y, r, ph, cl, table[0], table[1], table[2], table[3], density,
                     float(thickness), pack_cfg["mass_rule"], attrs)

@@ -12,7 +12,8 @@ from ctdem.pack import _kernels as K
 from ctdem.pack.front import Domain
 from ctdem.pack.grading import Grading, achieved_shares, clipped
 
-__all__ = ["packing_report", "graded_report"]
+__all__ = ["contacts", "packing_report", "graded_report", "add_graded_report",
+           "warn_grading_error", "outline_deviation"]
 
 
 log = logging.getLogger(__name__)
@@ -198,8 +199,16 @@ def graded_report(asm: Assembly, grading: Grading, coarse: Grading) -> dict:
     return out
 
 
-def _check_report(report, source):
-    """Warn when the packing missed its grading (a class that does not fit the domain)."""
+def warn_grading_error(report, source):
+    """Warn when the packing missed its grading (a class that does not fit the domain).
+
+    Parameters
+    ----------
+    report : dict
+        A packing report (:func:`packing_report`, with :func:`add_graded_report`).
+    source : str
+        The input named in the warning.
+    """
     err = report.get("grading_error_max", 0.0)
     if err > 0.05:
         log.warning("%s: a grading class is %.0f %% off its request (%s); the domain may be "
@@ -210,10 +219,25 @@ def _check_report(report, source):
                               + report.get("grading_outside", [])))
 
 
-def _add_graded_report(report, asm, grading, source, keep_d_min=np.inf):
-    """Add :func:`graded_report` to a graded packing's report, its grading rows replacing
-    those over all spheres (kept as ``grading_all``); ``keep_d_min`` as in
-    :func:`graded_pack`."""
+def add_graded_report(report, asm, grading, source, keep_d_min=np.inf):
+    """Add :func:`graded_report` to a graded packing's report, in place.
+
+    Its grading rows replace those over all spheres (kept as ``grading_all``); nothing
+    happens for a packing without graded resolution.
+
+    Parameters
+    ----------
+    report : dict
+        The packing's :func:`packing_report`.
+    asm : Assembly
+    grading : Grading
+        The grading packed.
+    source : str
+        The input named in error messages.
+    keep_d_min : float
+        As in :func:`ctdem.pack.graded.graded_pack` (m): the grading's spheres from this
+        diameter lie everywhere, not only in the band.
+    """
     if "graded_band_width_m" not in asm.attrs:
         return
     coarse = clipped(grading, d_min=asm.attrs["graded_outside_d_min_m"], source=source,

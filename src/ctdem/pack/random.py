@@ -1,4 +1,9 @@
-"""The random 3-phase mesostructure of the paper's Sect. 8: a disc or rectangle of graded spheres."""
+"""The random 3-phase mesostructure of the paper's Sect. 8: graded spheres in a disc or rectangle.
+
+:func:`random_domain` is the disc (or rectangle) as a :class:`~ctdem.pack.front.Domain`;
+:func:`pack_random` fills it (:func:`ctdem.pack.graded.graded_pack`) and calls the spheres
+from ``aggregate_min_diameter_mm`` aggregates, the others matrix.
+"""
 
 from __future__ import annotations
 
@@ -9,9 +14,9 @@ from ctdem.errors import InputError
 from ctdem.pack.front import Domain
 from ctdem.pack.graded import graded_pack
 from ctdem.pack.grading import parse_grading
-from ctdem.pack.phasemap import _make_assembly
+from ctdem.pack.phasemap import make_assembly
 
-__all__ = ["pack_random"]
+__all__ = ["random_domain", "pack_random"]
 
 
 def random_domain(width, height=None, spacing=None) -> Domain:
@@ -60,5 +65,5 @@ def pack_random(diameter, pack_cfg, seed=None, source="config"):
     half_h = (height or diameter) / 2
     attrs = {"mesostructure": "random", "field_m": [-diameter / 2, -half_h, diameter / 2, half_h],
              "d_max_m": float(2 * r.max()), "random_shape": rcfg["shape"], **graded}
-    return _make_assembly(x, y, r, ph, cl, table, float(pack_cfg["density_kg_m3"]),
+    return make_assembly(x, y, r, ph, cl, table, float(pack_cfg["density_kg_m3"]),
                           dict(pack_cfg, bond_tolerance=rcfg["bond_tolerance"]), attrs)

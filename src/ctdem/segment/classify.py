@@ -30,7 +30,8 @@ import numpy as np
 from scipy import ndimage
 from skimage.filters import threshold_multiotsu
 
-__all__ = ["thresholds", "dark_threshold", "NoAggregatePeak", "equivalent_diameter", "clean_mask", "size_filter"]
+__all__ = ["thresholds", "dark_threshold", "NoAggregatePeak", "equivalent_diameter",
+           "clean_mask", "size_filter"]
 
 
 _EIGHT = np.ones((3, 3), bool)

@@ -7,6 +7,7 @@ import logging
 
 import numpy as np
 
+from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.formats.hdf5 import atomic_path
 
 __all__ = ["write_overlay", "PHASE_COLOURS"]
@@ -14,8 +15,9 @@ __all__ = ["write_overlay", "PHASE_COLOURS"]
 logger = logging.getLogger(__name__)
 
 # RGBA per phase code: void blue, matrix transparent, aggregate orange, outside grey hatch
-PHASE_COLOURS = {0: (0.10, 0.35, 1.00, 0.75), 1: (0.0, 0.0, 0.0, 0.0),
-                 2: (1.00, 0.55, 0.05, 0.40), 255: (0.45, 0.45, 0.45, 0.85)}
+PHASE_COLOURS = {PHASE_VOID: (0.10, 0.35, 1.00, 0.75), PHASE_MATRIX: (0.0, 0.0, 0.0, 0.0),
+                 PHASE_AGGREGATE: (1.00, 0.55, 0.05, 0.40),
+                 PHASE_OUTSIDE: (0.45, 0.45, 0.45, 0.85)}
 _MAX_LABEL_TEXTS = 150
 _MAX_SHOWN_PX = 1000  # larger slices are shown subsampled
 
@@ -60,7 +62,8 @@ def write_overlay(seg, path, raw=None, title="") -> None:
     lo, hi = np.percentile(shown, [0.5, 99.5])
     axes[0].imshow(shown, cmap="gray", vmin=lo, vmax=hi, extent=extent, interpolation="nearest")
     axes[0].set_title("input slice" if raw is not None else "corrected slice")
-    lo, hi = np.percentile(image[phase != 255] if (phase != 255).any() else image, [0.5, 99.5])
+    inside = phase != PHASE_OUTSIDE
+    lo, hi = np.percentile(image[inside] if inside.any() else image, [0.5, 99.5])
     axes[1].imshow(image, cmap="gray", vmin=lo, vmax=hi, extent=extent, interpolation="nearest")
     axes[1].imshow(_rgba(phase), extent=extent, interpolation="nearest")
     edges = find_boundaries(labels, mode="inner")
@@ -79,11 +82,11 @@ def write_overlay(seg, path, raw=None, title="") -> None:
     fractions = _fractions(seg.phase)
     axes[1].set_title(f"phases: void {fractions[0]:.1%}, matrix {fractions[1]:.1%}, "
                       f"aggregate {fractions[2]:.1%} ({n} grains)", fontsize=9)
-    handles = [Patch(color=PHASE_COLOURS[0], label="void"),
-               Patch(color=PHASE_COLOURS[2], label="aggregate"),
+    handles = [Patch(color=PHASE_COLOURS[PHASE_VOID], label="void"),
+               Patch(color=PHASE_COLOURS[PHASE_AGGREGATE], label="aggregate"),
                Patch(facecolor="none", edgecolor=(0.85, 0.1, 0), label="grain outline")]
-    if (seg.phase == 255).any():
-        handles.append(Patch(color=PHASE_COLOURS[255], label="outside"))
+    if (seg.phase == PHASE_OUTSIDE).any():
+        handles.append(Patch(color=PHASE_COLOURS[PHASE_OUTSIDE], label="outside"))
     fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.0),
                ncol=len(handles), fontsize=8, frameon=False)
     for ax in axes[:2]:
@@ -108,6 +111,6 @@ def write_overlay(seg, path, raw=None, title="") -> None:
 
 
 def _fractions(phase):
-    inside = phase != 255
+    inside = phase != PHASE_OUTSIDE
     total = max(int(inside.sum()), 1)
-    return [float((phase == k).sum()) / total for k in (0, 1, 2)]
+    return [float((phase == k).sum()) / total for k in (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE)]

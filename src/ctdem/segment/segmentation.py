@@ -24,7 +24,7 @@ from ctdem.segment.filters import denoise, fit_bias
 from ctdem.segment.roi import specimen_region
 from ctdem.segment.split import split_grains
 
-__all__ = ["Segmentation", "segment_image"]
+__all__ = ["Segmentation", "default_parameters", "segment_image"]
 
 
 logger = logging.getLogger(__name__)
@@ -74,7 +74,8 @@ class Segmentation:
         return int(self.aggregate_label.max())
 
 
-def _defaults() -> dict:
+def default_parameters() -> dict:
+    """A fresh copy of the schema's defaults of the ``segment`` section."""
     return copy.deepcopy(_schema_defaults())
 
 
@@ -118,7 +119,7 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     >>> seg.phase.dtype, seg.n_aggregates > 0
     (dtype('uint8'), True)
     """
-    p = {**_defaults(), **(params or {})}
+    p = {**default_parameters(), **(params or {})}
     image = np.asarray(image)
     _check_image(image, pixel_size_mm, p, source)
     timings = {}

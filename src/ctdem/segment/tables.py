@@ -1,7 +1,7 @@
 """Tables of a segmentation: phase fractions and the aggregate size distribution (CSV).
 
 ``phase_fractions.csv``: one row per phase (void, matrix, aggregate) with its code, pixel
-count, area in mm^2, area fraction of the specimen (the outside, code 255, is excluded from
+count, area in mm^2, area fraction of the specimen (the outside, ``PHASE_OUTSIDE``, is excluded from
 every fraction) and the number of objects (voids, aggregates).
 
 ``aggregates.csv``: one row per grain: ``label``, ``equivalent_diameter_mm`` (disc of the
@@ -21,13 +21,15 @@ import pandas as pd
 from scipy import ndimage
 from skimage.measure import regionprops_table
 
+from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_NAMES, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.formats.hdf5 import atomic_path
 
 __all__ = ["phase_fractions", "aggregate_table", "write_tables"]
 
 logger = logging.getLogger(__name__)
 
-_PHASES = (("void", 0), ("matrix", 1), ("aggregate", 2))
+_PHASES = tuple((PHASE_NAMES[code], code)
+                for code in (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE))
 
 
 def phase_fractions(phase: np.ndarray, aggregate_label: np.ndarray,
@@ -45,8 +47,8 @@ def phase_fractions(phase: np.ndarray, aggregate_label: np.ndarray,
     pandas.DataFrame
         Columns ``phase, code, pixels, area_mm2, area_fraction, objects``.
     """
-    inside = int((phase != 255).sum())
-    n_voids = ndimage.label(phase == 0, structure=np.ones((3, 3), bool))[1]
+    inside = int((phase != PHASE_OUTSIDE).sum())
+    n_voids = ndimage.label(phase == PHASE_VOID, structure=np.ones((3, 3), bool))[1]
     objects = {"void": n_voids, "matrix": np.nan, "aggregate": int(aggregate_label.max())}
     rows = []
     for name, code in _PHASES:

@@ -15,7 +15,18 @@ a row of touching stiff spheres of width b = D/6 (Sect. 8).  The CMOD gauge is t
 particles: ``areas`` (two 5 x 15 mm areas 40 mm apart at mid-height) or ``spheres`` (two
 spheres 65 mm apart), scaled down where D is too small.
 
-``import``: the same specimen file from a CSV of ``x_m, y_m, r_m[, phase, cluster]``.
+``import``: the same specimen file from a CSV of ``x_m, y_m, r_m[, phase, cluster]``
+(:mod:`ctdem.formats.packing_csv`, :mod:`ctdem.specimen.imported`).
+
+The stage's entry points, what the CLI verbs and the Snakemake rule call: :func:`run`
+(``ctdem cut``) and :func:`run_import` (``ctdem import``).  They are two functions, not one
+that dispatches, because their inputs differ in kind and not only in format: a cut takes an
+assembly and a diameter and cleans what the cut leaves loose; an import takes a finished
+packing that brings its own diameter and possibly its loading bodies, and runs as given.
+Both write the specimen file of :mod:`ctdem.formats.specimen`.  The steps live in
+:mod:`ctdem.specimen.cut` (cut and clean), :mod:`ctdem.specimen.loading` (loading bodies,
+rod seats), :mod:`ctdem.specimen.gauge` (the CMOD gauge), :mod:`ctdem.specimen.build`
+(loading and gauge added to a centred disc) and :mod:`ctdem.specimen.figures`.
 """
 
 from __future__ import annotations
@@ -33,22 +44,49 @@ from ctdem.specimen.cut import clean_disc, cut_disc
 from ctdem.specimen.imported import import_csv
 from ctdem.specimen.loading import rod_contacts, seat_rods
 
-__all__ = ["run_cut", "run_import"]
+__all__ = ["run", "run_import"]
 
 
 log = logging.getLogger(__name__)
 
 
-def run_cut(assembly_path, out_path, diameter, config, center=None, figure_path=None):
-    """``ctdem cut``: read an assembly, cut a disc, add loading and gauge, write it."""
-    if not np.isfinite(diameter) or diameter <= 0:
-        raise InputError(None, "--diameter-mm", f"must be positive, got {diameter * 1e3:g}",
+def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
+    """Stage 3, ``ctdem cut``: read an assembly, cut a disc, add loading and gauge, write it.
+
+    Parameters
+    ----------
+    assembly : path-like
+        ``assembly.h5`` (:func:`ctdem.formats.assembly.read_assembly`).
+    specimen : path-like
+        ``specimen_D{mm}.h5`` to write (:mod:`ctdem.formats.specimen`).
+    config : dict
+        The validated configuration; its ``specimen`` section is used.
+    diameter_m : float
+        The disc's diameter D (m).
+    center : (float, float), optional
+        The disc's centre in the assembly (m); default ``specimen.center_mm``, else the
+        field's centre.
+    figure : path-like, optional
+        The specimen's figure (PNG).
+
+    Returns
+    -------
+    Specimen
+
+    Raises
+    ------
+    InputError
+        For a non-positive diameter, a disc that does not fit the field, or nothing left
+        after the cleaning.
+    """
+    if not np.isfinite(diameter_m) or diameter_m <= 0:
+        raise InputError(None, "--diameter-mm", f"must be positive, got {diameter_m * 1e3:g}",
                          "give the disc diameter in mm")
     spec_cfg = config["specimen"]
-    asm = read_assembly(assembly_path)
+    asm = read_assembly(assembly)
     if center is None and spec_cfg.get("center_mm") is not None:
         center = tuple(1e-3 * np.asarray(spec_cfg["center_mm"], float))
-    disc = cut_disc(asm, diameter, center, source=str(assembly_path))
+    disc = cut_disc(asm, diameter_m, center, source=str(assembly))
     if spec_cfg.get("thickness_mm"):
         disc.thickness = 1e-3 * spec_cfg["thickness_mm"]
     min_members = int(spec_cfg.get("min_cluster_members", 5))
@@ -56,51 +94,70 @@ def run_cut(assembly_path, out_path, diameter, config, center=None, figure_path=
     n_cut = disc.n
     disc, clean = clean_disc(disc, min_members, min_bonds)
     if disc.n == 0:
-        raise InputError(assembly_path, "specimen.min_bonds",
+        raise InputError(assembly, "specimen.min_bonds",
                          "no sphere of the disc has enough bonds to stay",
                          "give a larger diameter or a smaller specimen.min_bonds")
     seat = {}
     if spec_cfg["loading"] == "rod":
         rod = spec_cfg.get("rod_radius_mm")
-        disc, seat = seat_rods(disc, 1e-3 * rod if rod else 5.0 * diameter,
+        disc, seat = seat_rods(disc, 1e-3 * rod if rod else 5.0 * diameter_m,
                                int(spec_cfg.get("rod_seat_spheres", 3)),
                                1e-3 * float(spec_cfg.get("rod_seat_gap_mm", 0.02)),
                                1e-3 * float(spec_cfg.get("rod_seat_max_depth_mm", 1.0)),
-                               0.5 * spec_cfg.get("plate_width_fraction", 1 / 6) * diameter,
+                               0.5 * spec_cfg.get("plate_width_fraction", 1 / 6) * diameter_m,
                                min_members, min_bonds)
-    spec = make_specimen(disc, diameter, spec_cfg)
+    spec = make_specimen(disc, diameter_m, spec_cfg)
     spec.cut_report = dict(clean, spheres_cut=n_cut, spheres_kept=disc.n,
                            seat=seat, contacts_top=rod_contacts(spec.asm, spec.top),
                            contacts_bottom=rod_contacts(spec.asm, spec.bottom))
     log.info("cut D = %.0f mm: %d spheres, %d clusters, %s loading, CMOD gauge %.1f mm",
-             diameter * 1e3, int((spec.asm.phase != PHASE_LOAD).sum()),
+             diameter_m * 1e3, int((spec.asm.phase != PHASE_LOAD).sum()),
              spec.asm.cluster_mass.size, spec.loading_kind, spec.gauge_length * 1e3)
     log.info("cut D = %.0f mm: of %d spheres in the disc dropped %d in %d cluster fragments "
              "(< %d members), %d loosely held (< %d bonds) or off the main body; "
              "pole seats %s; loaders touch %d (top) and %d (bottom) spheres",
-             diameter * 1e3, n_cut, clean["fragment_spheres_dropped"],
+             diameter_m * 1e3, n_cut, clean["fragment_spheres_dropped"],
              clean["fragments_dropped"], min_members, clean["loose_spheres_dropped"],
              min_bonds, seat, spec.cut_report["contacts_top"],
              spec.cut_report["contacts_bottom"])
-    write_specimen(out_path, spec, inputs=[assembly_path],
-                   parameters={"specimen": spec_cfg, "diameter_m": diameter,
+    write_specimen(specimen, spec, inputs=[assembly],
+                   parameters={"specimen": spec_cfg, "diameter_m": diameter_m,
                                "center_m": center})
-    if figure_path is not None:
+    if figure is not None:
         from ctdem.specimen.figures import specimen_figure
-        specimen_figure(spec, figure_path)
+        specimen_figure(spec, figure)
     return spec
 
 
-def run_import(csv_path, out_path, config, loading=None, figure_path=None):
-    """``ctdem import``: a specimen file from a packing CSV."""
-    spec = import_csv(csv_path, config, loading)
+def run_import(packing, specimen, config, *, loading=None, figure=None):
+    """Stage 3, ``ctdem import``: a specimen file from a packing CSV.
+
+    Parameters
+    ----------
+    packing : path-like
+        The CSV (:func:`ctdem.formats.packing_csv.read_packing_csv`).
+    specimen : path-like
+        The specimen file to write.
+    config : dict
+        The validated configuration: its ``specimen`` and ``pack`` sections.
+    loading : {"rod", "plates"}, optional
+        The loading bodies to generate when the CSV has none (default
+        ``specimen.loading``).
+    figure : path-like, optional
+        The specimen's figure (PNG).
+
+    Returns
+    -------
+    Specimen
+    """
+    spec = import_csv(packing, config, loading)
     log.info("imported %d spheres (%d clusters), D = %.1f mm, %s loading",
              int((spec.asm.phase != PHASE_LOAD).sum()), spec.asm.cluster_mass.size,
              spec.diameter * 1e3, spec.loading_kind)
-    write_specimen(out_path, spec, inputs=[csv_path],
+    write_specimen(specimen, spec, inputs=[packing],
                    parameters={"specimen": config["specimen"], "pack": config["pack"],
                                "loading": loading})
-    if figure_path is not None:
+    if figure is not None:
         from ctdem.specimen.figures import specimen_figure
-        specimen_figure(spec, figure_path)
+        specimen_figure(spec, figure)
     return spec

@@ -13,14 +13,23 @@ from ctdem.formats.assembly import Assembly
 from ctdem.pack.clusters import cluster_properties
 from ctdem.pack.quality import contacts
 
-__all__ = ["cut_disc", "clean_disc"]
+__all__ = ["subset_assembly", "cut_disc", "body_graph", "connected_keep", "clean_disc"]
 
 
 log = logging.getLogger(__name__)
 
 
-def _subset(asm: Assembly, keep, shift=(0.0, 0.0)) -> Assembly:
-    """The spheres ``keep`` of an assembly, clusters renumbered and their bodies recomputed."""
+def subset_assembly(asm: Assembly, keep, shift=(0.0, 0.0)) -> Assembly:
+    """The spheres ``keep`` of an assembly, clusters renumbered and their bodies recomputed.
+
+    Parameters
+    ----------
+    asm : Assembly
+    keep : (N,) bool ndarray or index array
+        The spheres kept, in their order.
+    shift : (float, float)
+        Subtracted from the centres (m): the new origin.
+    """
     x = asm.x[keep] - shift[0]
     y = asm.y[keep] - shift[1]
     r = asm.r[keep]
@@ -70,14 +79,14 @@ def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5") -> Asse
     if not keep.any():
         raise InputError(source, "--diameter-mm", "the disc holds no sphere",
                          "give a larger diameter")
-    disc = _subset(asm, keep, (cx, cy))
+    disc = subset_assembly(asm, keep, (cx, cy))
     if "graded_band_center_x_m" in disc.attrs:
         # the band centre moves with the disc to the specimen's coordinates
         disc.attrs["graded_band_center_x_m"] = float(disc.attrs["graded_band_center_x_m"]) - cx
     return disc
 
 
-def _body_graph(asm: Assembly, tolerance):
+def body_graph(asm: Assembly, tolerance):
     """Bonds between bodies (free spheres and clusters) of the specimen's spheres.
 
     Returns
@@ -98,7 +107,7 @@ def _body_graph(asm: Assembly, tolerance):
     return node, node[i], node[j], i, j
 
 
-def _connected_keep(asm: Assembly, tolerance, min_bonds):
+def connected_keep(asm: Assembly, tolerance, min_bonds):
     """Spheres of the main body: the largest connected part once weakly held bodies go.
 
     A body (free sphere or rigid cluster) with fewer than ``min_bonds`` bonds to the rest
@@ -109,7 +118,7 @@ def _connected_keep(asm: Assembly, tolerance, min_bonds):
     n = asm.n
     if n == 0:
         return np.zeros(0, bool)
-    node, ni, nj, _, _ = _body_graph(asm, tolerance)
+    node, ni, nj, _, _ = body_graph(asm, tolerance)
     n_nodes = n + int(asm.cluster_mass.size)
     alive = np.zeros(n_nodes, bool)
     alive[node] = True
@@ -146,7 +155,7 @@ def clean_disc(asm: Assembly, min_cluster_members=5, min_bonds=2, tolerance=None
         only notches the outline).  1 keeps every fragment.
     min_bonds : int
         Bodies (free spheres, clusters) with fewer bonds to the rest are removed,
-        repeatedly (see :func:`_connected_keep`); then only the largest connected part
+        repeatedly (see :func:`connected_keep`); then only the largest connected part
         is kept.  Bonds are the pairs within the bond tolerance outside one cluster, the
         pairs the solver bonds.  0 keeps everything connected or not.
     tolerance : float, optional
@@ -177,12 +186,12 @@ def clean_disc(asm: Assembly, min_cluster_members=5, min_bonds=2, tolerance=None
     keep = ~np.isin(asm.cluster, small)
     stats = {"fragments_dropped": int(small.size),
              "fragment_spheres_dropped": int((~keep).sum())}
-    disc = _subset(asm, keep) if small.size else asm
+    disc = subset_assembly(asm, keep) if small.size else asm
     if min_bonds > 0 and disc.n:
-        keep = _connected_keep(disc, tolerance, int(min_bonds))
+        keep = connected_keep(disc, tolerance, int(min_bonds))
         stats["loose_spheres_dropped"] = int((~keep).sum())
         if not keep.all():
-            disc = _subset(disc, keep)
+            disc = subset_assembly(disc, keep)
     else:
         stats["loose_spheres_dropped"] = 0
     return disc, stats

@@ -8,7 +8,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ctdem.pack.figures import LOAD, VOID_SPECIMEN, _draw, _save  # noqa: E402
+from ctdem.codes import PHASE_LOAD  # noqa: E402
+from ctdem.pack.figures import LOAD, VOID_SPECIMEN, draw_spheres, save_figure  # noqa: E402
 
 __all__ = ["specimen_figure"]
 
@@ -18,10 +19,10 @@ def specimen_figure(spec, path):
     asm = spec.asm
     fig, ax = plt.subplots(figsize=(7, 7))
     R = spec.diameter / 2 * 1e3
-    body = asm.phase != 3
+    body = asm.phase != PHASE_LOAD
     ax.add_patch(plt.Circle((0, 0), R, facecolor=VOID_SPECIMEN, edgecolor="k", linewidth=0.5,
                             label="no sphere (macro-voids, pores)"))
-    _draw(ax, asm, body)
+    draw_spheres(ax, asm, body)
     # loading bodies: draw only their part near the disc (a rod is a huge sphere)
     for ids in (spec.top, spec.bottom):
         for k in ids:
@@ -41,4 +42,4 @@ def specimen_figure(spec, path):
                  f"{asm.cluster_mass.size} clusters, {spec.loading_kind} loading (red), "
                  f"gauge {spec.gauge_length * 1e3:.1f} mm", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)

@@ -11,7 +11,7 @@ from ctdem.formats.assembly import Assembly
 from ctdem.formats.packing_csv import CSV_PHASES, read_packing_csv
 from ctdem.formats.specimen import Specimen
 from ctdem.specimen.build import make_specimen
-from ctdem.specimen.cut import _subset
+from ctdem.specimen.cut import subset_assembly
 from ctdem.specimen.gauge import cmod_gauge
 
 __all__ = ["import_csv"]
@@ -59,7 +59,7 @@ def import_csv(path, config, loading=None) -> Specimen:
                    pack_cfg["mass_rule"], {"mesostructure": "import", "bond_tolerance": 0.0})
     n_body = int(body.sum())
     if is_top.any():
-        asm = _subset(asm, np.arange(asm.n))
+        asm = subset_assembly(asm, np.arange(asm.n))
         top = np.arange(n_body, n_body + int(is_top.sum()))
         bottom = np.arange(top[-1] + 1, asm.n)
         kind = "rod" if top.size == 1 and bottom.size == 1 else "plates"
@@ -70,6 +70,6 @@ def import_csv(path, config, loading=None) -> Specimen:
                                          spec_cfg["cmod_max_fraction"])
         return Specimen(asm, diameter, top, bottom, kind, spec_cfg["stiffness_factor"], left,
                         right, spec_cfg["cmod_kind"], length)
-    asm = _subset(asm, np.arange(asm.n))
+    asm = subset_assembly(asm, np.arange(asm.n))
     cfg = dict(spec_cfg, loading=loading or spec_cfg["loading"])
     return make_specimen(asm, diameter, cfg)

@@ -1,4 +1,9 @@
-"""The loading bodies of the disc: the paper's stiff rod or plates, placed just touching it; rod seats."""
+"""The loading bodies of the disc and the rod seats.
+
+:func:`add_loading` places the paper's stiff rod or plates just touching the disc;
+:func:`seat_rods` trims the poles so that a rod sits on a firm sphere; :func:`rod_contacts`
+counts the spheres a loader touches.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,7 @@ import numpy as np
 
 from ctdem.codes import PHASE_LOAD
 from ctdem.formats.assembly import Assembly
-from ctdem.specimen.cut import _body_graph, _subset, clean_disc
+from ctdem.specimen.cut import body_graph, clean_disc, subset_assembly
 
 __all__ = ["add_loading", "rod_contacts", "seat_rods"]
 
@@ -135,7 +140,7 @@ def seat_rods(asm: Assembly, rod_radius, spheres=3, gap=20e-6, max_depth=1e-3,
             if state.cluster[k] >= 0:
                 firm = True
             else:
-                _, _, _, i, j = _body_graph(state, tolerance)
+                _, _, _, i, j = body_graph(state, tolerance)
                 firm = (int(np.count_nonzero(i == k) + np.count_nonzero(j == k)) >= min_seat_bonds
                         and state.r[k] >= r_median)
             firm = firm and abs(state.x[k]) <= half_width
@@ -150,7 +155,7 @@ def seat_rods(asm: Assembly, rod_radius, spheres=3, gap=20e-6, max_depth=1e-3,
             keep = np.ones(state.n, bool)
             keep[k] = False
             before = state.n
-            state, _ = clean_disc(_subset(state, keep), min_cluster_members, min_bonds,
+            state, _ = clean_disc(subset_assembly(state, keep), min_cluster_members, min_bonds,
                                   tolerance)
             removed += before - state.n
             if state.n == 0:
