@@ -112,36 +112,10 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
     fx = np.ascontiguousarray(fixed_x if fixed_x is not None else [], float)
     fy = np.ascontiguousarray(fixed_y if fixed_y is not None else [], float)
     fr = np.ascontiguousarray(fixed_r if fixed_r is not None else [], float)
-    x0, y0, x1, y1 = domain.box
     if overlap_tol is None:
         overlap_tol = 1e-9 * float(grading.d_min.min())
-    px, py, pd = domain.points()
-    free_area = np.count_nonzero(pd > 0) * domain.gh**2
-    streams = grading.draw(free_area * solid_fraction, rng)
-    n_fixed = fx.size
-    capacity = n_fixed + sum(s.size for s in streams)
-    cs = _cell_size(streams, 2 * grading.d_min.min())
-    nx = max(int(np.ceil((x1 - x0) / cs)), 1)
-    ny = max(int(np.ceil((y1 - y0) / cs)), 1)
-
-    x = np.zeros(capacity)
-    y = np.zeros(capacity)
-    r = np.zeros(capacity)
-    klass = -np.ones(capacity, np.int64)
-    ox = np.zeros(capacity)
-    oy = np.zeros(capacity)
-    x[:n_fixed], y[:n_fixed], r[:n_fixed] = fx, fy, fr
-    head = -np.ones(nx * ny, np.int64)
-    nxt = np.empty(max(64, 4 * capacity), np.int64)
-    who = np.empty_like(nxt)
-    n_entries = 0
-    for k in range(n_fixed):
-        nxt, who, n_entries = K.grid_insert(k, x, y, r, x0, y0, cs, nx, ny, head, nxt, who,
-                                            n_entries)
-    stream_all = np.concatenate(streams)
-    stream_end = np.cumsum([s.size for s in streams]).astype(np.int64)
-    stream_start = (stream_end - [s.size for s in streams]).astype(np.int64)
-    stream_ptr = stream_start.copy()
+    front = _Front(domain, grading, rng, fx, fy, fr, solid_fraction, domain_tol, overlap_tol,
+                   max_rounds)
     share = np.ascontiguousarray(grading.share, float)
     # the largest class runs short along the walls, where its spheres do not fit: ask the
     # front for a little more of it, and let the edge fill make up the others
@@ -150,97 +124,163 @@ def front_pack(domain: Domain, grading: Grading, rng: np.random.Generator, *,
         main_share[np.argmax(grading.d_max)] *= 1.0 + largest_boost
         main_share /= main_share.sum()
     placed_area = np.zeros(len(grading))
-    max_defer = 10
-    queue = np.empty((max_defer + 2) * capacity, np.int64)
-    defer = np.zeros(capacity, np.int64)
-    stamp = -np.ones(capacity, np.int64)
-    dist = np.ascontiguousarray(domain.dist, float)
-    r_big = float(grading.d_max.max()) / 2
-    inside = pd > 0
-    gap_cs = max(cs, r_big)
-    gnx = max(int(np.ceil((x1 - x0) / gap_cs)), 1)
-    gny = max(int(np.ceil((y1 - y0) / gap_cs)), 1)
-    qx, qy, qd = px[inside], py[inside], pd[inside]
-    n = n_fixed
-    rounds = 0
+    radii_left = front.seed_rounds(front.r_big, main_share, placed_area, excess, hard_excess)
+    if edge_fill and front.n > 0:
+        front.fill_edge(share, placed_area, edge_excess)
+    if radii_left and len(grading) > 1:
+        front.fill_holes(share, placed_area)
+    log.debug("front packing: %d discs in %d seeding rounds", front.n - front.n_fixed,
+              front.rounds)
+    sl = slice(front.n_fixed, front.n)
+    return front.x[sl].copy(), front.y[sl].copy(), front.r[sl].copy(), front.klass[sl].copy()
 
-    def seed_rounds(r_seed, stage_share, booked, stage_excess, stage_hard):
+
+class _Front:
+    """The state of one :func:`front_pack`: the discs so far, their cell grid, the radius
+    streams, the front's queue, and the steps that grow it.
+
+    ``x, y, r, klass`` hold the fixed discs first, then the new ones (``n`` in all); the
+    grid (``head, nxt, who``, cells of ``cs``) finds neighbours; ``stream_*`` are the
+    classes' radius streams, drawn once from ``rng`` and consumed in order.
+    """
+
+    max_defer = 10  # how often a disc may go back into the queue
+
+    def __init__(self, domain, grading, rng, fx, fy, fr, solid_fraction, domain_tol,
+                 overlap_tol, max_rounds):
+        self.domain = domain
+        self.grading = grading
+        self.domain_tol = domain_tol
+        self.overlap_tol = overlap_tol
+        self.max_rounds = max_rounds
+        self.x0, self.y0, x1, y1 = domain.box
+        px, py, pd = domain.points()
+        free_area = np.count_nonzero(pd > 0) * domain.gh**2
+        streams = grading.draw(free_area * solid_fraction, rng)
+        self.n_fixed = fx.size
+        self.capacity = self.n_fixed + sum(s.size for s in streams)
+        self.cs = _cell_size(streams, 2 * grading.d_min.min())
+        self.nx = max(int(np.ceil((x1 - self.x0) / self.cs)), 1)
+        self.ny = max(int(np.ceil((y1 - self.y0) / self.cs)), 1)
+        capacity = self.capacity
+        self.x = np.zeros(capacity)
+        self.y = np.zeros(capacity)
+        self.r = np.zeros(capacity)
+        self.klass = -np.ones(capacity, np.int64)
+        self.ox = np.zeros(capacity)
+        self.oy = np.zeros(capacity)
+        self.x[:self.n_fixed], self.y[:self.n_fixed], self.r[:self.n_fixed] = fx, fy, fr
+        self.head = -np.ones(self.nx * self.ny, np.int64)
+        self.nxt = np.empty(max(64, 4 * capacity), np.int64)
+        self.who = np.empty_like(self.nxt)
+        self.n_entries = 0
+        for k in range(self.n_fixed):
+            self._grid_insert(k)
+        self.stream_all = np.concatenate(streams)
+        self.stream_end = np.cumsum([s.size for s in streams]).astype(np.int64)
+        self.stream_start = (self.stream_end - [s.size for s in streams]).astype(np.int64)
+        self.stream_ptr = self.stream_start.copy()
+        self.queue = np.empty((self.max_defer + 2) * capacity, np.int64)
+        self.defer = np.zeros(capacity, np.int64)
+        self.stamp = -np.ones(capacity, np.int64)
+        self.dist = np.ascontiguousarray(domain.dist, float)
+        self.r_big = float(grading.d_max.max()) / 2
+        inside = pd > 0
+        self.gap_cs = max(self.cs, self.r_big)
+        self.gnx = max(int(np.ceil((x1 - self.x0) / self.gap_cs)), 1)
+        self.gny = max(int(np.ceil((y1 - self.y0) / self.gap_cs)), 1)
+        self.qx, self.qy, self.qd = px[inside], py[inside], pd[inside]
+        self.n = self.n_fixed
+        self.rounds = 0
+
+    def _grid_insert(self, k):
+        self.nxt, self.who, self.n_entries = K.grid_insert(
+            k, self.x, self.y, self.r, self.x0, self.y0, self.cs, self.nx, self.ny, self.head,
+            self.nxt, self.who, self.n_entries)
+
+    def _advance(self, q_tail, share, booked, stage_excess, stage_hard, max_defer, band):
+        """Grow the front from the queue's first ``q_tail`` discs (:func:`K.advance_front`)."""
+        d = self.domain
+        self.n, _, _, self.nxt, self.who, self.n_entries = K.advance_front(
+            self.x, self.y, self.r, self.klass, self.ox, self.oy, self.n, self.queue, 0, q_tail,
+            self.stream_all, self.stream_start, self.stream_end, self.stream_ptr, share, booked,
+            self.x0, self.y0, self.cs, self.nx, self.ny, self.head, self.nxt, self.who,
+            self.n_entries, self.stamp, self.dist, d.gx0, d.gy0, d.gh, self.domain_tol,
+            self.overlap_tol, stage_excess, stage_hard, self.defer, max_defer, band)
+
+    def seed_rounds(self, r_seed, stage_share, booked, stage_excess, stage_hard):
         """Seed where a disc of ``r_seed`` fits and advance the front, until none fits.
 
         Returns False when a size class ran out of radii."""
-        nonlocal n, rounds, nxt, who, n_entries
-        for _ in range(max_rounds):
-            seeds = _seeds(qx, qy, qd, x[:n], y[:n], r[:n], r_seed, x0, y0, gap_cs, gnx, gny)
+        for _ in range(self.max_rounds):
+            n = self.n
+            seeds = _seeds(self.qx, self.qy, self.qd, self.x[:n], self.y[:n], self.r[:n],
+                           r_seed, self.x0, self.y0, self.gap_cs, self.gnx, self.gny)
             placed = 0
             q_tail = 0
             for sx, sy, room in seeds:
-                c = _next_class(stage_share, booked, stream_ptr, stream_end, stream_all, room)
-                if c < 0 or n >= capacity:
+                c = _next_class(stage_share, booked, self.stream_ptr, self.stream_end,
+                                self.stream_all, room)
+                if c < 0 or self.n >= self.capacity:
                     continue
-                rr = stream_all[stream_ptr[c]]
-                if not _is_free(sx, sy, rr, x[:n], y[:n], r[:n]):
+                rr = self.stream_all[self.stream_ptr[c]]
+                n = self.n
+                if not _is_free(sx, sy, rr, self.x[:n], self.y[:n], self.r[:n]):
                     continue
-                x[n], y[n], r[n], klass[n], ox[n], oy[n] = sx, sy, rr, c, sx, sy
-                nxt, who, n_entries = K.grid_insert(n, x, y, r, x0, y0, cs, nx, ny, head, nxt,
-                                                    who, n_entries)
+                self.x[n], self.y[n], self.r[n], self.klass[n] = sx, sy, rr, c
+                self.ox[n], self.oy[n] = sx, sy
+                self._grid_insert(n)
                 booked[c] += rr * rr
-                stream_ptr[c] += 1
-                queue[q_tail] = n
+                self.stream_ptr[c] += 1
+                self.queue[q_tail] = n
                 q_tail += 1
-                n += 1
+                self.n += 1
                 placed += 1
             if placed == 0:
                 return True
-            rounds += 1
+            self.rounds += 1
             tic = time.perf_counter()
-            n, _, _, nxt, who, n_entries = K.advance_front(
-                x, y, r, klass, ox, oy, n, queue, 0, q_tail, stream_all, stream_start,
-                stream_end, stream_ptr, stage_share, booked, x0, y0, cs, nx, ny, head, nxt, who,
-                n_entries, stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol,
-                overlap_tol, stage_excess, stage_hard, defer, max_defer, np.inf)
-            log.debug("round %d: %d seeds, %d discs, front %.2f s", rounds, placed,
-                      n - n_fixed, time.perf_counter() - tic)
-            if np.any(stream_ptr >= stream_end):
+            self._advance(q_tail, stage_share, booked, stage_excess, stage_hard,
+                          self.max_defer, np.inf)
+            log.debug("round %d: %d seeds, %d discs, front %.2f s", self.rounds, placed,
+                      self.n - self.n_fixed, time.perf_counter() - tic)
+            if np.any(self.stream_ptr >= self.stream_end):
                 log.warning("a size class ran out of radii; the packing may be looser than usual")
                 return False
-        log.warning("seeding stopped after %d rounds", max_rounds)
+        log.warning("seeding stopped after %d rounds", self.max_rounds)
         return True
 
-    radii_left = seed_rounds(r_big, main_share, placed_area, excess, hard_excess)
-    if edge_fill and n > 0:
-        # the front closes short of curved walls where the grading's shares stop it: fill
-        # that band (two diameters of the second largest class) with whatever fits
-        sizes = np.sort(grading.d_max)
+    def fill_edge(self, share, placed_area, edge_excess):
+        """The front closes short of curved walls where the grading's shares stop it: fill
+        that band (two diameters of the second largest class) with whatever fits."""
+        d = self.domain
+        sizes = np.sort(self.grading.d_max)
         band = 2.0 * float(sizes[-2] if sizes.size > 1 else sizes[-1])
-        depth = np.array([K.domain_distance(x[k], y[k], dist, domain.gx0, domain.gy0, domain.gh)
-                          for k in range(n)])
-        edge = np.flatnonzero(depth - r[:n] < band)
-        queue[:edge.size] = edge
-        before = n
-        n, _, _, nxt, who, n_entries = K.advance_front(
-            x, y, r, klass, ox, oy, n, queue, 0, edge.size, stream_all, stream_start,
-            stream_end, stream_ptr, share, placed_area, x0, y0, cs, nx, ny, head, nxt, who,
-            n_entries, stamp, dist, domain.gx0, domain.gy0, domain.gh, domain_tol, overlap_tol,
-            edge_excess, edge_excess, defer, 0, band)
-        log.debug("edge fill: %d discs within %.2g mm of the walls", n - before, band * 1e3)
-    if radii_left and len(grading) > 1:
-        # holes that still fit a disc of twice the second largest diameter: on a small disc
-        # the largest class cannot reach its share, the others stop at hard_excess and whole
-        # regions stayed empty.  They get the other classes in their own proportions (the
-        # largest one's share 0 and its area left out of this stage's bookkeeping) with no
-        # surplus allowed (else the front runs on through the interstices with the finest
-        # class); the grading report shows what that does to the shares
-        largest = int(np.argmax(grading.d_max))
-        r_hole = float(np.sort(grading.d_max)[-2])
-        if r_hole < r_big * (1 - 1e-9):
+        depth = np.array([K.domain_distance(self.x[k], self.y[k], self.dist, d.gx0, d.gy0, d.gh)
+                          for k in range(self.n)])
+        edge = np.flatnonzero(depth - self.r[:self.n] < band)
+        self.queue[:edge.size] = edge
+        before = self.n
+        self._advance(edge.size, share, placed_area, edge_excess, edge_excess, 0, band)
+        log.debug("edge fill: %d discs within %.2g mm of the walls", self.n - before, band * 1e3)
+
+    def fill_holes(self, share, placed_area):
+        """Seed the holes that still fit a disc of twice the second largest diameter.
+
+        On a small disc the largest class cannot reach its share, the others stop at
+        hard_excess and whole regions stayed empty.  They get the other classes in their own
+        proportions (the largest one's share 0 and its area left out of this stage's
+        bookkeeping) with no surplus allowed (else the front runs on through the interstices
+        with the finest class); the grading report shows what that does to the shares.
+        """
+        largest = int(np.argmax(self.grading.d_max))
+        r_hole = float(np.sort(self.grading.d_max)[-2])
+        if r_hole < self.r_big * (1 - 1e-9):
             hole_share = share.copy()
             hole_share[largest] = 0.0
             booked = placed_area.copy()
             booked[largest] = 0.0
-            seed_rounds(r_hole, hole_share / hole_share.sum(), booked, 0.0, 0.0)
-    log.debug("front packing: %d discs in %d seeding rounds", n - n_fixed, rounds)
-    sl = slice(n_fixed, n)
-    return x[sl].copy(), y[sl].copy(), r[sl].copy(), klass[sl].copy()
+            self.seed_rounds(r_hole, hole_share / hole_share.sum(), booked, 0.0, 0.0)
 
 
 def _is_free(px, py, pr, x, y, r):

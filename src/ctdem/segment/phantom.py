@@ -26,6 +26,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.errors import InputError
 
 __all__ = ["Phantom", "make_phantom", "write_phantom", "GREY"]
@@ -33,6 +34,15 @@ __all__ = ["Phantom", "make_phantom", "write_phantom", "GREY"]
 logger = logging.getLogger(__name__)
 
 GREY = {"air": 0.08, "matrix": 0.50, "aggregate": 0.80, "sand": 0.80}
+
+# material codes of the fine drawing grid (the truth maps them to the PHASE_* codes: sand and
+# micro-pores are matrix)
+_CODE_MATRIX = 1
+_CODE_AGGREGATE = 2
+_CODE_SAND = 3
+_CODE_MACRO_VOID = 4
+_CODE_PORE = 5
+_CODE_OUTSIDE = 255
 
 
 @dataclass
@@ -131,31 +141,76 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
     if min(rows, cols) < 16:
         raise InputError(None, "size_mm", f"{rows} x {cols} px is too small", "give a larger size")
     s = int(supersample) | 1
-    fine = s / pixel_size_mm  # fine pixels per mm
-    shape = (rows * s, cols * s)
-    # material codes on the fine grid: 1 matrix, 2 aggregate (by label), 3 sand, 4 macro-void,
-    # 5 micro-pore, 255 outside
-    code = np.ones(shape, np.uint8)
-    label = np.zeros(shape, np.int32)
-    occupied = np.zeros(shape, np.uint8)  # anything placed, for the no-overlap test
-    specimen = np.ones(shape, bool)
-    if disc:
-        rr, cc = np.ogrid[0:shape[0], 0:shape[1]]
-        radius = 0.46 * min(shape)
-        specimen = (rr - shape[0] / 2) ** 2 + (cc - shape[1] / 2) ** 2 <= radius ** 2
-        code[~specimen] = 255
-    area_mm2 = specimen.sum() / fine ** 2
+    canvas = _Canvas((rows * s, cols * s), s / pixel_size_mm, disc)
+    n_agg = _place_aggregates(canvas, rng, aggregate_fraction, dmin_mm, dmax_mm,
+                              grading_exponent)
+    _place_inclusions(canvas, rng, void_fraction, sand_fraction, pore_fraction)
+    grey = _grey_values(canvas, rng, n_agg, s)
+    image = _scan(grey.reshape(rows, s, cols, s).mean(axis=(1, 3)), rng, blur_px, bias,
+                  bias_kind, rings, noise)
+    phase, truth_label = _truth(canvas, s, n_agg)
+    params = dict(size_mm=list(size_mm), pixel_size_mm=pixel_size_mm, seed=seed,
+                  aggregate_fraction=aggregate_fraction, sand_fraction=sand_fraction,
+                  void_fraction=void_fraction, pore_fraction=pore_fraction, blur_px=blur_px,
+                  noise=noise, bias=bias, bias_kind=bias_kind, rings=rings, disc=disc,
+                  supersample=s, dmin_mm=dmin_mm, dmax_mm=dmax_mm,
+                  grading_exponent=grading_exponent)
+    n_truth = int(truth_label.max())
+    inside = max(int((phase != PHASE_OUTSIDE).sum()), 1)
+    logger.info("phantom %d x %d px: %d aggregates; fractions of the specimen: void %.3f, "
+                "aggregate %.3f", rows, cols, n_truth, (phase == PHASE_VOID).sum() / inside,
+                (phase == PHASE_AGGREGATE).sum() / inside)
+    return Phantom(image=image.astype(np.float32), phase=phase, aggregate_label=truth_label,
+                   pixel_size_mm=float(pixel_size_mm), n_aggregates=n_truth,
+                   parameters=params)
 
-    margin = int(np.ceil(0.5 * fine)) + 1  # the largest gap used below, in fine pixels
-    blocked = {}  # gap (fine px) -> pixels where a new object's interior may not go
 
-    def blocked_by(gap):
-        if gap not in blocked:
-            taken = ((occupied > 0) | ~specimen).astype(np.uint8)
-            blocked[gap] = (cv2.dilate(taken, _disc(gap)) if gap else taken) > 0
-        return blocked[gap]
+class _Canvas:
+    """The fine drawing grid: material codes (``_CODE_*``), grain labels, and where objects
+    may still go.
 
-    def place(diameter_mm, gap_mm, draw_code, lab=0, polygon=True, tries=60):
+    Attributes
+    ----------
+    code : (H, W) uint8 ndarray
+        Material of each fine pixel, ``_CODE_MATRIX`` to start with.
+    label : (H, W) int32 ndarray
+        Aggregate label, 0 elsewhere.
+    fine : float
+        Fine pixels per mm.
+    area_mm2 : float
+        The specimen's area.
+    """
+
+    def __init__(self, shape, fine, disc):
+        self.shape = shape
+        self.fine = fine
+        self.code = np.full(shape, _CODE_MATRIX, np.uint8)
+        self.label = np.zeros(shape, np.int32)
+        self.occupied = np.zeros(shape, np.uint8)  # anything placed, for the no-overlap test
+        self.specimen = np.ones(shape, bool)
+        if disc:
+            rr, cc = np.ogrid[0:shape[0], 0:shape[1]]
+            radius = 0.46 * min(shape)
+            self.specimen = (rr - shape[0] / 2) ** 2 + (cc - shape[1] / 2) ** 2 <= radius ** 2
+            self.code[~self.specimen] = _CODE_OUTSIDE
+        self.area_mm2 = self.specimen.sum() / fine ** 2
+        self.margin = int(np.ceil(0.5 * fine)) + 1  # the largest gap used, in fine pixels
+        self.blocked = {}  # gap (fine px) -> pixels where a new object's interior may not go
+
+    def blocked_by(self, gap):
+        """Where a new object's interior may not go to keep ``gap`` fine pixels clear."""
+        if gap not in self.blocked:
+            taken = ((self.occupied > 0) | ~self.specimen).astype(np.uint8)
+            self.blocked[gap] = (cv2.dilate(taken, _disc(gap)) if gap else taken) > 0
+        return self.blocked[gap]
+
+    def place(self, rng, diameter_mm, gap_mm, draw_code, lab=0, polygon=True, tries=60):
+        """Draw one object of ``diameter_mm`` at a random free place; False when none was found.
+
+        A random angular polygon (or, ``polygon`` False, a round ellipse) of that equivalent
+        diameter, at least ``gap_mm`` from every object placed before, in ``tries`` attempts.
+        """
+        shape, fine, margin = self.shape, self.fine, self.margin
         for _ in range(tries):
             r_fine = 0.5 * diameter_mm * fine
             if polygon:
@@ -180,24 +235,28 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
             box = (slice(max(r0 - margin, 0), r1 + margin), slice(max(c0 - margin, 0), c1 + margin))
             local = np.zeros((box[0].stop - box[0].start, box[1].stop - box[1].start), np.uint8)
             _fill(local.shape, verts_abs - [box[1].start, box[0].start], 1, local)
-            if local.shape != occupied[box].shape:
+            if local.shape != self.occupied[box].shape:
                 continue
-            if blocked_by(gap)[box][local > 0].any():
+            if self.blocked_by(gap)[box][local > 0].any():
                 continue
-            for g, mask in blocked.items():  # keep every gap's no-go map up to date
+            for g, mask in self.blocked.items():  # keep every gap's no-go map up to date
                 mask[box] |= (cv2.dilate(local, _disc(g)) if g else local) > 0
             inside = local > 0
-            occupied[box][inside] = 1
-            code[box][inside] = draw_code
+            self.occupied[box][inside] = 1
+            self.code[box][inside] = draw_code
             if lab:
-                label[box][inside] = lab
+                self.label[box][inside] = lab
             return True
         return False
 
-    # aggregates: Fuller-like grading, largest first
+
+def _place_aggregates(canvas, rng, aggregate_fraction, dmin_mm, dmax_mm, grading_exponent):
+    """Aggregates of a Fuller-like grading, largest first, up to their area fraction.
+
+    Returns the number placed (labels 1..n)."""
     n_agg = 0
     placed_area = 0.0
-    target = aggregate_fraction * area_mm2
+    target = aggregate_fraction * canvas.area_mm2
     candidates = []
     a = 1.0 - grading_exponent  # number density of diameters ~ d^-grading_exponent
     while sum(np.pi / 4 * d ** 2 for d in candidates) < 1.3 * target:
@@ -207,37 +266,52 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
         if placed_area >= target:
             break
         gap = 0.0 if rng.uniform() < 0.3 else 0.4  # about a third may touch a neighbour
-        if place(d, gap, 2, lab=n_agg + 1):
+        if canvas.place(rng, d, gap, _CODE_AGGREGATE, lab=n_agg + 1):
             n_agg += 1
             placed_area += np.pi / 4 * d ** 2
-    # macro-voids, sand grains, micro-pores in the matrix, kept apart from the grains
+    return n_agg
+
+
+def _place_inclusions(canvas, rng, void_fraction, sand_fraction, pore_fraction):
+    """Macro-voids, sand grains and micro-pores in the matrix, kept apart from the grains."""
     for fraction, lo, hi, draw_code, polygon, gap in (
-            (void_fraction, 1.3, 6.0, 4, False, 0.5),
-            (sand_fraction, 0.3, 1.8, 3, True, 0.5),
-            (pore_fraction, 0.2, 0.8, 5, False, 0.4)):
-        target = fraction * area_mm2
+            (void_fraction, 1.3, 6.0, _CODE_MACRO_VOID, False, 0.5),
+            (sand_fraction, 0.3, 1.8, _CODE_SAND, True, 0.5),
+            (pore_fraction, 0.2, 0.8, _CODE_PORE, False, 0.4)):
+        target = fraction * canvas.area_mm2
         placed = 0.0
         misses = 0
         while placed < target and misses < 200:
             d = rng.uniform(lo, hi)
-            if place(d, gap, draw_code, polygon=polygon, tries=20):
+            if canvas.place(rng, d, gap, draw_code, polygon=polygon, tries=20):
                 placed += np.pi / 4 * d ** 2
             else:
                 misses += 1
 
-    grey = np.full(shape, GREY["matrix"], np.float32)
-    grey[code == 2] = GREY["aggregate"]
-    grey[code == 3] = GREY["sand"]
-    grey[(code == 4) | (code == 5) | (code == 255)] = GREY["air"]
+
+def _grey_values(canvas, rng, n_agg, s):
+    """Grey values on the fine grid: the phases' levels, the matrix texture, grain scatter."""
+    code, label = canvas.code, canvas.label
+    grey = np.full(code.shape, GREY["matrix"], np.float32)
+    grey[code == _CODE_AGGREGATE] = GREY["aggregate"]
+    grey[code == _CODE_SAND] = GREY["sand"]
+    grey[(code == _CODE_MACRO_VOID) | (code == _CODE_PORE) | (code == _CODE_OUTSIDE)] = \
+        GREY["air"]
     # matrix texture: smooth random field of +-0.02
-    texture = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), 2.0 * s)
+    texture = cv2.GaussianBlur(rng.normal(0, 1, code.shape).astype(np.float32), (0, 0), 2.0 * s)
     texture *= 0.02 / max(float(texture.std()), 1e-9)
-    grey[code == 1] += texture[code == 1]
+    matrix = code == _CODE_MATRIX
+    grey[matrix] += texture[matrix]
     # per-grain brightness scatter of aggregates: +-0.02
     scatter = rng.normal(0, 0.02, n_agg + 1).astype(np.float32)
     scatter[0] = 0
     grey += scatter[label]
-    image = grey.reshape(rows, s, cols, s).mean(axis=(1, 3))
+    return grey
+
+
+def _scan(image, rng, blur_px, bias, bias_kind, rings, noise):
+    """What the scanner adds to the pixels' grey values: blur, bias, rings and noise."""
+    rows, cols = image.shape
     if blur_px > 0:
         image = cv2.GaussianBlur(image, (0, 0), blur_px)
     rr, cc = np.mgrid[0:rows, 0:cols].astype(np.float32)
@@ -256,31 +330,23 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
             image += np.float32(rings * rng.choice([-1.0, 1.0])) * np.exp(
                 -0.5 * ((radius - r_ring) / 0.7) ** 2).astype(np.float32)
     image += rng.normal(0, noise, image.shape).astype(np.float32)
+    return image
 
-    c = s // 2  # the truth is the fine pixel at each pixel's centre
-    fine_code = code[c::s, c::s]
-    phase = np.ones((rows, cols), np.uint8)
-    phase[fine_code == 2] = 2
-    phase[fine_code == 4] = 0
-    phase[fine_code == 255] = 255
-    truth_label = label[c::s, c::s].copy()
+
+def _truth(canvas, s, n_agg):
+    """The truth phase map (``PHASE_*``) and grain labels renumbered 1..N of what is left,
+    from the fine pixel at each pixel's centre."""
+    c = s // 2
+    fine_code = canvas.code[c::s, c::s]
+    phase = np.full(fine_code.shape, PHASE_MATRIX, np.uint8)
+    phase[fine_code == _CODE_AGGREGATE] = PHASE_AGGREGATE
+    phase[fine_code == _CODE_MACRO_VOID] = PHASE_VOID
+    phase[fine_code == _CODE_OUTSIDE] = PHASE_OUTSIDE
+    truth_label = canvas.label[c::s, c::s].copy()
     present = np.unique(truth_label[truth_label > 0])
     lookup = np.zeros(n_agg + 1, np.int32)
     lookup[present] = np.arange(1, present.size + 1)
-    truth_label = lookup[truth_label]
-    params = dict(size_mm=list(size_mm), pixel_size_mm=pixel_size_mm, seed=seed,
-                  aggregate_fraction=aggregate_fraction, sand_fraction=sand_fraction,
-                  void_fraction=void_fraction, pore_fraction=pore_fraction, blur_px=blur_px,
-                  noise=noise, bias=bias, bias_kind=bias_kind, rings=rings, disc=disc,
-                  supersample=s, dmin_mm=dmin_mm, dmax_mm=dmax_mm,
-                  grading_exponent=grading_exponent)
-    inside = max(int((phase != 255).sum()), 1)
-    logger.info("phantom %d x %d px: %d aggregates; fractions of the specimen: void %.3f, "
-                "aggregate %.3f", rows, cols, present.size, (phase == 0).sum() / inside,
-                (phase == 2).sum() / inside)
-    return Phantom(image=image.astype(np.float32), phase=phase, aggregate_label=truth_label,
-                   pixel_size_mm=float(pixel_size_mm), n_aggregates=int(present.size),
-                   parameters=params)
+    return phase, lookup[truth_label]
 
 
 def write_phantom(phantom: Phantom, image_path, truth_path, dtype: str = "uint16") -> None:

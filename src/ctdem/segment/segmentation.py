@@ -122,17 +122,63 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     p = {**default_parameters(), **(params or {})}
     image = np.asarray(image)
     _check_image(image, pixel_size_mm, p, source)
-    timings = {}
-    clock = time.perf_counter()
-
-    def lap(name):
-        nonlocal clock
-        now = time.perf_counter()
-        timings[name] = now - clock
-        clock = now
-
+    watch = _Stopwatch()
     den = denoise(image, p["denoise"], p["denoise_size_px"])
-    lap("denoise")
+    watch.lap("denoise")
+    roi = _region(den, pixel_size_mm, p, source)
+    watch.lap("roi")
+    corrected, bias = _correct_bias(den, roi, pixel_size_mm, p, source)
+    watch.lap("bias")
+    (t1, t2), counts, edges = _final_thresholds(corrected[roi], p, source)
+    watch.lap("thresholds")
+    logger.info("thresholds: void | matrix %.4g, matrix | aggregate %.4g", t1, t2)
+    sizes = _SizesPx.of(p, pixel_size_mm)
+    void, agg = _clean(corrected, roi, t1, t2, sizes)
+    watch.lap("clean")
+    labels = _split(agg, sizes, p, pixel_size_mm)
+    watch.lap("split")
+    phase, labels = _assemble(corrected, roi, t1, void, labels, p, source)
+    watch.lap("assemble")
+    logger.info("%d aggregates; fractions of the specimen: void %.3f, matrix %.3f, "
+                "aggregate %.3f", int(labels.max()), *_fractions(phase))
+    return Segmentation(phase=phase, aggregate_label=labels.astype(np.int32),
+                        image=corrected.astype(np.float32), thresholds=(float(t1), float(t2)),
+                        pixel_size_mm=float(pixel_size_mm), histogram=(counts, edges),
+                        bias=bias, parameters=p, timings_s=watch.timings)
+
+
+class _Stopwatch:
+    """Wall time of consecutive steps: :meth:`lap` books the time since the last lap."""
+
+    def __init__(self):
+        self.timings = {}
+        self._clock = time.perf_counter()
+
+    def lap(self, name):
+        now = time.perf_counter()
+        self.timings[name] = now - self._clock
+        self._clock = now
+
+
+@dataclass(frozen=True)
+class _SizesPx:
+    """The segment's size limits in pixels: areas of the smallest void and aggregate, the
+    opening radius."""
+
+    min_void_px: float
+    min_agg_px: float
+    open_px: int
+
+    @classmethod
+    def of(cls, p, pixel_size_mm):
+        area_px = np.pi / 4.0 / pixel_size_mm ** 2
+        return cls(area_px * p["min_void_diameter_mm"] ** 2,
+                   area_px * p["min_aggregate_diameter_mm"] ** 2,
+                   int(round(p["opening_radius_mm"] / pixel_size_mm)))
+
+
+def _region(den, pixel_size_mm, p, source):
+    """Step 2: the specimen region (True inside), checked to hold at least one aggregate."""
     try:
         t_dark = dark_threshold(den.ravel(), p["histogram_bins"], p["threshold_method"])
     except ValueError as exc:
@@ -143,7 +189,13 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     if roi.sum() < np.pi / 4 * (p["min_aggregate_diameter_mm"] / pixel_size_mm) ** 2:
         raise InputError(source, "segment.roi", "the specimen region is smaller than one "
                          "aggregate", "check roi, roi_circle_mm or outside_min_diameter_mm")
-    lap("roi")
+    return roi
+
+
+def _correct_bias(den, roi, pixel_size_mm, p, source):
+    """Step 3: fit the brightness bias on the matrix pixels and subtract it, twice.
+
+    Returns the corrected image and the bias (zeros without ``bias_correction``)."""
     corrected = den
     bias = np.zeros(den.shape, np.float32)
     centre = _centre_px(p["bias_centre_mm"], den.shape, pixel_size_mm)
@@ -152,51 +204,57 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
         matrix = roi & (corrected >= t1) & (corrected < t2)
         bias = fit_bias(den, matrix, p["bias_correction"], p["bias_degree"], centre)
         corrected = den - bias
-    lap("bias")
+    return corrected, bias
+
+
+def _final_thresholds(values, p, source):
+    """Step 4: the thresholds (given, or found) and the histogram of the specimen's values."""
     if p["thresholds"] is not None:
         t1, t2 = (float(t) for t in p["thresholds"])
         if not t1 < t2:
             raise InputError("config", "segment.thresholds", f"{p['thresholds']} is not "
                              "increasing", "give [void|matrix, matrix|aggregate] with t1 < t2")
-        _, counts, edges = _thresholds(corrected[roi], p, source)
-    else:
-        (t1, t2), counts, edges = _thresholds(corrected[roi], p, source, final=True)
-    lap("thresholds")
-    logger.info("thresholds: void | matrix %.4g, matrix | aggregate %.4g", t1, t2)
+        _, counts, edges = _thresholds(values, p, source)
+        return (t1, t2), counts, edges
+    return _thresholds(values, p, source, final=True)
 
-    area_px = np.pi / 4.0 / pixel_size_mm ** 2
-    min_void_px = area_px * p["min_void_diameter_mm"] ** 2
-    min_agg_px = area_px * p["min_aggregate_diameter_mm"] ** 2
-    open_px = int(round(p["opening_radius_mm"] / pixel_size_mm))
 
-    void = clean_mask(roi & (corrected < t1), open_px, min_void_px)
-    void = _voids(void & roi, roi, min_void_px)
-    agg = clean_mask(roi & ~void & (corrected >= t2), open_px, min_agg_px) & roi & ~void
-    lap("clean")
+def _clean(corrected, roi, t1, t2, sizes):
+    """Step 5a: the cleaned void mask (closed voids of the minimum size) and aggregate mask."""
+    void = clean_mask(roi & (corrected < t1), sizes.open_px, sizes.min_void_px)
+    void = _voids(void & roi, roi, sizes.min_void_px)
+    agg = clean_mask(roi & ~void & (corrected >= t2), sizes.open_px,
+                     sizes.min_agg_px) & roi & ~void
+    return void, agg
+
+
+def _split(agg, sizes, p, pixel_size_mm):
+    """Step 5b: touching aggregates split, grains below the minimum size dropped: labels."""
     depth_px = p["split_depth_mm"] / pixel_size_mm if p["split_touching"] else 0.0
-    labels = split_grains(agg, depth_px, min_agg_px)
-    labels = size_filter(labels, min_agg_px)
-    lap("split")
+    labels = split_grains(agg, depth_px, sizes.min_agg_px)
+    return size_filter(labels, sizes.min_agg_px)
 
+
+def _assemble(corrected, roi, t1, void, labels, p, source):
+    """The phase map and the grain labels 1..N, the outside (and voids open to it) excluded.
+
+    Raises
+    ------
+    InputError
+        When no aggregate is left.
+    """
     outside = ~roi | _open_voids(roi & (corrected < t1), roi)
-    phase = np.full(image.shape, PHASE_MATRIX, np.uint8)
+    phase = np.full(corrected.shape, PHASE_MATRIX, np.uint8)
     phase[void] = PHASE_VOID
     phase[labels > 0] = PHASE_AGGREGATE
     phase[outside] = PHASE_OUTSIDE
     labels[outside] = 0
     labels = size_filter(labels, 1)  # renumber 1..N should a grain have gone outside
-    n = int(labels.max())
-    if n == 0:
+    if int(labels.max()) == 0:
         raise InputError(source, None, "no aggregate found (no bright grain of equivalent "
                          f"diameter >= {p['min_aggregate_diameter_mm']} mm)",
                          "check the pixel size, or give thresholds in the config")
-    lap("assemble")
-    logger.info("%d aggregates; fractions of the specimen: void %.3f, matrix %.3f, "
-                "aggregate %.3f", n, *_fractions(phase))
-    return Segmentation(phase=phase, aggregate_label=labels.astype(np.int32),
-                        image=corrected.astype(np.float32), thresholds=(float(t1), float(t2)),
-                        pixel_size_mm=float(pixel_size_mm), histogram=(counts, edges),
-                        bias=bias, parameters=p, timings_s=timings)
+    return phase, labels
 
 
 def _fractions(phase):
