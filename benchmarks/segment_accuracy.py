@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_VOID
 from ctdem.segment.phantom import make_phantom
 from ctdem.segment.segmentation import segment_image
 
@@ -37,7 +38,8 @@ def main():
         for pixel in (0.1, 0.2):
             ph = make_phantom(size_mm=(50.0, 50.0), pixel_size_mm=pixel, seed=11, **kwargs)
             seg = segment_image(ph.image, pixel)
-            scores = [iou(seg.phase == k, ph.phase == k) for k in (0, 1, 2)]
+            scores = [iou(seg.phase == k, ph.phase == k)
+                      for k in (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE)]
             print(f"| {name} | {pixel} | " + " | ".join(f"{s:.3f}" for s in scores)
                   + f" | {seg.n_aggregates} / {ph.n_aggregates} |")
     return 0

@@ -6,9 +6,9 @@ and interpolated bilinearly.  Discs given beforehand (aggregate cluster members)
 obstacles and tangency partners.  A front grows from seeds: each active disc receives new
 discs tangent to itself and a neighbour, at the free position nearest to the front's origin,
 until none fits (Feng, Han & Owen 2003, simplified to a first-in-first-out front).  The size
-of each new disc keeps every class at its area share all along (``_kernels_pack``).  Regions
-the front never reached get new seeds until no gap big enough for the largest class is left;
-a last pass fills the band along the walls, where the largest class does not fit.
+of each new disc keeps every class at its area share all along (:mod:`ctdem.pack._kernels`).
+Regions the front never reached get new seeds until no gap big enough for the largest class
+is left; a last pass fills the band along the walls, where the largest class does not fit.
 Cost is O(N): every disc is placed once, each placement looks only at its cell neighbours.
 """
 

@@ -31,10 +31,11 @@ from scipy import ndimage
 from skimage.filters import threshold_multiotsu
 
 __all__ = ["thresholds", "dark_threshold", "NoAggregatePeak", "equivalent_diameter",
-           "clean_mask", "size_filter"]
+           "clean_mask", "size_filter", "relabel", "EIGHT_CONNECTED"]
 
 
-_EIGHT = np.ones((3, 3), bool)
+EIGHT_CONNECTED = np.ones((3, 3), bool)
+"""The structuring element of 8-connectivity: the segment's objects touch by corners too."""
 
 
 def thresholds(values: np.ndarray, bins: int = 256, method: str = "otsu_midpoint",
@@ -208,7 +209,8 @@ def clean_mask(mask: np.ndarray, opening_radius_px: int, max_hole_area_px: float
     return out
 
 
-def _relabel(labels: np.ndarray) -> np.ndarray:
+def relabel(labels: np.ndarray) -> np.ndarray:
+    """The labels present in ``labels`` renumbered 1..N in their order (0 stays 0), int32."""
     present = np.unique(labels)
     present = present[present > 0]
     lookup = np.zeros(int(labels.max()) + 1, np.int32)
@@ -222,4 +224,4 @@ def size_filter(labels: np.ndarray, min_area_px: float) -> np.ndarray:
     keep = area >= min_area_px
     keep[0] = False
     labels = np.where(keep[labels], labels, 0)
-    return _relabel(labels)
+    return relabel(labels)

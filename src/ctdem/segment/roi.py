@@ -1,4 +1,4 @@
-"""The specimen region of a CT slice: what lies outside it is labelled 255, not void.
+"""The specimen region of a CT slice: what lies outside it is labelled ``PHASE_OUTSIDE``, not void.
 
 Air around a cylinder, the reconstruction's corners and a rebar hole are dark like voids
 but are not part of the material.  ``auto`` takes every dark connected region (below the
@@ -19,12 +19,12 @@ import numpy as np
 from scipy import ndimage
 
 from ctdem.errors import InputError
+from ctdem.segment.classify import EIGHT_CONNECTED
 
 __all__ = ["specimen_region"]
 
 logger = logging.getLogger(__name__)
 
-_EIGHT = np.ones((3, 3), bool)
 
 
 def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_threshold: float,
@@ -81,7 +81,7 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
     if mode != "auto":
         raise ValueError(f"unknown roi mode {mode!r}")
     dark = image < dark_threshold
-    labels, n = ndimage.label(dark, structure=_EIGHT)
+    labels, n = ndimage.label(dark, structure=EIGHT_CONNECTED)
     if n == 0:
         return np.ones(image.shape, bool)
     area = np.bincount(labels.ravel())

@@ -14,6 +14,7 @@ from scipy import ndimage
 from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.errors import InputError
 from ctdem.segment.classify import (
+    EIGHT_CONNECTED,
     NoAggregatePeak,
     clean_mask,
     dark_threshold,
@@ -30,7 +31,6 @@ __all__ = ["Segmentation", "default_parameters", "segment_image"]
 logger = logging.getLogger(__name__)
 
 
-_EIGHT = np.ones((3, 3), bool)
 
 
 @dataclass
@@ -284,14 +284,14 @@ def _centre_px(centre_mm, shape, pixel_size_mm):
 
 def _voids(void, roi, min_area_px):
     """Voids of at least ``min_area_px`` that are closed inside the specimen."""
-    labels, n = ndimage.label(void, structure=_EIGHT)
+    labels, n = ndimage.label(void, structure=EIGHT_CONNECTED)
     if n == 0:
         return void
     area = np.bincount(labels.ravel())
     keep = area >= min_area_px
     keep[0] = False
     if not roi.all():
-        rim = ndimage.binary_dilation(~roi, structure=_EIGHT)
+        rim = ndimage.binary_dilation(~roi, structure=EIGHT_CONNECTED)
         keep[np.unique(labels[rim])] = False
     return keep[labels]
 
@@ -300,8 +300,8 @@ def _open_voids(dark, roi):
     """Dark pixels connected to the outside region (surface pits belong to the outside)."""
     if roi.all():
         return np.zeros(roi.shape, bool)
-    labels, _ = ndimage.label(dark, structure=_EIGHT)
-    rim = ndimage.binary_dilation(~roi, structure=_EIGHT)
+    labels, _ = ndimage.label(dark, structure=EIGHT_CONNECTED)
+    rim = ndimage.binary_dilation(~roi, structure=EIGHT_CONNECTED)
     touching = np.unique(labels[rim & dark])
     touching = touching[touching > 0]
     return np.isin(labels, touching)

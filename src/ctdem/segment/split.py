@@ -12,7 +12,7 @@ from scipy import ndimage
 from skimage.morphology import local_maxima, reconstruction
 from skimage.segmentation import watershed
 
-from ctdem.segment.classify import _EIGHT, _relabel
+from ctdem.segment.classify import EIGHT_CONNECTED, relabel
 
 __all__ = ["split_grains"]
 
@@ -37,7 +37,7 @@ def split_grains(mask: np.ndarray, split_depth_px: float, min_area_px: float) ->
         0 outside grains, 1..N one label per grain.
     """
     if split_depth_px <= 0:
-        labels, _ = ndimage.label(mask, structure=_EIGHT)
+        labels, _ = ndimage.label(mask, structure=EIGHT_CONNECTED)
         return labels.astype(np.int32)
     dist = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
     # Seeds are found on a grid coarse enough that the smallest grain is still ~16 px across
@@ -57,11 +57,11 @@ def split_grains(mask: np.ndarray, split_depth_px: float, min_area_px: float) ->
         markers = _h_maxima_markers(dist, split_depth_px)
     labels = watershed(-dist, markers, mask=mask)
     # Components without a seed (thinner than the depth) keep their own label.
-    orphans, n_orphans = ndimage.label(mask & (labels == 0), structure=_EIGHT)
+    orphans, n_orphans = ndimage.label(mask & (labels == 0), structure=EIGHT_CONNECTED)
     if n_orphans:
         labels = np.where(orphans > 0, orphans + labels.max(), labels)
     labels = _merge_small(labels, min_area_px)
-    return _relabel(labels)
+    return relabel(labels)
 
 
 def _h_maxima_markers(dist: np.ndarray, h: float) -> np.ndarray:
@@ -77,7 +77,7 @@ def _h_maxima_markers(dist: np.ndarray, h: float) -> np.ndarray:
     hq = max(int(round(h * 8.0)), 1)
     rec = reconstruction(np.maximum(q - hq, 0), q, method="dilation").astype(np.int32)
     tops = local_maxima(rec, connectivity=2, allow_borders=True) & (rec > 0)
-    markers, _ = ndimage.label(tops, structure=_EIGHT)
+    markers, _ = ndimage.label(tops, structure=EIGHT_CONNECTED)
     return markers
 
 
