@@ -6,6 +6,7 @@ import pytest
 
 from ctdem import pack
 from ctdem.config import defaults
+from ctdem.errors import InputError
 from ctdem.formats.assembly import read_assembly
 from ctdem.pack import _kernels as K
 from ctdem.pack.grading import parse_grading
@@ -157,3 +158,11 @@ def test_yade_sum_option_sums_the_members(phase_map, config):
                                                           + (asm.y[m] - cy) ** 2))
         assert asm.cluster_mass[c] == pytest.approx(mi.sum(), rel=1e-12)
         assert asm.cluster_inertia[c] == pytest.approx(inertia, rel=1e-12)
+
+
+def test_pack_run_without_a_phase_map_needs_a_diameter(tmp_path):
+    with pytest.raises(InputError, match="missing with --random"):
+        pack.run(None, tmp_path / "a.h5", defaults())
+    with pytest.raises(InputError, match="must be positive"):
+        pack.run(None, tmp_path / "a.h5", defaults(), diameter_m=-1e-3)
+    assert not (tmp_path / "a.h5").exists()
