@@ -4,10 +4,11 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import pack
 from ctdem.config import defaults
+from ctdem.errors import InputError
 from ctdem.formats.assembly import read_assembly
 from ctdem.pack import _kernels as K
-from ctdem.pack import run_pack
 from ctdem.pack.grading import parse_grading
 from ctdem.pack.phasemap import pack_phase_map, pixel_domain
 from ctdem.pack.quality import contacts, outline_deviation, packing_report
@@ -128,7 +129,7 @@ def test_assembly_file_follows_the_contract(tmp_path, phase_map, config):
     phase, label, p = phase_map
     src = write_phases(tmp_path / "phases.h5", phase, label, p)
     out = tmp_path / "assembly.h5"
-    asm, rep = run_pack(src, out, config, report_path=tmp_path / "r.json")
+    asm, rep = pack.run(src, out, config, report=tmp_path / "r.json")
     with h5py.File(out) as h5:
         assert h5["particles/x"].attrs["units"] == "m"
         assert h5["particles/phase"].dtype == np.uint8
@@ -157,3 +158,11 @@ def test_yade_sum_option_sums_the_members(phase_map, config):
                                                           + (asm.y[m] - cy) ** 2))
         assert asm.cluster_mass[c] == pytest.approx(mi.sum(), rel=1e-12)
         assert asm.cluster_inertia[c] == pytest.approx(inertia, rel=1e-12)
+
+
+def test_pack_run_without_a_phase_map_needs_a_diameter(tmp_path):
+    with pytest.raises(InputError, match="missing with --random"):
+        pack.run(None, tmp_path / "a.h5", defaults())
+    with pytest.raises(InputError, match="must be positive"):
+        pack.run(None, tmp_path / "a.h5", defaults(), diameter_m=-1e-3)
+    assert not (tmp_path / "a.h5").exists()
