@@ -29,6 +29,15 @@ from ctdem.dem._kernels_law import law_scatter
 from ctdem.dem._kernels_loading import top_velocity
 from ctdem.dem._kernels_step import _reduce_step
 from ctdem.dem.driver import prepare
+from ctdem.dem.layout import (
+    ISC_STEP,
+    PRM_BAND_HALF,
+    PRM_DAMPING,
+    PRM_FIRST_ORDER,
+    PRM_YADE_COMPAT,
+    SC_DT,
+    SC_T,
+)
 from ctdem.dem.scene import load_specimen, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 
@@ -38,8 +47,8 @@ def split_step(st, nsteps):
     p, it, s, sc, prm, c = st.p, st.inter, st.scene, st.sc, st.prm, st.c
     t_law = t_int = t_cl = 0.0
     for _ in range(nsteps):
-        dt = sc[1]
-        step = st.isc[0]
+        dt = sc[SC_DT]
+        step = st.isc[ISC_STEP]
         st.acc[:] = 0.0
         for name in ("fx", "fy", "tq"):
             p[name][:] = 0.0
@@ -47,26 +56,27 @@ def split_step(st, nsteps):
         law_scatter(st.acc.shape[0], it["i"], it["j"], it["state"], it["bond"], it["u0"],
                     it["kn"], it["ks"], it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"],
                     it["fsy"], it["cnx"], it["cny"], p["x"], p["y"], p["vx"], p["vy"], p["w"],
-                    s.r, st.bonds["break_step"], st.bonds["break_mode"], dt, step, prm[1],
-                    prm[8] != 0.0, st.acc, p["fx"], p["fy"], p["tq"])
+                    s.r, st.bonds["break_step"], st.bonds["break_mode"], dt, step,
+                    prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.acc, p["fx"], p["fy"], p["tq"])
         t1 = time.perf_counter()
         v = top_velocity(sc, prm, p["x"], s.cmod_left, s.cmod_right, dt)
         t2 = time.perf_counter()
         integrate_gathered(st.acc.shape[0], s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"],
                            p["w"], s.m, s.inertia, p["fx"], p["fy"], p["tq"], p["xref"],
-                           p["yref"], dt, prm[0], prm[1], v, prm[8] != 0.0, st.acc)
+                           p["yref"], dt, prm[PRM_DAMPING], prm[PRM_BAND_HALF], v,
+                           prm[PRM_YADE_COMPAT] != 0.0, st.acc)
         t3 = time.perf_counter()
         st.cl_out[:] = 0.0
         if s.n_clusters:
             integrate_clusters(st.m_start, st.m_list, st.lx, st.ly, c["cx"], c["cy"], c["cth"],
                                c["cvx"], c["cvy"], c["cw"], s.cl_m, s.cl_inertia, p["x"],
                                p["y"], p["th"], p["vx"], p["vy"], p["w"], p["fx"], p["fy"],
-                               p["tq"], dt, prm[0], prm[9] != 0.0, prm[1], prm[8] != 0.0,
-                               st.cl_out)
+                               p["tq"], dt, prm[PRM_DAMPING], prm[PRM_FIRST_ORDER] != 0.0,
+                               prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.cl_out)
         t4 = time.perf_counter()
         _reduce_step(sc, st.acc, st.cl_out)
-        sc[0] += dt
-        st.isc[0] = step + 1
+        sc[SC_T] += dt
+        st.isc[ISC_STEP] = step + 1
         t_law += t1 - t0
         t_int += t3 - t2
         t_cl += t4 - t3

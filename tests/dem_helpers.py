@@ -5,8 +5,9 @@ import math
 import numpy as np
 
 from ctdem.config import defaults
+from ctdem.dem.layout import PRM_DAMPING, PRM_YADE_COMPAT, SC_DT
 from ctdem.dem.scene import build_scene, materials_from_config
-from ctdem.dem.state import PRM, SC, SimState
+from ctdem.dem.state import SimState
 
 
 def materials(**overrides):
@@ -20,9 +21,9 @@ def make_state(scene, dt, damping=0.0, tolerance=1.0 + 1e-9, skin=None, yade_com
     """A SimState with a fixed dt, damping and no loading control."""
     skin = 0.2 * float(np.mean(scene.r[scene.kind < 2])) if skin is None else skin
     state = SimState(scene, bond_tolerance=tolerance, skin=skin)
-    state.sc[SC["dt"]] = dt
-    state.prm[PRM["damping"]] = damping
-    state.prm[PRM["yade_compat"]] = float(yade_compat)
+    state.sc[SC_DT] = dt
+    state.prm[PRM_DAMPING] = damping
+    state.prm[PRM_YADE_COMPAT] = float(yade_compat)
     return state
 
 

@@ -43,8 +43,8 @@ import pandas as pd
 
 from ctdem.config import validate_config
 from ctdem.dem.driver import run_scene
+from ctdem.dem.layout import SC_V_TOP
 from ctdem.dem.scene import build_scene, materials_from_config
-from ctdem.dem.state import SC
 
 #: the reference scene in the shared data folder beside the checkout
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "yade-d07-seed2"
@@ -89,7 +89,7 @@ def bonding_step(state, cfg):
     """
     u0 = state.inter["u0"].copy()
     state.inter["u0"][state.inter["bond"] >= 0] = 0.0
-    state.sc[SC["v_top"]] = cfg["dem"]["velocity_m_s"]
+    state.sc[SC_V_TOP] = cfg["dem"]["velocity_m_s"]
     state.advance(1)
     state.inter["u0"][:] = u0
 

@@ -5,9 +5,9 @@ import pytest
 
 from ctdem.config import validate_config
 from ctdem.dem.driver import prepare
+from ctdem.dem.layout import SC_P
 from ctdem.dem.loading import top_displacement
 from ctdem.dem.scene import materials_from_config
-from ctdem.dem.state import SC
 from ctdem.dem.stress import love_weber
 from ctdem.dem.synthetic import lattice_disc
 
@@ -23,7 +23,7 @@ def _load(velocity, v_end):
     while top_displacement(state) < v_end:
         state.run(200)
         v.append(top_displacement(state))
-        P.append(float(state.sc[SC["P"]]))
+        P.append(float(state.sc[SC_P]))
     assert np.count_nonzero(state.bonds["break_mode"]) == 0
     return state, np.array(v), np.array(P)
 

@@ -17,6 +17,7 @@ import pytest
 
 from ctdem.dem import loading
 from ctdem.dem.energy import ledger
+from ctdem.dem.layout import SC_DT
 from ctdem.dem.scene import build_scene
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.dem.timestep import critical_dt
@@ -55,7 +56,7 @@ CLUSTERS = ((1, 2, 7), (13, 14), (15, 16, 17))
 def _kicked(scene, gap, seed=3):
     state = make_state(scene, dt=1.0, damping=0.0, tolerance=1.0 + gap + 0.05)
     dt = 0.3 * critical_dt(scene, state.inter, state.p["x"], state.p["y"], include_kr=False)
-    state.sc[1] = dt
+    state.sc[SC_DT] = dt
     rng = np.random.default_rng(seed)
     free = scene.kind == 0
     p, c = state.p, state.c
@@ -131,7 +132,7 @@ def test_loaded_disc_with_clusters_and_gaps_closes_the_ledger():
                         top=disc.top, bottom=disc.bottom, cmod_left=disc.cmod_left,
                         cmod_right=disc.cmod_right, diameter_m=disc.diameter_m)
     state = make_state(scene, dt=1.0, damping=0.08, tolerance=1.0 + gap + 0.02)
-    state.sc[1] = 0.5 * critical_dt(scene, state.inter, state.p["x"], state.p["y"],
+    state.sc[SC_DT] = 0.5 * critical_dt(scene, state.inter, state.p["x"], state.p["y"],
                                     include_kr=False)
     loading.configure(state, {"control": "velocity", "velocity_m_s": 0.05,
                               "cmod_rate_m_s": 0.0, "cmod_gain_per_s": 0.0,

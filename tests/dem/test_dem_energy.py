@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ctdem.dem.energy import ledger
+from ctdem.dem.layout import SC_DT
 from ctdem.dem.timestep import critical_dt
 from dem_helpers import hex_lattice, make_state, total_energy
 
@@ -14,7 +15,7 @@ def _kicked_lattice(damping, seed=1, jitter=0.0):
     scene = hex_lattice(4, 4, jitter=jitter, seed=seed)
     state = make_state(scene, dt=1.0, damping=damping, tolerance=1.05)
     dt = 0.3 * critical_dt(scene, state.inter, state.p["x"], state.p["y"], include_kr=False)
-    state.sc[1] = dt
+    state.sc[SC_DT] = dt
     rng = np.random.default_rng(seed)
     state.p["vx"][:] = rng.normal(0, 1e-4, scene.n)
     state.p["vy"][:] = rng.normal(0, 1e-4, scene.n)

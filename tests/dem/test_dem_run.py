@@ -16,6 +16,7 @@ import yaml
 from ctdem.cli import main
 from ctdem.config import validate_config
 from ctdem.dem.driver import STOP_HOLD_ROWS, _stop, checkpoint_path, run_scene
+from ctdem.dem.layout import ISC_STEP
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc, write_specimen
 
@@ -135,7 +136,7 @@ def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
     proc.wait()
     assert ckpt.exists() and not out.exists()
     with h5py.File(ckpt) as h5:
-        killed_at = int(h5["isc"][0])
+        killed_at = int(h5["isc"][ISC_STEP])
     assert 0 < killed_at < 300000
     subprocess.run(cmd + ["-o", str(out), "--resume"], check=True, capture_output=True)
     a, b = _series(ref), _series(out)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from ctdem.dem.layout import SC_DT
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from dem_helpers import hex_lattice, make_state, two_spheres
@@ -14,7 +15,7 @@ def _amplitude_growth(factor, steps=80):
     scene = two_spheres(matrix_T_MPa=10000.0, matrix_C_MPa=10000.0)
     state = make_state(scene, dt=1.0)
     crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"], include_kr=False)
-    state.sc[1] = factor * crit
+    state.sc[SC_DT] = factor * crit
     state.p["vx"][0] = 1e-6
     state.p["vx"][1] = -1e-6
     amp = []

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ctdem.dem.state import SC
+from ctdem.dem.layout import SC_REMOVED_SHEAR_BAND, SC_REMOVED_SHEAR_REST
 from dem_helpers import make_state, two_spheres
 
 TANPHI = math.tan(math.radians(18.0))
@@ -107,7 +107,7 @@ def test_shear_break_at_C_R2_plus_Fn_tanphi_then_friction_cap():
         fs = math.hypot(state.inter["fsx"][0], state.inter["fsy"][0])
         assert fs == pytest.approx(state.inter["fn"][0] * TANPHI, rel=1e-12)
     # the energy released at the break is booked as removed (shear)
-    removed = state.sc[SC["removed_shear_band"]] + state.sc[SC["removed_shear_rest"]]
+    removed = state.sc[SC_REMOVED_SHEAR_BAND] + state.sc[SC_REMOVED_SHEAR_REST]
     assert removed == pytest.approx(0.5 * (fs_prev ** 2 - (fn_b * TANPHI) ** 2) / ks, rel=2e-3)
 
 

@@ -18,9 +18,9 @@ from ctdem.dem import guard
 from ctdem.dem.driver import checkpoint_path, prepare, run_scene
 from ctdem.dem.driver import prepare as _setup  # the name in a test another change owns
 from ctdem.dem.energy import ledger
+from ctdem.dem.layout import ISC_STEP, PRM_DAMPING, PRM_VELOCITY, SC_DT, SC_P
 from ctdem.dem.loading import top_displacement
 from ctdem.dem.scene import build_scene, materials_from_config
-from ctdem.dem.state import PRM, SC
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.dem.timestep import critical_dt
 from ctdem.errors import InputError
@@ -50,7 +50,7 @@ def test_dt_095_critical_stays_bounded_over_1e5_undamped_steps():
     scene = hex_lattice(3, 3, jitter=0.02, seed=3)
     state = make_state(scene, dt=1.0, damping=0.0, tolerance=1.05)
     crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"], include_kr=True)
-    state.sc[SC["dt"]] = 0.95 * crit
+    state.sc[SC_DT] = 0.95 * crit
     rng = np.random.default_rng(0)
     state.p["vx"][:] = rng.normal(0, 1e-4, scene.n)
     state.p["vy"][:] = rng.normal(0, 1e-4, scene.n)
@@ -108,7 +108,7 @@ def test_step_that_becomes_unstable_stops_with_checkpoint_in_bounded_steps(tmp_p
     with h5py.File(ckpt) as h5:
         names = []
         h5.visit(names.append)
-        step = int(h5["isc"][0])
+        step = int(h5["isc"][ISC_STEP])
         arrays = [h5[n][()] for n in names if isinstance(h5[n], h5py.Dataset)
                   and h5[n].dtype.kind == "f"]
     assert len(arrays) > 10 and all(np.all(np.isfinite(a)) for a in arrays)  # before a blow-up
@@ -127,7 +127,7 @@ def test_damping_0_conserves_energy_of_a_loaded_elastic_disc_to_1e_6():
     state = prepare(scene, cfg)
     while top_displacement(state) < 4e-6:
         state.run(200)
-    state.prm[PRM["velocity"]] = 0.0  # loaders held: no more external work
+    state.prm[PRM_VELOCITY] = 0.0  # loaders held: no more external work
     state.run(1)
 
     def stored(st):
@@ -135,7 +135,7 @@ def test_damping_0_conserves_energy_of_a_loaded_elastic_disc_to_1e_6():
         return w["elastic_normal"] + w["elastic_shear"] + w["kinetic"] + w["friction"]
 
     e0 = stored(state)
-    assert e0 > 0 and float(state.sc[SC["P"]]) > 1.0
+    assert e0 > 0 and float(state.sc[SC_P]) > 1.0
     worst = 0.0
     for _ in range(20):
         state.run(1000)
@@ -316,12 +316,12 @@ def test_huge_strength_no_break_and_linear_p_v_at_the_elastic_stiffness(tmp_path
     for target in (6e-6, 10e-6):
         while top_displacement(state) < target:
             state.run(100)
-        state.prm[PRM["velocity"]] = 0.0
-        state.prm[PRM["damping"]] = 0.8
+        state.prm[PRM_VELOCITY] = 0.0
+        state.prm[PRM_DAMPING] = 0.8
         state.run(30000)
-        static.append((top_displacement(state), float(state.sc[SC["P"]])))
-        state.prm[PRM["velocity"]] = 0.02
-        state.prm[PRM["damping"]] = 0.08
+        static.append((top_displacement(state), float(state.sc[SC_P])))
+        state.prm[PRM_VELOCITY] = 0.02
+        state.prm[PRM_DAMPING] = 0.08
     k_static = (static[1][1] - static[0][1]) / (static[1][0] - static[0][0])
     assert slope == pytest.approx(k_static, rel=0.03)
 

@@ -15,9 +15,10 @@ from pathlib import Path
 
 __all__ = ["drop_stale"]
 
-#: the kernel modules that compile each other's functions into themselves
+#: the kernel modules that compile each other's functions into themselves, and ``layout``,
+#: whose ints they freeze in
 MODULES = ("_kernels_contacts", "_kernels_integrate", "_kernels_law", "_kernels_loading",
-           "_kernels_step")
+           "_kernels_step", "layout")
 STAMP = "kernels.sha256"
 
 

@@ -5,18 +5,31 @@ slots (ascending interaction index: a fixed order, so the sums are the same bits
 any thread count; the parallel step calls :func:`_integrate_chunk` under ``prange``),
 or take the sums the one-thread law made (:func:`integrate_gathered`), then the
 leapfrog of YADE's NewtonIntegrator with local damping
-``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta.  Particle kinds: 0 free, 1 cluster member (forces gathered only; the
-cluster kernel moves it), 2 top loading body, 3 bottom loading body (prescribed
-velocity).
+``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta.  Particle
+kinds: 0 free, 1 cluster member (forces gathered only; the cluster kernel moves it), 2 top
+loading body, 3 bottom loading body (prescribed velocity).
 
-Accumulator columns (``acc[chunk, col]``): 8/9 damping dissipation (band/rest),
-10/11 kinetic energy (band/rest), 12 external work, 13 P (force of the specimen on
-the top body, +y), 14 max squared displacement since the last neighbour-list
-build, 15 force of the specimen on the bottom body (-y).
+Accumulator columns (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): damping dissipation
+and kinetic energy (band/rest), external work, P (force of the specimen on the top body,
++y), the largest squared displacement since the last neighbour-list build, the force of
+the specimen on the bottom body (-y).
 """
 
 import numpy as np
 from numba import njit
+
+from ctdem.dem.layout import (
+    ACC_DAMPING_BAND,
+    ACC_DAMPING_REST,
+    ACC_KINETIC_BAND,
+    ACC_KINETIC_REST,
+    ACC_MAX_DISP2,
+    ACC_P_BOTTOM,
+    ACC_P_TOP,
+    ACC_WORK,
+    CL_DAMPING_BAND,
+    CL_KINETIC_BAND,
+)
 
 __all__ = ["integrate_gathered", "integrate_clusters"]
 
@@ -124,14 +137,14 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
         d2 = ddx * ddx + ddy * ddy
         if d2 > md:
             md = d2
-    acc[c, 8] = damp_b
-    acc[c, 9] = damp_r
-    acc[c, 10] = ke_b
-    acc[c, 11] = ke_r
-    acc[c, 12] = work
-    acc[c, 13] = ptop
-    acc[c, 14] = md
-    acc[c, 15] = pbot
+    acc[c, ACC_DAMPING_BAND] = damp_b
+    acc[c, ACC_DAMPING_REST] = damp_r
+    acc[c, ACC_KINETIC_BAND] = ke_b
+    acc[c, ACC_KINETIC_REST] = ke_r
+    acc[c, ACC_WORK] = work
+    acc[c, ACC_P_TOP] = ptop
+    acc[c, ACC_MAX_DISP2] = md
+    acc[c, ACC_P_BOTTOM] = pbot
 
 
 @njit(cache=True, error_model="numpy")
@@ -151,7 +164,8 @@ def integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, c
                        band_half, yade_compat, out):  # pragma: no cover
     """Integrate rigid clusters as bodies and place their members (section 4.1, 8.3).
 
-    ``out`` receives [damping band, damping rest, kinetic band, kinetic rest].
+    ``out`` receives the damping and kinetic energy, band and rest (``CL_*``,
+    :mod:`ctdem.dem.layout`).
     ``first_order`` selects pre-2018 YADE torque damping ``T (1 - lam sgn(T w))``.
     """
     nc = cx.shape[0]
@@ -187,13 +201,13 @@ def integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, c
         w1 = w0 + dt * aw
         if lam > 0.0:
             if yade_compat:
-                out[reg] += lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy)
+                out[CL_DAMPING_BAND + reg] += lam * dt * (abs(vx0) * abs(sfx) + abs(vy0) * abs(sfy)
                                         + abs(w0) * abs(stq))
             else:
-                out[reg] += dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
+                out[CL_DAMPING_BAND + reg] += dt * ((1.0 - gx) * sfx * 0.5 * (vx0 + vx1)
                                   + (1.0 - gy) * sfy * 0.5 * (vy0 + vy1)
                                   + (1.0 - gw) * stq * 0.5 * (w0 + w1))
-        out[2 + reg] += 0.5 * mc * (vx0 * vx1 + vy0 * vy1) + 0.5 * ic * (w0 * w1)
+        out[CL_KINETIC_BAND + reg] += 0.5 * mc * (vx0 * vx1 + vy0 * vy1) + 0.5 * ic * (w0 * w1)
         cvx[c] = vx1
         cvy[c] = vy1
         cw[c] = w1

@@ -13,12 +13,20 @@ particles instead (no slots, no gather), in ascending interaction index, which i
 gather's order: the same bits.  Energies go to per-chunk accumulators summed
 afterwards in chunk order: the bits do not depend on the number of threads.
 
-Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest),
-2/3 removed in tension, 4/5 removed in shear, 6/7 untracked (``yade_compat``).
+Accumulator columns written here (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): friction,
+removed in tension, removed in shear and untracked (``yade_compat``), each ``ACC_*_BAND``
+plus the region (0 band, 1 rest).
 """
 
 import numpy as np
 from numba import njit
+
+from ctdem.dem.layout import (
+    ACC_FRICTION_BAND,
+    ACC_REMOVED_SHEAR_BAND,
+    ACC_REMOVED_TENSILE_BAND,
+    ACC_UNTRACKED_BAND,
+)
 
 __all__ = ["law_slots", "law_scatter"]
 
@@ -119,9 +127,9 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
                 b_step[b] = step
                 an[k] = 0.0
                 as_[k] = 0.0
-                acc[c, 2 + reg] += e_prev
+                acc[c, ACC_REMOVED_TENSILE_BAND + reg] += e_prev
             else:
-                acc[c, 0 + reg] += e_prev
+                acc[c, ACC_FRICTION_BAND + reg] += e_prev
             remove = yade_compat or un < min(0.0, u0[k])
             if remove:
                 state[k] = 0
@@ -187,12 +195,12 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
                 if fnt < 0.0:
                     drop += 0.5 * fnt * fnt / kn[k]
                 if yade_compat:
-                    acc[c, 0 + reg] += slip
-                    acc[c, 6 + reg] += drop - slip
+                    acc[c, ACC_FRICTION_BAND + reg] += slip
+                    acc[c, ACC_UNTRACKED_BAND + reg] += drop - slip
                 else:
-                    acc[c, 4 + reg] += drop
+                    acc[c, ACC_REMOVED_SHEAR_BAND + reg] += drop
             else:
-                acc[c, 0 + reg] += slip
+                acc[c, ACC_FRICTION_BAND + reg] += slip
         fn[k] = nforce
         fsx[k] = sx
         fsy[k] = sy

@@ -1,15 +1,27 @@
 """The loading-control kernels: the top body's downward speed for a step.
 
 A control is an entry of :data:`ctdem.dem.controls.CONTROLS` and a branch of
-:func:`top_velocity`, chosen by its kernel id (``prm[2]``; the ids are defined here).
+:func:`top_velocity`, chosen by its kernel id (``prm[PRM_CONTROL]``; the ids are defined here).
 Compiled into the step loop (``_kernels_step``) like the law and integration kernels.
 """
 
 from numba import njit
 
+from ctdem.dem.layout import (
+    PRM_CMOD0,
+    PRM_CMOD_GAIN,
+    PRM_CMOD_RATE,
+    PRM_CONTROL,
+    PRM_V_MAX,
+    PRM_VELOCITY,
+    SC_CMOD,
+    SC_T,
+    SC_V_TOP,
+)
+
 __all__ = ["CONTROL_VELOCITY", "CONTROL_CMOD", "top_velocity"]
 
-#: kernel ids of the controls (``SimState.prm[PRM["control"]]``)
+#: kernel ids of the controls (``SimState.prm[PRM_CONTROL]``)
 CONTROL_VELOCITY = 0
 CONTROL_CMOD = 1
 
@@ -18,9 +30,9 @@ CONTROL_CMOD = 1
 def top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
     """The loading control: the top body's downward speed for this step.
 
-    Stores the gauge's CMOD in ``sc[19]`` and the speed in ``sc[2]``; CMOD control
-    (``prm[2] == CONTROL_CMOD``) is a proportional servo on CMOD(t) = rate t, clipped to
-    +-``prm[6]``; velocity control moves the top at ``prm[3]``.
+    Stores the gauge's CMOD in ``sc[SC_CMOD]`` and the speed in ``sc[SC_V_TOP]``; CMOD control
+    (``prm[PRM_CONTROL] == CONTROL_CMOD``) is a proportional servo on CMOD(t) = rate t,
+    clipped to +-``prm[PRM_V_MAX]``; velocity control moves the top at ``prm[PRM_VELOCITY]``.
     """
     nl = cmod_left.shape[0]
     nr = cmod_right.shape[0]
@@ -32,15 +44,15 @@ def top_velocity(sc, prm, x, cmod_left, cmod_right, dt):  # pragma: no cover
         sr = 0.0
         for e in range(nr):
             sr += x[cmod_right[e]]
-        cmod = sr / nr - sl / nl - prm[10]
-    sc[19] = cmod
-    if int(prm[2]) == CONTROL_CMOD:
-        v = prm[5] * (prm[4] * (sc[0] + dt) - cmod)
-        if v > prm[6]:
-            v = prm[6]
-        elif v < -prm[6]:
-            v = -prm[6]
+        cmod = sr / nr - sl / nl - prm[PRM_CMOD0]
+    sc[SC_CMOD] = cmod
+    if int(prm[PRM_CONTROL]) == CONTROL_CMOD:
+        v = prm[PRM_CMOD_GAIN] * (prm[PRM_CMOD_RATE] * (sc[SC_T] + dt) - cmod)
+        if v > prm[PRM_V_MAX]:
+            v = prm[PRM_V_MAX]
+        elif v < -prm[PRM_V_MAX]:
+            v = -prm[PRM_V_MAX]
     else:
-        v = prm[3]
-    sc[2] = v
+        v = prm[PRM_VELOCITY]
+    sc[SC_V_TOP] = v
     return v

@@ -6,8 +6,8 @@ this step) -> gather, damping and leapfrog of free particles and loading bodies 
 rigid clusters -> ``t += dt``.  The loop returns early when a particle has moved
 more than half the skin since the neighbour list was built.
 
-Scalars in ``sc`` (float64): see :data:`ctdem.dem.state.SC`; parameters in ``prm``:
-see :data:`ctdem.dem.state.PRM`.
+Scalars in ``sc``, ``isc``, parameters in ``prm`` and the accumulators ``acc``, ``cl_out``:
+see :mod:`ctdem.dem.layout`.
 
 The step kernels (here, ``_kernels_law`` and ``_kernels_integrate``) compile with
 ``error_model="numpy"``: a division by zero gives inf or nan, as IEEE arithmetic does,
@@ -21,6 +21,39 @@ from numba import njit, prange
 from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_gathered
 from ctdem.dem._kernels_law import _law_chunk, law_scatter
 from ctdem.dem._kernels_loading import top_velocity
+from ctdem.dem.layout import (
+    ACC_DAMPING_BAND,
+    ACC_DAMPING_REST,
+    ACC_FRICTION_BAND,
+    ACC_KINETIC_BAND,
+    ACC_KINETIC_REST,
+    ACC_MAX_DISP2,
+    ACC_P_BOTTOM,
+    ACC_P_TOP,
+    ACC_WORK,
+    CL_DAMPING_BAND,
+    CL_DAMPING_REST,
+    CL_KINETIC_BAND,
+    CL_KINETIC_REST,
+    ISC_STEP,
+    N_ACC_LAW,
+    PRM_BAND_HALF,
+    PRM_DAMPING,
+    PRM_FIRST_ORDER,
+    PRM_SKIN_HALF2,
+    PRM_YADE_COMPAT,
+    SC_DAMPING_BAND,
+    SC_DAMPING_REST,
+    SC_DT,
+    SC_FRICTION_BAND,
+    SC_KINETIC_BAND,
+    SC_KINETIC_REST,
+    SC_MAX_DISP2,
+    SC_P,
+    SC_P_BOTTOM,
+    SC_T,
+    SC_W,
+)
 
 __all__ = ["advance", "advance_parallel"]
 
@@ -32,11 +65,11 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
     Summing in chunk order makes the bits independent of the thread count.
     """
     nchunk = acc.shape[0]
-    for col in range(8):
+    for col in range(N_ACC_LAW):
         tot = 0.0
         for c in range(nchunk):
-            tot += acc[c, col]
-        sc[3 + col] += tot
+            tot += acc[c, ACC_FRICTION_BAND + col]
+        sc[SC_FRICTION_BAND + col] += tot
     tot_b = 0.0
     tot_r = 0.0
     ke_b = 0.0
@@ -46,23 +79,23 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
     pb = 0.0
     md = 0.0
     for c in range(nchunk):
-        tot_b += acc[c, 8]
-        tot_r += acc[c, 9]
-        ke_b += acc[c, 10]
-        ke_r += acc[c, 11]
-        wk += acc[c, 12]
-        pt += acc[c, 13]
-        pb += acc[c, 15]
-        if acc[c, 14] > md:
-            md = acc[c, 14]
-    sc[11] += tot_b + cl_out[0]
-    sc[12] += tot_r + cl_out[1]
-    sc[13] += wk
-    sc[14] = ke_b + cl_out[2]
-    sc[15] = ke_r + cl_out[3]
-    sc[16] = pt
-    sc[17] = pb
-    sc[18] = md
+        tot_b += acc[c, ACC_DAMPING_BAND]
+        tot_r += acc[c, ACC_DAMPING_REST]
+        ke_b += acc[c, ACC_KINETIC_BAND]
+        ke_r += acc[c, ACC_KINETIC_REST]
+        wk += acc[c, ACC_WORK]
+        pt += acc[c, ACC_P_TOP]
+        pb += acc[c, ACC_P_BOTTOM]
+        if acc[c, ACC_MAX_DISP2] > md:
+            md = acc[c, ACC_MAX_DISP2]
+    sc[SC_DAMPING_BAND] += tot_b + cl_out[CL_DAMPING_BAND]
+    sc[SC_DAMPING_REST] += tot_r + cl_out[CL_DAMPING_REST]
+    sc[SC_W] += wk
+    sc[SC_KINETIC_BAND] = ke_b + cl_out[CL_KINETIC_BAND]
+    sc[SC_KINETIC_REST] = ke_r + cl_out[CL_KINETIC_REST]
+    sc[SC_P] = pt
+    sc[SC_P_BOTTOM] = pb
+    sc[SC_MAX_DISP2] = md
     return md
 
 
@@ -75,14 +108,14 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
     """Run up to ``nsteps`` steps; return (steps done, 1 if the list must be rebuilt)."""
     nchunk = acc.shape[0]
-    lam = prm[0]
-    band_half = prm[1]
-    yade_compat = prm[8] != 0.0
-    first_order = prm[9] != 0.0
+    lam = prm[PRM_DAMPING]
+    band_half = prm[PRM_BAND_HALF]
+    yade_compat = prm[PRM_YADE_COMPAT] != 0.0
+    first_order = prm[PRM_FIRST_ORDER] != 0.0
     ncl = cx.shape[0]
     for s in range(nsteps):
-        dt = sc[1]
-        step = isc[0]
+        dt = sc[SC_DT]
+        step = isc[ISC_STEP]
         acc[:, :] = 0.0
         fx[:] = 0.0
         fy[:] = 0.0
@@ -101,9 +134,9 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
                                cinertia, x, y, th, vx, vy, w, fx, fy, tq, dt, lam,
                                first_order, band_half, yade_compat, cl_out)
         md = _reduce_step(sc, acc, cl_out)
-        sc[0] += dt
-        isc[0] = step + 1
-        if md > prm[7]:
+        sc[SC_T] += dt
+        isc[ISC_STEP] = step + 1
+        if md > prm[PRM_SKIN_HALF2]:
             return s + 1, 1
     return nsteps, 0
 
@@ -117,14 +150,14 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
     """:func:`advance` with the chunk loops spread over threads (same bits)."""
     nchunk = acc.shape[0]
-    lam = prm[0]
-    band_half = prm[1]
-    yade_compat = prm[8] != 0.0
-    first_order = prm[9] != 0.0
+    lam = prm[PRM_DAMPING]
+    band_half = prm[PRM_BAND_HALF]
+    yade_compat = prm[PRM_YADE_COMPAT] != 0.0
+    first_order = prm[PRM_FIRST_ORDER] != 0.0
     ncl = cx.shape[0]
     for s in range(nsteps):
-        dt = sc[1]
-        step = isc[0]
+        dt = sc[SC_DT]
+        step = isc[ISC_STEP]
         acc[:, :] = 0.0
         for c in prange(nchunk):
             _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
@@ -142,8 +175,8 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
                                cinertia, x, y, th, vx, vy, w, fx, fy, tq, dt, lam,
                                first_order, band_half, yade_compat, cl_out)
         md = _reduce_step(sc, acc, cl_out)
-        sc[0] += dt
-        isc[0] = step + 1
-        if md > prm[7]:
+        sc[SC_T] += dt
+        isc[ISC_STEP] = step + 1
+        if md > prm[PRM_SKIN_HALF2]:
             return s + 1, 1
     return nsteps, 0

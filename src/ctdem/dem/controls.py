@@ -25,7 +25,7 @@ class Control:
     name : str
         ``dem.control``.
     kernel_id : int
-        The branch of the loading kernel (``SimState.prm[PRM["control"]]``).
+        The branch of the loading kernel (``SimState.prm[PRM_CONTROL]``).
     rate_key : str
         The ``dem`` key of the nominal loading rate (m/s).
     peak_strain_factor : float

@@ -26,9 +26,17 @@ import numpy as np
 from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
+from ctdem.dem.layout import (
+    PRM_BAND_HALF,
+    PRM_DAMPING,
+    PRM_FIRST_ORDER,
+    PRM_PARALLEL,
+    PRM_YADE_COMPAT,
+    SC_DT,
+)
 from ctdem.dem.presets import apply_preset
 from ctdem.dem.record import Recorder
-from ctdem.dem.state import PRM, SC, SimState
+from ctdem.dem.state import SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats import sim as sim_format
@@ -91,12 +99,12 @@ def prepare(scene, config):
         tolerance = scene.bond_factor_hint
     state = SimState(scene, bond_tolerance=tolerance, skin=skin)
     prm = state.prm
-    prm[PRM["damping"]] = dem["damping"]
-    prm[PRM["band_half"]] = 0.5e-3 * dem["band_width_mm"]
-    prm[PRM["yade_compat"]] = float(dem["yade_compat"])
-    prm[PRM["first_order"]] = float(dem["cluster_damping"] == "first_order")
+    prm[PRM_DAMPING] = dem["damping"]
+    prm[PRM_BAND_HALF] = 0.5e-3 * dem["band_width_mm"]
+    prm[PRM_YADE_COMPAT] = float(dem["yade_compat"])
+    prm[PRM_FIRST_ORDER] = float(dem["cluster_damping"] == "first_order")
     parallel = scene.n >= dem["parallel_min_particles"] and numba.get_num_threads() > 1
-    prm[PRM["parallel"]] = float(parallel)
+    prm[PRM_PARALLEL] = float(parallel)
     loading.configure(state, dem)
     crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"],
                        include_kr=dem["dt_include_kr"])
@@ -108,7 +116,7 @@ def prepare(scene, config):
             raise InputError(scene.source, "particles", "no contact or bond in the scene",
                              "check the specimen (or set dem.dt_s)")
         dt = dem["dt_safety"] * crit
-    state.sc[SC["dt"]] = dt
+    state.sc[SC_DT] = dt
     log.info("scene: %d particles (%d clusters), %d bonds, dt %.4g s (critical %.4g s), "
              "%s kernels, %d threads", scene.n, scene.n_clusters, state.bonds["i"].size, dt,
              crit, "parallel" if parallel else "serial", numba.get_num_threads())
@@ -125,7 +133,7 @@ def _reestimate(state, dem, where):
                     f"{state.step}")
         return None
     new = min(dem["dt_safety"] * crit, 1.05 * dt)
-    state.sc[SC["dt"]] = new
+    state.sc[SC_DT] = new
     return None
 
 

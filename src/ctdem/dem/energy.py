@@ -26,7 +26,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from ctdem.dem.state import PRM, SC
+from ctdem.dem.layout import (
+    PRM_BAND_HALF,
+    PRM_YADE_COMPAT,
+    SC_DAMPING_BAND,
+    SC_FRICTION_BAND,
+    SC_KINETIC_BAND,
+    SC_REMOVED_SHEAR_BAND,
+    SC_REMOVED_TENSILE_BAND,
+    SC_UNTRACKED_BAND,
+    SC_W,
+)
 
 __all__ = ["TERMS", "ledger"]
 
@@ -37,7 +47,7 @@ TERMS = ("W", "elastic_normal", "elastic_shear", "friction", "kinetic", "damping
 
 def _elastic(state):
     it = state.inter
-    yade_compat = state.prm[PRM["yade_compat"]] != 0.0
+    yade_compat = state.prm[PRM_YADE_COMPAT] != 0.0
     real = it["state"] == 1
     x, y, r = state.p["x"], state.p["y"], state.scene.r
     i, j = it["i"][real], it["j"][real]
@@ -67,21 +77,22 @@ def ledger(state) -> dict:
         ``{"whole": {...}, "band": {...}, "rest": {...}}``, each with the keys of :data:`TERMS`.
     """
     sc = state.sc
-    band_half = state.prm[1]
+    band_half = state.prm[PRM_BAND_HALF]
     en, es, xc = _elastic(state)
     inband = np.abs(xc) < band_half
     out = {}
-    for region, sel, suffix in (("band", inband, "_band"), ("rest", ~inband, "_rest")):
+    # a region's slot is the band's plus the region (0 band, 1 rest: ctdem.dem.layout)
+    for region, sel, off in (("band", inband, 0), ("rest", ~inband, 1)):
         terms = {
-            "W": float(sc[SC["W"]]) if region == "band" else 0.0,
+            "W": float(sc[SC_W]) if region == "band" else 0.0,
             "elastic_normal": float(np.sum(en[sel])),
             "elastic_shear": float(np.sum(es[sel])),
-            "friction": float(sc[SC["friction" + suffix]]),
-            "kinetic": float(sc[SC["kinetic" + suffix]]),
-            "damping": float(sc[SC["damping" + suffix]]),
-            "removed_tensile": float(sc[SC["removed_tensile" + suffix]]),
-            "removed_shear": float(sc[SC["removed_shear" + suffix]]),
-            "untracked": float(sc[SC["untracked" + suffix]]),
+            "friction": float(sc[SC_FRICTION_BAND + off]),
+            "kinetic": float(sc[SC_KINETIC_BAND + off]),
+            "damping": float(sc[SC_DAMPING_BAND + off]),
+            "removed_tensile": float(sc[SC_REMOVED_TENSILE_BAND + off]),
+            "removed_shear": float(sc[SC_REMOVED_SHEAR_BAND + off]),
+            "untracked": float(sc[SC_UNTRACKED_BAND + off]),
         }
         out[region] = terms
     whole = {k: out["band"][k] + out["rest"][k] for k in out["band"]}

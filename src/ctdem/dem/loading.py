@@ -19,7 +19,14 @@ from __future__ import annotations
 import numpy as np
 
 from ctdem.dem.controls import CONTROLS
-from ctdem.dem.state import PRM
+from ctdem.dem.layout import (
+    PRM_CMOD0,
+    PRM_CMOD_GAIN,
+    PRM_CMOD_RATE,
+    PRM_CONTROL,
+    PRM_V_MAX,
+    PRM_VELOCITY,
+)
 from ctdem.errors import InputError
 
 __all__ = ["configure", "cmod_now", "top_displacement"]
@@ -36,12 +43,12 @@ def configure(state, dem: dict) -> None:
         raise InputError(scene.source, "/cmod/left", "no CMOD gauge for CMOD control",
                          "add /cmod/{left,right} or set dem.control: velocity")
     prm = state.prm
-    prm[PRM["control"]] = float(control.kernel_id)
-    prm[PRM["velocity"]] = dem["velocity_m_s"]
-    prm[PRM["cmod_rate"]] = dem["cmod_rate_m_s"]
-    prm[PRM["cmod_gain"]] = dem["cmod_gain_per_s"]
-    prm[PRM["v_max"]] = dem["servo_max_velocity_m_s"]
-    prm[PRM["cmod0"]] = _gauge(scene, state.p["x"]) if scene.cmod_left.size else 0.0
+    prm[PRM_CONTROL] = float(control.kernel_id)
+    prm[PRM_VELOCITY] = dem["velocity_m_s"]
+    prm[PRM_CMOD_RATE] = dem["cmod_rate_m_s"]
+    prm[PRM_CMOD_GAIN] = dem["cmod_gain_per_s"]
+    prm[PRM_V_MAX] = dem["servo_max_velocity_m_s"]
+    prm[PRM_CMOD0] = _gauge(scene, state.p["x"]) if scene.cmod_left.size else 0.0
 
 
 def _gauge(scene, x):
@@ -52,7 +59,7 @@ def cmod_now(state) -> float:
     """CMOD at the current positions (m)."""
     if state.scene.cmod_left.size == 0:
         return 0.0
-    return _gauge(state.scene, state.p["x"]) - float(state.prm[PRM["cmod0"]])
+    return _gauge(state.scene, state.p["x"]) - float(state.prm[PRM_CMOD0])
 
 
 def top_displacement(state) -> float:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ctdem.dem.energy import TERMS, ledger
+from ctdem.dem.layout import SC_P, SC_P_BOTTOM
 from ctdem.dem.loading import cmod_now, top_displacement
 
 __all__ = ["Recorder", "snapshot"]
@@ -36,7 +37,7 @@ def snapshot(state) -> dict:
         "contact_i": it["i"][real].copy(), "contact_j": it["j"][real].copy(),
         "fn": it["fn"][real].copy(), "fs_x": it["fsx"][real].copy(),
         "fs_y": it["fsy"][real].copy(), "contact_bonded": bonded,
-        "attrs": {"step": state.step, "t": state.t, "P": float(state.sc[16]),
+        "attrs": {"step": state.step, "t": state.t, "P": float(state.sc[SC_P]),
                   "v_top": top_displacement(state), "cmod": cmod_now(state)},
     }
 
@@ -66,8 +67,8 @@ class Recorder:
         both = real & spec[it["i"]] & spec[it["j"]]
         row = {
             "step": state.step, "t": state.t, "dt": state.dt,
-            "v_top": top_displacement(state), "P": float(state.sc[16]),
-            "P_bottom": float(state.sc[17]), "cmod": cmod_now(state),
+            "v_top": top_displacement(state), "P": float(state.sc[SC_P]),
+            "P_bottom": float(state.sc[SC_P_BOTTOM]), "cmod": cmod_now(state),
             "broken_bonds": int(np.count_nonzero(mode)),
             # per body (docs/file-formats.md): a rigid cluster is one particle
             "coordination": 2.0 * int(np.count_nonzero(both))

@@ -2,7 +2,8 @@
 
 Everything a run needs to continue bit for bit lives in :class:`SimState`: the
 particle and cluster arrays, the interaction list, the bond table, the scalars
-``sc`` (time, dt, top speed, cumulative energies) and ``isc`` (step).  A
+``sc`` (time, dt, top speed, cumulative energies) and ``isc`` (step), whose slots
+:mod:`ctdem.dem.layout` names, as it does those of the parameters ``prm``.  A
 checkpoint (:mod:`ctdem.dem.checkpoint`) is a dump of these arrays.
 """
 
@@ -16,9 +17,22 @@ import numpy as np
 from ctdem.dem import contacts
 from ctdem.dem._kernels_step import advance as _advance_serial
 from ctdem.dem._kernels_step import advance_parallel as _advance_parallel
+from ctdem.dem.layout import (
+    ISC_STEP,
+    N_ACC,
+    N_CL,
+    N_ISC,
+    N_PRM,
+    N_SC,
+    PRM_BAND_HALF,
+    PRM_PARALLEL,
+    PRM_SKIN_HALF2,
+    SC_DT,
+    SC_T,
+)
 from ctdem.dem.scene import KIND_MEMBER
 
-__all__ = ["SimState", "SC", "PRM", "NCHUNK"]
+__all__ = ["SimState", "NCHUNK"]
 
 log = logging.getLogger(__name__)
 
@@ -27,21 +41,6 @@ log = logging.getLogger(__name__)
 #: depends on the scene only, never on the threads, so neither do the bits.
 NCHUNK = 64
 CHUNK_PARTICLES = 1024
-
-#: index of each scalar in ``SimState.sc``
-SC = {"t": 0, "dt": 1, "v_top": 2,
-      "friction_band": 3, "friction_rest": 4, "removed_tensile_band": 5,
-      "removed_tensile_rest": 6, "removed_shear_band": 7, "removed_shear_rest": 8,
-      "untracked_band": 9, "untracked_rest": 10, "damping_band": 11, "damping_rest": 12,
-      "W": 13, "kinetic_band": 14, "kinetic_rest": 15, "P": 16, "P_bottom": 17,
-      "max_disp2": 18, "cmod": 19}
-N_SC = 24
-
-#: index of each parameter in ``SimState.prm``
-PRM = {"damping": 0, "band_half": 1, "control": 2, "velocity": 3, "cmod_rate": 4,
-       "cmod_gain": 5, "v_max": 6, "skin_half2": 7, "yade_compat": 8, "first_order": 9,
-       "cmod0": 10, "parallel": 11}
-N_PRM = 16
 
 PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
 CLUSTER_FIELDS = ("cx", "cy", "cth", "cvx", "cvy", "cw")
@@ -82,11 +81,11 @@ class SimState:
         self.bonds = contacts.make_bonds(scene, scene.x, scene.y, bond_tolerance)
         self.inter = contacts.initial_interactions(scene, scene.x, scene.y, self.bonds)
         self.sc = np.zeros(N_SC)
-        self.isc = np.zeros(2, dtype=np.int64)
+        self.isc = np.zeros(N_ISC, dtype=np.int64)
         self.prm = np.zeros(N_PRM)
-        self.prm[PRM["band_half"]] = math.inf
-        self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), 16))
-        self.cl_out = np.zeros(4)
+        self.prm[PRM_BAND_HALF] = math.inf
+        self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), N_ACC))
+        self.cl_out = np.zeros(N_CL)
         self.rebuild()
 
     # -- neighbour list -------------------------------------------------------------------
@@ -95,29 +94,29 @@ class SimState:
         self.inter = contacts.rebuild(self.scene, self.p["x"], self.p["y"], self.inter, self.skin)
         self.p["xref"][:] = self.p["x"]
         self.p["yref"][:] = self.p["y"]
-        self.prm[PRM["skin_half2"]] = (0.5 * self.skin) ** 2
+        self.prm[PRM_SKIN_HALF2] = (0.5 * self.skin) ** 2
         self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
 
     # -- stepping -------------------------------------------------------------------------
     @property
     def step(self) -> int:
         """Steps done."""
-        return int(self.isc[0])
+        return int(self.isc[ISC_STEP])
 
     @property
     def t(self) -> float:
         """Simulated time in s."""
-        return float(self.sc[SC["t"]])
+        return float(self.sc[SC_T])
 
     @property
     def dt(self) -> float:
         """Current time step in s."""
-        return float(self.sc[SC["dt"]])
+        return float(self.sc[SC_DT])
 
     def advance(self, nsteps: int) -> tuple[int, bool]:
         """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt)."""
         p, c, it, s = self.p, self.c, self.inter, self.scene
-        kernel = _advance_parallel if self.prm[PRM["parallel"]] != 0.0 else _advance_serial
+        kernel = _advance_parallel if self.prm[PRM_PARALLEL] != 0.0 else _advance_serial
         done, flag = kernel(
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
