@@ -57,7 +57,8 @@ def split_step(st, nsteps):
                     it["kn"], it["ks"], it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"],
                     it["fsy"], it["cnx"], it["cny"], p["x"], p["y"], p["vx"], p["vy"], p["w"],
                     s.r, st.bonds["break_step"], st.bonds["break_mode"], dt, step,
-                    prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.acc, p["fx"], p["fy"], p["tq"])
+                    prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.acc, p["fx"], p["fy"],
+                    p["tq"])
         t1 = time.perf_counter()
         v = top_velocity(sc, prm, p["x"], s.cmod_left, s.cmod_right, dt)
         t2 = time.perf_counter()

@@ -41,6 +41,7 @@ import numba
 import numpy as np
 import pandas as pd
 
+from ctdem.codes import KIND_TOP
 from ctdem.config import validate_config
 from ctdem.dem.driver import run_scene
 from ctdem.dem.layout import SC_V_TOP
@@ -100,7 +101,7 @@ def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
     zone = np.abs(y) > 1e-3 * (radius_mm - h_mm)
     if x_mm > 0:
         zone &= np.abs(x) < 1e-3 * x_mm
-    zone &= scene.kind < 2  # spheres of the disc, not the loaders
+    zone &= scene.kind < KIND_TOP  # spheres of the disc, not the loaders
     return zone[bonds["i"]] & zone[bonds["j"]]
 
 

@@ -15,6 +15,7 @@ import math
 import numpy as np
 import pytest
 
+from ctdem.codes import KIND_FREE, KIND_MEMBER, KIND_TOP
 from ctdem.dem import loading
 from ctdem.dem.energy import ledger
 from ctdem.dem.layout import SC_DT
@@ -58,7 +59,7 @@ def _kicked(scene, gap, seed=3):
     dt = 0.3 * critical_dt(scene, state.inter, state.p["x"], state.p["y"], include_kr=False)
     state.sc[SC_DT] = dt
     rng = np.random.default_rng(seed)
-    free = scene.kind == 0
+    free = scene.kind == KIND_FREE
     p, c = state.p, state.c
     p["vx"][free] = rng.normal(0, 1e-4, free.sum())
     p["vy"][free] = rng.normal(0, 1e-4, free.sum())
@@ -67,7 +68,7 @@ def _kicked(scene, gap, seed=3):
     c["cvx"][:] = rng.normal(0, 1e-4, nc)
     c["cvy"][:] = rng.normal(0, 1e-4, nc)
     c["cw"][:] = rng.normal(0, 0.1, nc)
-    for p_ in np.flatnonzero(scene.kind == 1):  # members move with their cluster
+    for p_ in np.flatnonzero(scene.kind == KIND_MEMBER):  # members move with their cluster
         k = scene.cluster[p_]
         p["vx"][p_] = c["cvx"][k] - c["cw"][k] * (p["y"][p_] - c["cy"][k])
         p["vy"][p_] = c["cvy"][k] + c["cw"][k] * (p["x"][p_] - c["cx"][k])
@@ -122,7 +123,7 @@ def test_bonds_across_a_gap_hold_fs2_over_2_ks_alpha(clusters):
 def test_loaded_disc_with_clusters_and_gaps_closes_the_ledger():
     mats = materials(matrix_T_MPa=1e4, itz_T_MPa=1e4, matrix_C_MPa=1e4, itz_C_MPa=1e4)
     disc = lattice_disc(20 * R, R, mats, jitter=0.0, clusters=4, seed=2)
-    spec = disc.kind < 2
+    spec = disc.kind < KIND_TOP
     gap = 0.08
     r = np.where(spec, disc.r / (1 + gap), disc.r)  # every specimen bond starts with a gap
     y = disc.y.copy()

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from ctdem.codes import KIND_FREE
 from ctdem.dem.scene import build_scene
 from dem_helpers import make_state, materials
 
@@ -24,7 +25,7 @@ def _cluster_scene(extra=()):
 def _momenta(state):
     s = state.scene
     c = state.c
-    free = s.kind == 0
+    free = s.kind == KIND_FREE
     px = np.sum(s.m[free] * state.p["vx"][free]) + np.sum(s.cl_m * c["cvx"])
     py = np.sum(s.m[free] * state.p["vy"][free]) + np.sum(s.cl_m * c["cvy"])
     lz = np.sum(s.inertia[free] * state.p["w"][free]

@@ -3,9 +3,11 @@
 Numba checks a cached function against the time stamp of its own source file only.  The
 step loop (``_kernels_step``) compiles the law and integration kernels of two other files
 into itself, so after an edit of ``_kernels_law.py`` alone it would go on running the old
-law from the cache, silently.  On import, :func:`drop_stale` hashes the sources of every
-kernel module together and, when the hash differs from the one stored beside the cache,
-deletes the cached kernels of all of them, which Numba then compiles afresh.
+law from the cache, silently; nor does it see an edit of the module-level ints a kernel
+freezes in (``ctdem.dem.layout``, ``ctdem.codes``).  On import, :func:`drop_stale` hashes
+the sources of every kernel module and of those constants together and, when the hash
+differs from the one stored beside the cache, deletes the cached kernels of all of them,
+which Numba then compiles afresh.
 """
 
 from __future__ import annotations
@@ -19,11 +21,13 @@ __all__ = ["drop_stale"]
 #: whose ints they freeze in
 MODULES = ("_kernels_contacts", "_kernels_integrate", "_kernels_law", "_kernels_loading",
            "_kernels_step", "layout")
+#: sources outside this package whose ints the kernels freeze in (particle kinds, break modes)
+SHARED = (Path(__file__).resolve().parent.parent / "codes.py",)
 STAMP = "kernels.sha256"
 
 
-def drop_stale(package_dir=None, modules=MODULES) -> bool:
-    """Delete the cached kernels of ``modules`` when any of their sources changed.
+def drop_stale(package_dir=None, modules=MODULES, shared=SHARED) -> bool:
+    """Delete the cached kernels of ``modules`` when any of their sources, or ``shared``, changed.
 
     Parameters
     ----------
@@ -31,6 +35,8 @@ def drop_stale(package_dir=None, modules=MODULES) -> bool:
         Folder of the modules (default: this package).
     modules : sequence of str
         Module names whose sources are hashed together.
+    shared : sequence of path-like
+        Further source files hashed with them (their cache is not Numba's to drop).
 
     Returns
     -------
@@ -41,6 +47,8 @@ def drop_stale(package_dir=None, modules=MODULES) -> bool:
     digest = hashlib.sha256()
     for name in modules:
         digest.update((root / f"{name}.py").read_bytes())
+    for path in shared:
+        digest.update(Path(path).read_bytes())
     cache = root / "__pycache__"
     stamp = cache / STAMP
     try:

@@ -1,20 +1,23 @@
 """Numba kernels of contact detection: cell grid, pair lists, merge, CSR.
 
 Pairs are ``(i, j)`` with ``i < j``, sorted by the key ``i * n + j``.  Specimen
-particles (kinds 0 and 1) are binned in a cell grid; loading bodies (kinds 2 and 3,
-few and possibly huge) are tested against every specimen particle.  Members of
+particles (``KIND_FREE``, ``KIND_MEMBER``) are binned in a cell grid; loading bodies
+(``KIND_TOP``, ``KIND_BOTTOM``: the larger codes of :mod:`ctdem.codes`; few and possibly
+huge) are tested against every specimen particle.  Members of
 one cluster never interact, nor do two loading bodies.
 """
 
 import numpy as np
 from numba import njit
 
+from ctdem.codes import KIND_TOP
+
 __all__ = ["find_pairs", "merge_lists", "build_csr", "pair_properties"]
 
 
 @njit(cache=True)
 def _may_interact(i, j, kind, cluster):
-    if kind[i] >= 2 and kind[j] >= 2:
+    if kind[i] >= KIND_TOP and kind[j] >= KIND_TOP:  # two loading bodies
         return False
     if cluster[i] >= 0 and cluster[i] == cluster[j]:
         return False
@@ -38,7 +41,7 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
     xmax = -np.inf
     ymax = -np.inf
     for p in range(n):
-        if kind[p] < 2:
+        if kind[p] < KIND_TOP:  # a specimen particle
             spec[p] = True
             rmax = max(rmax, r[p])
             xmin = min(xmin, x[p])

@@ -6,8 +6,8 @@ any thread count; the parallel step calls :func:`_integrate_chunk` under ``prang
 or take the sums the one-thread law made (:func:`integrate_gathered`), then the
 leapfrog of YADE's NewtonIntegrator with local damping
 ``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta.  Particle
-kinds: 0 free, 1 cluster member (forces gathered only; the cluster kernel moves it), 2 top
-loading body, 3 bottom loading body (prescribed velocity).
+kinds (:mod:`ctdem.codes`): ``KIND_FREE``, ``KIND_MEMBER`` (forces gathered only; the cluster
+kernel moves it), ``KIND_TOP`` and ``KIND_BOTTOM``, the loading bodies (prescribed velocity).
 
 Accumulator columns (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): damping dissipation
 and kinetic energy (band/rest), external work, P (force of the specimen on the top body,
@@ -18,6 +18,7 @@ the specimen on the bottom body (-y).
 import numpy as np
 from numba import njit
 
+from ctdem.codes import KIND_BOTTOM, KIND_FREE, KIND_TOP
 from ctdem.dem.layout import (
     ACC_DAMPING_BAND,
     ACC_DAMPING_REST,
@@ -80,7 +81,7 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
             tq[p] = stq
         kd = kind[p]
         band = abs(x[p]) < band_half
-        if kd == 0:
+        if kd == KIND_FREE:
             mp = m[p]
             ip = inertia[p]
             vx0 = vx[p]
@@ -115,7 +116,7 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
             x[p] += vx1 * dt
             y[p] += vy1 * dt
             th[p] += w1 * dt
-        elif kd == 2:
+        elif kd == KIND_TOP:
             vyo = vy[p]
             ptop += sfy
             if yade_compat:
@@ -130,7 +131,7 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
             vy[p] = vy1
             x[p] += vx[p] * dt
             y[p] += vy1 * dt
-        elif kd == 3:
+        elif kd == KIND_BOTTOM:
             pbot -= sfy
         ddx = x[p] - xref[p]
         ddy = y[p] - yref[p]

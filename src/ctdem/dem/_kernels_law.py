@@ -15,12 +15,13 @@ afterwards in chunk order: the bits do not depend on the number of threads.
 
 Accumulator columns written here (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): friction,
 removed in tension, removed in shear and untracked (``yade_compat``), each ``ACC_*_BAND``
-plus the region (0 band, 1 rest).
+plus the region (0 band, 1 rest).  Break modes of ``b_mode``: :mod:`ctdem.codes`.
 """
 
 import numpy as np
 from numba import njit
 
+from ctdem.codes import BREAK_NONE, BREAK_SHEAR, BREAK_TENSION
 from ctdem.dem.layout import (
     ACC_FRICTION_BAND,
     ACC_REMOVED_SHEAR_BAND,
@@ -113,7 +114,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         fnt = kn[k] * (un - u0[k])
         if -fnt > an[k]:
             b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == 0
+            intact = b >= 0 and b_mode[b] == BREAK_NONE
             # energy held at the end of the previous step is what the contact loses; the
             # shear spring holds |Fs|^2 / (2 ks alpha) (see _shear_energy_factor)
             e_prev = 0.5 * fn[k] * fn[k] / kn[k]
@@ -123,7 +124,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
             # tensile break of a bond, or a frictional contact pulled apart
             if intact:
-                b_mode[b] = 1
+                b_mode[b] = BREAK_TENSION
                 b_step[b] = step
                 an[k] = 0.0
                 as_[k] = 0.0
@@ -162,13 +163,13 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         fs2 = sx * sx + sy * sy
         if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
             b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == 0
+            intact = b >= 0 and b_mode[b] == BREAK_NONE
             fs = np.sqrt(fs2)
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
             tx = sx
             ty = sy
             if intact:
-                b_mode[b] = 2
+                b_mode[b] = BREAK_SHEAR
                 b_step[b] = step
                 an[k] = 0.0
                 as_[k] = 0.0

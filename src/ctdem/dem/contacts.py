@@ -16,7 +16,9 @@ import logging
 
 import numpy as np
 
+from ctdem.codes import BOND_ITZ, BOND_MATRIX
 from ctdem.dem._kernels_contacts import build_csr, find_pairs, merge_lists, pair_properties
+from ctdem.dem.scene import MAT_AGGREGATE
 
 __all__ = ["make_bonds", "rebuild", "properties"]
 
@@ -54,7 +56,7 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
     Returns
     -------
     dict of ndarray
-        ``i, j, kind`` (0 matrix-matrix, 1 ITZ: an aggregate sphere is involved), ``u0``,
+        ``i, j, kind`` (``BOND_MATRIX``, or ``BOND_ITZ``: an aggregate sphere is involved), ``u0``,
         ``kn, ks``, ``tensile_strength, shear_cohesion``, ``tanphi``, ``break_step``,
         ``break_mode``.
     """
@@ -66,8 +68,10 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
     kn, ks, an, as_, tp = properties(scene, bi, bj)
     d = np.hypot(x[bj] - x[bi], y[bj] - y[bi])
     u0 = scene.r[bi] + scene.r[bj] - d
-    kind = ((scene.mat[bi] == 1) | (scene.mat[bj] == 1)).astype(np.uint8)
-    log.info("bonds: %d (%d ITZ), tolerance %.4g", bi.size, int(kind.sum()), tolerance)
+    itz = (scene.mat[bi] == MAT_AGGREGATE) | (scene.mat[bj] == MAT_AGGREGATE)
+    kind = np.where(itz, BOND_ITZ, BOND_MATRIX).astype(np.uint8)
+    log.info("bonds: %d (%d ITZ), tolerance %.4g", bi.size, int(np.count_nonzero(itz)),
+             tolerance)
     return {"i": bi, "j": bj, "kind": kind, "u0": u0, "kn": kn, "ks": ks,
             "tensile_strength": an, "shear_cohesion": as_, "tanphi": tp,
             "break_step": np.full(bi.size, -1, np.int64),

@@ -23,6 +23,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ctdem.codes import KIND_TOP
 from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
@@ -92,7 +93,7 @@ def prepare(scene, config):
     """
     dem, material = config["dem"], config["material"]
     scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
-    spec_r = scene.r[scene.kind < 2]
+    spec_r = scene.r[scene.kind < KIND_TOP]
     skin = dem["skin_factor"] * float(np.mean(spec_r))
     tolerance = material["bond_tolerance"]
     if tolerance is None:
@@ -404,7 +405,7 @@ def _sim(output, state, rec, config, wall, reason):
     snapshots = {name: sim_format.Snapshot(name, snap["attrs"], {k: v for k, v in snap.items()
                                                       if k != "attrs"})
                  for name, snap in rec.finish(state).items()}
-    spec = int(np.count_nonzero(scene.kind < 2))
+    spec = int(np.count_nonzero(scene.kind < KIND_TOP))
     attrs = {
         "dt": state.dt, "particle_steps": spec * state.step, "wall_s": wall,
         "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,

@@ -36,6 +36,7 @@ import os
 
 import numpy as np
 
+from ctdem.codes import KIND_TOP
 from ctdem.dem.controls import CONTROLS, nominal_rate
 from ctdem.errors import InputError
 
@@ -84,7 +85,7 @@ def _guard(dem):
 
 
 def _spec(scene):
-    return scene.kind < 2
+    return scene.kind < KIND_TOP
 
 
 def inertial_number(rate_m_s, diameter_m, d_mean_m, density_kg_m3, strength_pa) -> float:

@@ -10,6 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from ctdem.codes import (
+    BOND_ITZ,
+    BOND_MATRIX,
+    BREAK_NONE,
+    BREAK_SHEAR,
+    BREAK_TENSION,
+    KIND_FREE,
+    KIND_TOP,
+)
 from ctdem.dem.energy import TERMS, ledger
 from ctdem.dem.layout import SC_P, SC_P_BOTTOM
 from ctdem.dem.loading import cmod_now, top_displacement
@@ -29,7 +38,7 @@ def snapshot(state) -> dict:
     bond = it["bond"][real]
     bonded = np.zeros(real.size, bool)
     has = bond >= 0
-    bonded[has] = state.bonds["break_mode"][bond[has]] == 0
+    bonded[has] = state.bonds["break_mode"][bond[has]] == BREAK_NONE
     return {
         "x": p["x"].copy(), "y": p["y"].copy(), "theta": p["th"].copy(),
         "ux": p["x"] - s.x, "uy": p["y"] - s.y,
@@ -40,6 +49,11 @@ def snapshot(state) -> dict:
         "attrs": {"step": state.step, "t": state.t, "P": float(state.sc[SC_P]),
                   "v_top": top_displacement(state), "cmod": cmod_now(state)},
     }
+
+
+def _count(mode, break_mode, kind, bond_kind) -> int:
+    """Bonds broken in ``break_mode`` of ``bond_kind``."""
+    return int(np.count_nonzero((mode == break_mode) & (kind == bond_kind)))
 
 
 class Recorder:
@@ -61,7 +75,7 @@ class Recorder:
         s = state.scene
         bonds = state.bonds
         mode, kind = bonds["break_mode"], bonds["kind"]
-        spec = s.kind < 2
+        spec = s.kind < KIND_TOP  # specimen particles, not the loading bodies
         it = state.inter
         real = it["state"] == 1
         both = real & spec[it["i"]] & spec[it["j"]]
@@ -69,14 +83,14 @@ class Recorder:
             "step": state.step, "t": state.t, "dt": state.dt,
             "v_top": top_displacement(state), "P": float(state.sc[SC_P]),
             "P_bottom": float(state.sc[SC_P_BOTTOM]), "cmod": cmod_now(state),
-            "broken_bonds": int(np.count_nonzero(mode)),
+            "broken_bonds": int(np.count_nonzero(mode != BREAK_NONE)),
             # per body (docs/file-formats.md): a rigid cluster is one particle
             "coordination": 2.0 * int(np.count_nonzero(both))
-            / max(int(np.count_nonzero(s.kind == 0)) + s.n_clusters, 1),
-            "matrix_tension": int(np.count_nonzero((mode == 1) & (kind == 0))),
-            "matrix_shear": int(np.count_nonzero((mode == 2) & (kind == 0))),
-            "itz_tension": int(np.count_nonzero((mode == 1) & (kind == 1))),
-            "itz_shear": int(np.count_nonzero((mode == 2) & (kind == 1))),
+            / max(int(np.count_nonzero(s.kind == KIND_FREE)) + s.n_clusters, 1),
+            "matrix_tension": _count(mode, BREAK_TENSION, kind, BOND_MATRIX),
+            "matrix_shear": _count(mode, BREAK_SHEAR, kind, BOND_MATRIX),
+            "itz_tension": _count(mode, BREAK_TENSION, kind, BOND_ITZ),
+            "itz_shear": _count(mode, BREAK_SHEAR, kind, BOND_ITZ),
         }
         for name in SERIES:
             self.rows[name].append(row[name])

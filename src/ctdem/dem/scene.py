@@ -15,15 +15,16 @@ import math
 
 import numpy as np
 
+from ctdem.codes import KIND_BOTTOM, KIND_FREE, KIND_MEMBER, KIND_TOP, PHASE_AGGREGATE
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import read_attrs, read_datasets
 
 __all__ = ["Scene", "Materials", "build_scene", "load_specimen", "materials_from_config",
-           "KIND_FREE", "KIND_MEMBER", "KIND_TOP", "KIND_BOTTOM"]
+           "MAT_MATRIX", "MAT_AGGREGATE", "MAT_LOADER"]
 
 log = logging.getLogger(__name__)
 
-KIND_FREE, KIND_MEMBER, KIND_TOP, KIND_BOTTOM = 0, 1, 2, 3
+#: rows of the per-material tables of :class:`Materials` (``Scene.mat``)
 MAT_MATRIX, MAT_AGGREGATE, MAT_LOADER = 0, 1, 2
 
 
@@ -94,7 +95,8 @@ class Scene:
     Attributes
     ----------
     x, y, r, m, inertia : (N,) ndarray
-    kind : (N,) int8 ndarray, 0 free, 1 cluster member, 2 top loader, 3 bottom loader.
+    kind : (N,) int8 ndarray, ``KIND_*`` of :mod:`ctdem.codes` (free, cluster member, top
+        and bottom loading body).
     mat : (N,) int64 ndarray, material index (0 matrix, 1 aggregate, 2 loader).
     phase : (N,) uint8, as in the specimen file.
     cluster : (N,) int64, -1 free.
@@ -186,7 +188,7 @@ def build_scene(x, y, r, phase=None, cluster=None, *, materials: Materials,
     cluster = np.full(n, -1, np.int64) if cluster is None else np.asarray(cluster, np.int64)
     top = np.asarray(top, dtype=np.int64)
     bottom = np.asarray(bottom, dtype=np.int64)
-    kind = np.zeros(n, dtype=np.int8)
+    kind = np.full(n, KIND_FREE, dtype=np.int8)
     kind[cluster >= 0] = KIND_MEMBER
     kind[top] = KIND_TOP
     kind[bottom] = KIND_BOTTOM
@@ -194,7 +196,7 @@ def build_scene(x, y, r, phase=None, cluster=None, *, materials: Materials,
     if np.any(loaders & (cluster >= 0)):
         raise InputError(source, "particles/cluster", "a loading-body sphere is in a cluster",
                          "set cluster -1 for loading bodies")
-    mat = np.where(phase == 2, MAT_AGGREGATE, MAT_MATRIX).astype(np.int64)
+    mat = np.where(phase == PHASE_AGGREGATE, MAT_AGGREGATE, MAT_MATRIX).astype(np.int64)
     mat[loaders] = MAT_LOADER
     rho = materials.density
     m, inertia = _sphere_mass(r, rho)

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ctdem.codes import KIND_MEMBER
 from ctdem.dem import contacts
 from ctdem.dem._kernels_step import advance as _advance_serial
 from ctdem.dem._kernels_step import advance_parallel as _advance_parallel
@@ -30,7 +31,6 @@ from ctdem.dem.layout import (
     SC_DT,
     SC_T,
 )
-from ctdem.dem.scene import KIND_MEMBER
 
 __all__ = ["SimState", "NCHUNK"]
 

@@ -20,6 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ctdem.codes import KIND_FREE
 from ctdem.errors import InputError
 
 __all__ = ["critical_dt", "check_dt"]
@@ -74,7 +75,7 @@ def critical_dt(scene, inter, x, y, cl_x=None, cl_y=None, include_kr=True) -> fl
     """
     kx, ky, kr = _stiffness(scene.n, inter["i"], inter["j"], inter["kn"], inter["ks"], x, y,
                             scene.r, bool(include_kr))
-    free = scene.kind == 0
+    free = scene.kind == KIND_FREE
     best = math.inf
     ktr = np.maximum(kx, ky)
     if np.any(free):
