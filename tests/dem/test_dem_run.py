@@ -15,7 +15,7 @@ import yaml
 
 from ctdem.cli import main
 from ctdem.config import validate_config
-from ctdem.dem.driver import STOP_HOLD_ROWS, _stop, checkpoint_path, run_scene
+from ctdem.dem.driver import STOP_HOLD_ROWS, checkpoint_path, run_scene, stop_reason
 from ctdem.dem.layout import ISC_STEP
 from ctdem.dem.scene import materials_from_config
 from ctdem.dem.synthetic import lattice_disc, write_specimen
@@ -183,7 +183,7 @@ def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS):
     dem = {"max_steps": 10 ** 9, "max_displacement_mm": None, "max_cmod_mm": None,
            "stop_fraction": 0.8}
     row = {"v_top": 1e-3 * v_top_mm, "cmod": 1e-3 * cmod_mm, "P": P, "broken_bonds": 900}
-    return [_stop(state, rec, row, dem) for _ in range(rows)]
+    return [stop_reason(state, rec, row, dem) for _ in range(rows)]
 
 
 def test_stop_rule_needs_the_crack_open_or_the_top_moved_on():

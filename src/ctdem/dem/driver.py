@@ -42,7 +42,7 @@ from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats import sim as sim_format
 
-__all__ = ["prepare", "run_scene", "checkpoint_path"]
+__all__ = ["prepare", "run_scene", "checkpoint_path", "stop_reason", "STOP_HOLD_ROWS"]
 
 log = logging.getLogger(__name__)
 
@@ -181,8 +181,34 @@ def _check(state, rec, row, dem):
     return None
 
 
-def _stop(state, rec, row, dem):
-    """A reason to stop cleanly, or None."""
+def stop_reason(state, rec, row, dem):
+    """The reason to end the test cleanly after an output row, or None to go on.
+
+    The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
+    ``dem.max_cmod_mm`` of CMOD, or past the peak: once bonds broke, the crack opened (CMOD
+    at least twice its value at the peak, or the top moved on by its displacement at the
+    peak) and P stayed below ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS`
+    rows in a row.
+
+    Parameters
+    ----------
+    state : SimState
+        The run's state (``step``; ``scene.cmod_left``: whether there is a gauge).
+    rec : Recorder
+        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``) and the count ``below`` of
+        consecutive rows below the fraction, which this call updates.
+    row : dict
+        The output row just recorded (``v_top``, ``cmod`` in m, ``P`` in N,
+        ``broken_bonds``).
+    dem : dict
+        The validated ``dem`` config section.
+
+    Returns
+    -------
+    str or None
+        The reason (``"max_steps"``, ``"displacement limit"``, ``"CMOD limit"`` or
+        ``"P below ... P_max after the peak"``), or None.
+    """
     if state.step >= dem["max_steps"]:
         return "max_steps"
     if dem["max_displacement_mm"] and row["v_top"] >= 1e-3 * dem["max_displacement_mm"]:
@@ -346,7 +372,7 @@ def _loop(run, bar, stop_at_step):
                 run.save()
                 raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
                                  "lower dem.dt_safety or the loading rate")
-            reason = _stop(state, rec, row, dem)
+            reason = stop_reason(state, rec, row, dem)
             wall = run.wall()
             bar.bar(state, rec, row, wall)
             if step % every["prog"] == 0 or reason:
