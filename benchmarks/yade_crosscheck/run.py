@@ -41,10 +41,11 @@ import numba
 import numpy as np
 import pandas as pd
 
+from ctdem.codes import KIND_TOP
 from ctdem.config import validate_config
 from ctdem.dem.driver import run_scene
+from ctdem.dem.layout import SC_V_TOP
 from ctdem.dem.scene import build_scene, materials_from_config
-from ctdem.dem.state import SC
 
 #: the reference scene in the shared data folder beside the checkout
 REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "yade-d07-seed2"
@@ -89,7 +90,7 @@ def bonding_step(state, cfg):
     """
     u0 = state.inter["u0"].copy()
     state.inter["u0"][state.inter["bond"] >= 0] = 0.0
-    state.sc[SC["v_top"]] = cfg["dem"]["velocity_m_s"]
+    state.sc[SC_V_TOP] = cfg["dem"]["velocity_m_s"]
     state.advance(1)
     state.inter["u0"][:] = u0
 
@@ -100,7 +101,7 @@ def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
     zone = np.abs(y) > 1e-3 * (radius_mm - h_mm)
     if x_mm > 0:
         zone &= np.abs(x) < 1e-3 * x_mm
-    zone &= scene.kind < 2  # spheres of the disc, not the loaders
+    zone &= scene.kind < KIND_TOP  # spheres of the disc, not the loaders
     return zone[bonds["i"]] & zone[bonds["j"]]
 
 

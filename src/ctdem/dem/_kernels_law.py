@@ -13,12 +13,21 @@ particles instead (no slots, no gather), in ascending interaction index, which i
 gather's order: the same bits.  Energies go to per-chunk accumulators summed
 afterwards in chunk order: the bits do not depend on the number of threads.
 
-Accumulator columns written here (``acc[chunk, col]``): 0/1 friction (band/rest),
-2/3 removed in tension, 4/5 removed in shear, 6/7 untracked (``yade_compat``).
+Accumulator columns written here (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): friction,
+removed in tension, removed in shear and untracked (``yade_compat``), each ``ACC_*_BAND``
+plus the region (0 band, 1 rest).  Break modes of ``b_mode``: :mod:`ctdem.codes`.
 """
 
 import numpy as np
 from numba import njit
+
+from ctdem.codes import BREAK_NONE, BREAK_SHEAR, BREAK_TENSION
+from ctdem.dem.layout import (
+    ACC_FRICTION_BAND,
+    ACC_REMOVED_SHEAR_BAND,
+    ACC_REMOVED_TENSILE_BAND,
+    ACC_UNTRACKED_BAND,
+)
 
 __all__ = ["law_slots", "law_scatter"]
 
@@ -105,7 +114,7 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         fnt = kn[k] * (un - u0[k])
         if -fnt > an[k]:
             b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == 0
+            intact = b >= 0 and b_mode[b] == BREAK_NONE
             # energy held at the end of the previous step is what the contact loses; the
             # shear spring holds |Fs|^2 / (2 ks alpha) (see _shear_energy_factor)
             e_prev = 0.5 * fn[k] * fn[k] / kn[k]
@@ -115,13 +124,13 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
             # tensile break of a bond, or a frictional contact pulled apart
             if intact:
-                b_mode[b] = 1
+                b_mode[b] = BREAK_TENSION
                 b_step[b] = step
                 an[k] = 0.0
                 as_[k] = 0.0
-                acc[c, 2 + reg] += e_prev
+                acc[c, ACC_REMOVED_TENSILE_BAND + reg] += e_prev
             else:
-                acc[c, 0 + reg] += e_prev
+                acc[c, ACC_FRICTION_BAND + reg] += e_prev
             remove = yade_compat or un < min(0.0, u0[k])
             if remove:
                 state[k] = 0
@@ -154,13 +163,13 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         fs2 = sx * sx + sy * sy
         if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
             b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == 0
+            intact = b >= 0 and b_mode[b] == BREAK_NONE
             fs = np.sqrt(fs2)
             reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
             tx = sx
             ty = sy
             if intact:
-                b_mode[b] = 2
+                b_mode[b] = BREAK_SHEAR
                 b_step[b] = step
                 an[k] = 0.0
                 as_[k] = 0.0
@@ -187,12 +196,12 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
                 if fnt < 0.0:
                     drop += 0.5 * fnt * fnt / kn[k]
                 if yade_compat:
-                    acc[c, 0 + reg] += slip
-                    acc[c, 6 + reg] += drop - slip
+                    acc[c, ACC_FRICTION_BAND + reg] += slip
+                    acc[c, ACC_UNTRACKED_BAND + reg] += drop - slip
                 else:
-                    acc[c, 4 + reg] += drop
+                    acc[c, ACC_REMOVED_SHEAR_BAND + reg] += drop
             else:
-                acc[c, 0 + reg] += slip
+                acc[c, ACC_FRICTION_BAND + reg] += slip
         fn[k] = nforce
         fsx[k] = sx
         fsy[k] = sy

@@ -23,17 +23,26 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ctdem.codes import KIND_TOP
 from ctdem.dem import guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
 from ctdem.dem.energy import TERMS
+from ctdem.dem.layout import (
+    PRM_BAND_HALF,
+    PRM_DAMPING,
+    PRM_FIRST_ORDER,
+    PRM_PARALLEL,
+    PRM_YADE_COMPAT,
+    SC_DT,
+)
 from ctdem.dem.presets import apply_preset
 from ctdem.dem.record import Recorder
-from ctdem.dem.state import PRM, SC, SimState
+from ctdem.dem.state import SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats import sim as sim_format
 
-__all__ = ["prepare", "run_scene", "checkpoint_path"]
+__all__ = ["prepare", "run_scene", "checkpoint_path", "stop_reason", "STOP_HOLD_ROWS"]
 
 log = logging.getLogger(__name__)
 
@@ -84,19 +93,19 @@ def prepare(scene, config):
     """
     dem, material = config["dem"], config["material"]
     scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
-    spec_r = scene.r[scene.kind < 2]
+    spec_r = scene.r[scene.kind < KIND_TOP]
     skin = dem["skin_factor"] * float(np.mean(spec_r))
     tolerance = material["bond_tolerance"]
     if tolerance is None:
         tolerance = scene.bond_factor_hint
     state = SimState(scene, bond_tolerance=tolerance, skin=skin)
     prm = state.prm
-    prm[PRM["damping"]] = dem["damping"]
-    prm[PRM["band_half"]] = 0.5e-3 * dem["band_width_mm"]
-    prm[PRM["yade_compat"]] = float(dem["yade_compat"])
-    prm[PRM["first_order"]] = float(dem["cluster_damping"] == "first_order")
+    prm[PRM_DAMPING] = dem["damping"]
+    prm[PRM_BAND_HALF] = 0.5e-3 * dem["band_width_mm"]
+    prm[PRM_YADE_COMPAT] = float(dem["yade_compat"])
+    prm[PRM_FIRST_ORDER] = float(dem["cluster_damping"] == "first_order")
     parallel = scene.n >= dem["parallel_min_particles"] and numba.get_num_threads() > 1
-    prm[PRM["parallel"]] = float(parallel)
+    prm[PRM_PARALLEL] = float(parallel)
     loading.configure(state, dem)
     crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"],
                        include_kr=dem["dt_include_kr"])
@@ -108,7 +117,7 @@ def prepare(scene, config):
             raise InputError(scene.source, "particles", "no contact or bond in the scene",
                              "check the specimen (or set dem.dt_s)")
         dt = dem["dt_safety"] * crit
-    state.sc[SC["dt"]] = dt
+    state.sc[SC_DT] = dt
     log.info("scene: %d particles (%d clusters), %d bonds, dt %.4g s (critical %.4g s), "
              "%s kernels, %d threads", scene.n, scene.n_clusters, state.bonds["i"].size, dt,
              crit, "parallel" if parallel else "serial", numba.get_num_threads())
@@ -125,7 +134,7 @@ def _reestimate(state, dem, where):
                     f"{state.step}")
         return None
     new = min(dem["dt_safety"] * crit, 1.05 * dt)
-    state.sc[SC["dt"]] = new
+    state.sc[SC_DT] = new
     return None
 
 
@@ -172,8 +181,34 @@ def _check(state, rec, row, dem):
     return None
 
 
-def _stop(state, rec, row, dem):
-    """A reason to stop cleanly, or None."""
+def stop_reason(state, rec, row, dem):
+    """The reason to end the test cleanly after an output row, or None to go on.
+
+    The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
+    ``dem.max_cmod_mm`` of CMOD, or past the peak: once bonds broke, the crack opened (CMOD
+    at least twice its value at the peak, or the top moved on by its displacement at the
+    peak) and P stayed below ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS`
+    rows in a row.
+
+    Parameters
+    ----------
+    state : SimState
+        The run's state (``step``; ``scene.cmod_left``: whether there is a gauge).
+    rec : Recorder
+        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``) and the count ``below`` of
+        consecutive rows below the fraction, which this call updates.
+    row : dict
+        The output row just recorded (``v_top``, ``cmod`` in m, ``P`` in N,
+        ``broken_bonds``).
+    dem : dict
+        The validated ``dem`` config section.
+
+    Returns
+    -------
+    str or None
+        The reason (``"max_steps"``, ``"displacement limit"``, ``"CMOD limit"`` or
+        ``"P below ... P_max after the peak"``), or None.
+    """
     if state.step >= dem["max_steps"]:
         return "max_steps"
     if dem["max_displacement_mm"] and row["v_top"] >= 1e-3 * dem["max_displacement_mm"]:
@@ -337,7 +372,7 @@ def _loop(run, bar, stop_at_step):
                 run.save()
                 raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
                                  "lower dem.dt_safety or the loading rate")
-            reason = _stop(state, rec, row, dem)
+            reason = stop_reason(state, rec, row, dem)
             wall = run.wall()
             bar.bar(state, rec, row, wall)
             if step % every["prog"] == 0 or reason:
@@ -396,7 +431,7 @@ def _sim(output, state, rec, config, wall, reason):
     snapshots = {name: sim_format.Snapshot(name, snap["attrs"], {k: v for k, v in snap.items()
                                                       if k != "attrs"})
                  for name, snap in rec.finish(state).items()}
-    spec = int(np.count_nonzero(scene.kind < 2))
+    spec = int(np.count_nonzero(scene.kind < KIND_TOP))
     attrs = {
         "dt": state.dt, "particle_steps": spec * state.step, "wall_s": wall,
         "diameter_m": scene.diameter_m, "thickness_m": scene.thickness_m,
