@@ -214,6 +214,9 @@ def _add_import(subparsers):
                         help="loading bodies to generate when the CSV has none "
                              "(default specimen.loading)")
     parser.add_argument("--figure", metavar="FILE.png", default=None)
+    parser.add_argument("--allow-implausible", action="store_true",
+                        help="import a disc wider than 1 m, a sphere larger than D/4 or spheres "
+                             "off the main body as they are (refused by default)")
     _add_config_option(parser)
     parser.set_defaults(run=_run_import)
 
@@ -223,7 +226,7 @@ def _run_import(args):
     from ctdem.config import load_config
 
     specimen.run_import(args.csv, args.output, load_config(args.config), loading=args.loading,
-                        figure=args.figure)
+                        figure=args.figure, allow_implausible=args.allow_implausible)
 
 
 @verb

@@ -135,7 +135,9 @@ def test_import_with_clusters_and_generated_plates(tmp_path):
     rows.append(f"{rng.uniform(-1e-3, 1e-3)},{-4e-3},0.4e-3,matrix,-1")
     csv = tmp_path / "p.csv"
     csv.write_text("\n".join(rows) + "\n")
-    spec = import_csv(csv, defaults(), loading="plates")
+    # a ring with a cluster and a sphere loose inside: not one connected body, so the
+    # plausibility checks are off for this test of the cluster and plate bookkeeping
+    spec = import_csv(csv, defaults(), loading="plates", allow_implausible=True)
     assert spec.loading_kind == "plates"
     assert spec.asm.cluster_mass.size == 1
     m = spec.asm.cluster == 0

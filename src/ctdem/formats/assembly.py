@@ -18,7 +18,7 @@ from ctdem.formats.hdf5 import Dataset
 
 __all__ = ["Assembly", "ASSEMBLY_DATASETS", "ASSEMBLY_ROOT_ATTRS", "ASSEMBLY_ATTRS",
            "assembly_arrays", "assembly_datasets", "assembly_attrs", "table_datasets",
-           "write_assembly", "read_assembly"]
+           "write_assembly", "read_assembly", "sphere_count"]
 
 
 @dataclass
@@ -98,6 +98,11 @@ def write_assembly(path, asm: Assembly, inputs=(), parameters=None):
     """Write ``assembly.h5`` atomically."""
     return hdf5.write_h5(path, assembly_datasets(asm), assembly_attrs(asm), inputs=inputs,
                        parameters=parameters)
+
+
+def sphere_count(path) -> int:
+    """Spheres in an assembly or specimen file, from the shape of ``/particles/x`` alone."""
+    return int(np.prod(hdf5.dataset_shape(path, "particles/x")))
 
 
 def read_assembly(path) -> Assembly:

@@ -30,6 +30,7 @@ from ctdem.errors import InputError
 __all__ = [
     "Dataset",
     "table_units",
+    "dataset_shape",
     "atomic_path",
     "file_sha256",
     "provenance",
@@ -242,6 +243,26 @@ def read_datasets(path, names: Iterable[str], units: Mapping[str, str] | None = 
                                      "store the dataset in SI with a 'units' attribute")
             out[name] = dset[()]
     return out
+
+
+def dataset_shape(path, name: str) -> tuple:
+    """The shape of one dataset, without reading its data (the checks of :func:`read_datasets`).
+
+    Raises
+    ------
+    InputError
+        If the file is not HDF5 or the dataset is missing.
+    """
+    path = require_file(path)
+    try:
+        h5 = h5py.File(path, "r")
+    except OSError:
+        raise InputError(path, None, "not an HDF5 file", "give a file written by ctdem") from None
+    with h5:
+        if name not in h5:
+            raise InputError(path, f"/{name.lstrip('/')}", "dataset missing",
+                             "regenerate the file with the stage that writes it")
+        return tuple(h5[name].shape)
 
 
 def read_attrs(path, group: str = "/") -> dict:

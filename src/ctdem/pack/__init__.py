@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import logging
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -32,7 +33,9 @@ from ctdem.codes import PHASE_MATRIX
 from ctdem.errors import InputError
 from ctdem.formats import hdf5
 from ctdem.formats.assembly import write_assembly
+from ctdem.formats.outputs import claim_outputs
 from ctdem.formats.phases import read_phases
+from ctdem.pack.footprint import check_phase_map, check_random
 from ctdem.pack.grading import parse_grading
 from ctdem.pack.phasemap import pack_phase_map, pixel_domain
 from ctdem.pack.quality import (
@@ -89,6 +92,11 @@ def run(phases, assembly, config, *, report=None, figure_dir=None, seed=None,
     InputError
         For an unreadable phase map, a bad grading, or a non-positive diameter.
     """
+    figures = None if figure_dir is None else Path(figure_dir)
+    claim_outputs([phases], {"-o": assembly, "--report": report,
+                             "assembly figure": figures and figures / "assembly.png",
+                             "grading figure": figures and figures / "grading.png"},
+                  folders={"--figures": figures} if figures else None)
     if phases is None:
         if diameter_m is None:
             raise InputError(None, "--diameter-mm", "missing with --random",
@@ -108,6 +116,7 @@ def _run_phase_map(phases_path, out_path, config, report_path, figure_dir, seed)
     """``ctdem pack PHASES.h5``: read, pack, check, write assembly (+ report, figures)."""
     phase, label, pixel_size = read_phases(phases_path)
     pack_cfg = config["pack"]
+    check_phase_map(phase, pixel_size, pack_cfg, phases_path)
     disc_center = config.get("specimen", {}).get("center_mm")
     band_x = None if disc_center is None else 1e-3 * float(disc_center[0])
     start = time.perf_counter()
@@ -141,6 +150,7 @@ def _run_random(diameter, out_path, config, seed, report_path, figure_dir, sourc
         raise InputError(None, "--diameter-mm", f"must be positive, got {diameter * 1e3:g}",
                          "give the disc diameter in mm")
     pack_cfg = config["pack"]
+    check_random(diameter, pack_cfg, source)
     start = time.perf_counter()
     asm = pack_random(diameter, pack_cfg, seed=seed, source=source)
     wall = time.perf_counter() - start

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ctdem.errors import InputError
+from ctdem.formats.outputs import claim_outputs
 from ctdem.segment.segmentation import Segmentation, default_parameters, segment_image
 
 __all__ = ["run", "resolve_pixel_size", "Segmentation", "segment_image"]
@@ -98,6 +99,8 @@ def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=
     fractions = Path(fractions) if fractions else side / "phase_fractions.csv"
     aggregates = Path(aggregates) if aggregates else side / "aggregates.csv"
     params = (config or {}).get("segment") or default_parameters()
+    claim_outputs([image], {"-o": output, "--overlay": overlay, "--fractions": fractions,
+                            "--aggregates": aggregates})
 
     grey, info = read_image(image, slice_index)
     size_mm, origin = resolve_pixel_size(pixel_size_mm, info.pixel_size_mm, image)

@@ -37,9 +37,11 @@ import numpy as np
 
 from ctdem.codes import PHASE_LOAD
 from ctdem.errors import InputError
-from ctdem.formats.assembly import read_assembly
+from ctdem.formats.assembly import read_assembly, sphere_count
+from ctdem.formats.outputs import claim_outputs
 from ctdem.formats.specimen import write_specimen
 from ctdem.specimen.build import make_specimen
+from ctdem.specimen.checks import check_memory
 from ctdem.specimen.cut import clean_disc, cut_disc
 from ctdem.specimen.imported import import_csv
 from ctdem.specimen.loading import rod_contacts, seat_rods
@@ -82,6 +84,8 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
     if not np.isfinite(diameter_m) or diameter_m <= 0:
         raise InputError(None, "--diameter-mm", f"must be positive, got {diameter_m * 1e3:g}",
                          "give the disc diameter in mm")
+    claim_outputs([assembly], {"-o": specimen, "--figure": figure})
+    check_memory(sphere_count(assembly), 0.0, 1.0, assembly, "particles")
     spec_cfg = config["specimen"]
     asm = read_assembly(assembly)
     if center is None and spec_cfg.get("center_mm") is not None:
@@ -129,7 +133,8 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
     return spec
 
 
-def run_import(packing, specimen, config, *, loading=None, figure=None):
+def run_import(packing, specimen, config, *, loading=None, figure=None,
+               allow_implausible=False):
     """Stage 3, ``ctdem import``: a specimen file from a packing CSV.
 
     Parameters
@@ -145,12 +150,19 @@ def run_import(packing, specimen, config, *, loading=None, figure=None):
         ``specimen.loading``).
     figure : path-like, optional
         The specimen's figure (PNG).
+    allow_implausible : bool
+        Import a disc wider than 1 m, a sphere larger than D/4 or spheres off the main body
+        as they are (:mod:`ctdem.specimen.checks`), with a warning.
 
     Returns
     -------
     Specimen
     """
-    spec = import_csv(packing, config, loading)
+    claim_outputs([packing], {"-o": specimen, "--figure": figure})
+    spec = import_csv(packing, config, loading, allow_implausible=allow_implausible)
+    if allow_implausible:
+        log.warning("%s: imported without the plausibility checks (--allow-implausible): "
+                    "D = %.4g mm", packing, spec.diameter * 1e3)
     log.info("imported %d spheres (%d clusters), D = %.1f mm, %s loading",
              int((spec.asm.phase != PHASE_LOAD).sum()), spec.asm.cluster_mass.size,
              spec.diameter * 1e3, spec.loading_kind)

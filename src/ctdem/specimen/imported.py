@@ -11,6 +11,13 @@ from ctdem.formats.assembly import Assembly
 from ctdem.formats.packing_csv import CSV_PHASES, read_packing_csv
 from ctdem.formats.specimen import Specimen
 from ctdem.specimen.build import make_specimen
+from ctdem.specimen.checks import (
+    CONNECT_FACTOR,
+    check_connected,
+    check_distinct_centres,
+    check_memory,
+    check_plausible,
+)
 from ctdem.specimen.cut import subset_assembly
 from ctdem.specimen.gauge import cmod_gauge
 
@@ -20,7 +27,7 @@ __all__ = ["import_csv"]
 log = logging.getLogger(__name__)
 
 
-def import_csv(path, config, loading=None) -> Specimen:
+def import_csv(path, config, loading=None, *, allow_implausible=False) -> Specimen:
     """A specimen from a packing CSV; rows ``load_top``/``load_bottom`` are the loaders.
 
     The disc is centred on (0, 0) by the middle of its bounding box when it is off by more
@@ -28,6 +35,10 @@ def import_csv(path, config, loading=None) -> Specimen:
     loading bodies are generated (``loading``, default ``specimen.loading``).  The stored
     ``bond_tolerance`` hint is 0: bonds where spheres touch or overlap, as YADE makes them
     by default (the solver's ``material.bond_tolerance`` overrides it).
+
+    Before anything is built the packing is checked (:mod:`ctdem.specimen.checks`): memory
+    and coincident centres always, a plausible size and one connected body unless
+    ``allow_implausible``.
     """
     x, y, r, names, cluster = read_packing_csv(path)
     pack_cfg, spec_cfg = config["pack"], config["specimen"]
@@ -39,6 +50,10 @@ def import_csv(path, config, loading=None) -> Specimen:
     if is_top.any() != is_bottom.any():
         raise InputError(path, "phase", "load_top and load_bottom must come together",
                          "mark both loading bodies, or neither")
+    check_distinct_centres(x, y, r, path)
+    extent = float(max(np.ptp(x), np.ptp(y)) + 2 * np.max(r))
+    check_memory(x.size, extent, float(np.quantile(2 * r, 0.75)) * CONNECT_FACTOR, path,
+                 "x_m, y_m, r_m")
     x0 = (np.min(x[body] - r[body]) + np.max(x[body] + r[body])) / 2
     y0 = (np.min(y[body] - r[body]) + np.max(y[body] + r[body])) / 2
     diameter = 2 * np.max(np.hypot(x[body] - x0, y[body] - y0) + r[body])
@@ -46,6 +61,9 @@ def import_csv(path, config, loading=None) -> Specimen:
         x, y = x - x0, y - y0
         log.info("%s: moved the disc centre from (%.4g, %.4g) m to (0, 0)", path, x0, y0)
     diameter = float(2 * np.max(np.hypot(x[body], y[body]) + r[body]))
+    check_connected(x[body], y[body], r[body], path, rows=np.flatnonzero(body),
+                    allow=allow_implausible)
+    check_plausible(diameter, r[body], path, allow=allow_implausible)
     phase = np.array([CSV_PHASES[n] for n in names], np.uint8)
     density = float(pack_cfg["density_kg_m3"])
     thickness = spec_cfg.get("thickness_mm") or pack_cfg.get("thickness_mm")
