@@ -16,7 +16,6 @@ from typing import Callable
 import h5py
 import numpy as np
 import pytest
-import yaml
 
 from ctdem.cli import main
 from simfactory import make_sim

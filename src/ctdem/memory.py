@@ -58,10 +58,10 @@ def check_fits(need_bytes: float, *, source, field: str, what: str, fix: str,
     Examples
     --------
     >>> check_fits(2 * GIB, source="p.h5", field="pixel_size_m", what="1e9 spheres",
-    ...            fix="check the pixel size", limit_bytes=GIB)
+    ...            fix="check it", limit_bytes=GIB)
     Traceback (most recent call last):
     ...
-    ctdem.errors.InputError: p.h5: pixel_size_m: 1e9 spheres need 2 GiB of memory, 1 GiB available; check the pixel size
+    ctdem.errors.InputError: p.h5: pixel_size_m: 1e9 spheres need 2 GiB of memory, 1 GiB ...
     """
     limit = available_bytes() if limit_bytes is None else limit_bytes
     if need_bytes > limit:
