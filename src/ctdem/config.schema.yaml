@@ -609,6 +609,14 @@ properties:
         minimum: 1
         maximum: 100000000000
         default: 1000000
+      checkpoint_every_s:
+        description: >
+          Wall time (s) between two checkpoints, whichever of this and checkpoint_every_steps
+          comes first: a killed run resumes from at most this far back.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 86400
+        default: 60
       band_width_mm:
         description: Width of the fractured band |x| < w/2 of the band/rest energy split (paper 4 mm).
         type: number

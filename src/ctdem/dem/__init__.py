@@ -37,7 +37,8 @@ from ctdem.formats.outputs import claim_outputs  # noqa: E402
 __all__ = ["run"]
 
 
-def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> dict:
+def run(specimen, sim, config, *, resume=False, threads=None, progress=None,
+        foreign_checkpoint="refuse") -> dict:
     """``ctdem simulate``: run the Brazilian test of a specimen file and write sim.h5.
 
     Parameters
@@ -51,11 +52,15 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> 
         :func:`ctdem.config.validate_config`); ``material`` and ``dem`` are used,
         ``dem.preset`` and ``dem.guard.convergence_check`` included.
     resume : bool
-        Continue from the checkpoint beside ``sim`` if present.
+        Continue from the checkpoint beside ``sim`` if present; a finished run changes
+        nothing.
     threads : int, optional
         Numba threads (default: as set).
     progress : bool, optional
         Progress bar on stderr (default: when stderr is a terminal).
+    foreign_checkpoint : {"refuse", "set_aside"}
+        What ``resume`` does with a checkpoint of other parameters or another specimen
+        (:func:`ctdem.dem.driver.run_scene`).
 
     Returns
     -------
@@ -86,4 +91,4 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None) -> 
                                                      inputs=[specimen])
             return convergence_attrs(first["convergence"])
     return run_scene(scene, config, sim, resume=resume, inputs=[specimen], progress=progress,
-                     more_attrs=convergence)
+                     foreign_checkpoint=foreign_checkpoint, more_attrs=convergence)

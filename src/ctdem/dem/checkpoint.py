@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import json
 import logging
+import os
+from datetime import datetime, timezone
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -20,7 +23,7 @@ import numpy as np
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import atomic_path, provenance
 
-__all__ = ["write_checkpoint", "read_checkpoint"]
+__all__ = ["write_checkpoint", "read_checkpoint", "read_checkpoint_extra", "set_aside"]
 
 log = logging.getLogger(__name__)
 
@@ -77,13 +80,35 @@ def write_checkpoint(path, state, recorder, extra: dict, inputs=(), parameters=N
     log.info("checkpoint at step %d: %s", state.step, path)
 
 
-def read_checkpoint(path, state, recorder) -> dict:
-    """Load a checkpoint into ``state`` and ``recorder``; return its ``extra`` dict."""
+def _open(path):
     try:
-        h5 = h5py.File(path, "r")
+        return h5py.File(path, "r")
     except OSError:
         raise InputError(path, None, "not a readable checkpoint",
                          "delete it and run without --resume") from None
+
+
+def read_checkpoint_extra(path) -> dict:
+    """The ``extra`` dict of a checkpoint (parameters, specimen, stop reason), nothing loaded."""
+    with _open(path) as h5:
+        if "extra" not in h5.attrs:
+            raise InputError(path, "extra", "not a ctdem checkpoint",
+                             "delete it and run without --resume")
+        return json.loads(h5.attrs["extra"])
+
+
+def set_aside(path) -> Path:
+    """Rename a checkpoint that no longer fits the run to ``<name>.set-aside-<UTC time>.h5``."""
+    path = Path(path)
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    aside = path.with_name(f"{path.stem}.set-aside-{stamp}{path.suffix}")
+    os.replace(path, aside)
+    return aside
+
+
+def read_checkpoint(path, state, recorder) -> dict:
+    """Load a checkpoint into ``state`` and ``recorder``; return its ``extra`` dict."""
+    h5 = _open(path)
     with h5:
         for group, target in (("p", state.p), ("c", state.c), ("inter", state.inter),
                               ("bonds", state.bonds)):

@@ -25,7 +25,9 @@ import numpy as np
 
 from ctdem.codes import KIND_TOP
 from ctdem.dem import guard, loading
-from ctdem.dem.checkpoint import read_checkpoint, write_checkpoint
+from ctdem.dem.checkpoint import read_checkpoint, read_checkpoint_extra, set_aside, write_checkpoint
+from ctdem.dem.controls import CONTROLS
+from ctdem.dem.diagnosis import residual_advice
 from ctdem.dem.energy import TERMS
 from ctdem.dem.layout import (
     PRM_BAND_HALF,
@@ -41,6 +43,7 @@ from ctdem.dem.state import SimState
 from ctdem.dem.timestep import check_dt, critical_dt
 from ctdem.errors import InputError
 from ctdem.formats import sim as sim_format
+from ctdem.formats.hdf5 import file_sha256
 
 __all__ = ["prepare", "run_scene", "checkpoint_path", "stop_reason", "STOP_HOLD_ROWS"]
 
@@ -233,7 +236,8 @@ def stop_reason(state, rec, row, dem):
 
 
 def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
-              stop_at_step=None, prepared=None, more_attrs=None) -> dict:
+              stop_at_step=None, prepared=None, more_attrs=None,
+              foreign_checkpoint="refuse") -> dict:
     """Run the Brazilian test of ``scene`` and write ``output`` (sim.h5).
 
     Parameters
@@ -244,7 +248,9 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     output : path-like
         sim.h5 to write; the checkpoint goes beside it (:func:`checkpoint_path`).
     resume : bool
-        Continue from the checkpoint if there is one.
+        Continue from the checkpoint if there is one.  A checkpoint of a finished run
+        changes nothing: sim.h5 is left as it is (written again from the checkpoint only
+        when it is missing).
     inputs : sequence of path-like
         Input files for the provenance.
     progress : bool, optional
@@ -260,10 +266,16 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
         ended, before sim.h5 is written (the convergence study); should it raise, sim.h5 is
         written without them and the error passes on.
 
+    foreign_checkpoint : {"refuse", "set_aside"}
+        A checkpoint made with other parameters or another specimen: refused (an error, the
+        default of ``ctdem simulate --resume``), or renamed ``*.set-aside-<time>.h5`` with a
+        warning and the run started afresh (the workflow: a changed setting reruns cleanly).
+
     Returns
     -------
     dict
-        ``output``, ``steps``, ``p_max``, ``reason``, ``wall_s``.
+        ``output``, ``steps``, ``p_max``, ``reason``, ``wall_s`` (and ``unchanged``: True
+        when a finished run was resumed and nothing was done).
 
     Raises
     ------
@@ -276,8 +288,9 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     params = {"material": config["material"], "dem": config["dem"]}
     state, config, guard_info = _prepare_run(scene, config, prepared)
     run = _Run(state, config["dem"], params, checkpoint_path(output), inputs)
-    if resume:
-        _resume(run)
+    finished = _resume(run, foreign_checkpoint) if resume else None
+    if finished:
+        return _already_finished(run, output, config, finished, guard_info, more_attrs)
     bar = _Progress(run.dem, sys.stderr.isatty() if progress is None else progress)
     run.t0 = time.monotonic()
     try:
@@ -302,17 +315,28 @@ class _Run:
         self.params = params
         self.ckpt = ckpt
         self.inputs = inputs
+        self.specimen_sha256 = [file_sha256(p) for p in inputs]
         self.rec = Recorder()
         self.wall_before = 0.0  # wall time of the runs before a resume
         self.t0 = time.monotonic()
+        self.saved_at = self.t0
 
     def wall(self) -> float:
         return self.wall_before + time.monotonic() - self.t0
 
-    def save(self):
-        extra = {"parameters": _canon(self.params), "n": self.state.scene.n,
-                 "wall_s": self.wall()}
+    def due(self) -> bool:
+        """Whether ``dem.checkpoint_every_s`` of wall time passed since the last save."""
+        return time.monotonic() - self.saved_at >= self.dem["checkpoint_every_s"]
+
+    def identity(self) -> dict:
+        """What a checkpoint must match to be continued: parameters and specimen."""
+        return {"parameters": _canon(self.params), "n": self.state.scene.n,
+                "specimen_sha256": self.specimen_sha256}
+
+    def save(self, stop_reason=None):
+        extra = dict(self.identity(), wall_s=self.wall(), stop_reason=stop_reason)
         write_checkpoint(self.ckpt, self.state, self.rec, extra, self.inputs, self.params)
+        self.saved_at = time.monotonic()
 
 
 def _prepare_run(scene, config, prepared):
@@ -325,25 +349,51 @@ def _prepare_run(scene, config, prepared):
     return state, config, guard_info
 
 
-def _resume(run):
-    """Continue from the checkpoint if there is one (same parameters and specimen)."""
+def _resume(run, foreign="refuse"):
+    """Continue from the checkpoint if there is one; return its stop reason if it finished.
+
+    A checkpoint whose parameters or specimen differ is refused or set aside
+    (``foreign``, :func:`run_scene`) before anything of it is loaded.
+    """
     ckpt = run.ckpt
     if not ckpt.is_file():
         log.info("no checkpoint %s: starting from step 0", ckpt)
-        return
-    extra = read_checkpoint(ckpt, run.state, run.rec)
-    if extra.get("parameters") != _canon(run.params) or extra.get("n") != run.state.scene.n:
+        return None
+    extra = read_checkpoint_extra(ckpt)
+    if {k: extra.get(k) for k in run.identity()} != run.identity():
+        if foreign == "set_aside":
+            aside = set_aside(ckpt)
+            log.warning("%s was made with other parameters or another specimen: set aside "
+                        "as %s; starting from step 0", ckpt, aside.name)
+            return None
         raise InputError(ckpt, "parameters", "checkpoint made with other parameters or "
                          "another specimen", "delete it or run without --resume")
+    read_checkpoint(ckpt, run.state, run.rec)
     run.wall_before = extra["wall_s"]
     log.info("resumed from %s at step %d", ckpt, run.state.step)
+    return extra.get("stop_reason")
+
+
+def _already_finished(run, output, config, reason, guard_info, more_attrs):
+    """A resumed run that had finished: nothing to do, or sim.h5 rewritten if it is gone."""
+    state, rec = run.state, run.rec
+    if output.is_file():
+        log.info("%s: the run is complete (%s at step %d); nothing to do", output, reason,
+                 state.step)
+        return {"output": output, "steps": state.step, "p_max": rec.p_max, "reason": reason,
+                "wall_s": run.wall_before, "unchanged": True}
+    log.info("%s: the run is complete (%s at step %d); writing sim.h5 from the checkpoint",
+             output, reason, state.step)
+    run.t0 = time.monotonic()
+    return _finish(run, output, config, reason, guard_info, more_attrs, save=False)
 
 
 def _loop(run, bar, stop_at_step):
     """Advance from event to event until a stop reason (None: stopped at ``stop_at_step``).
 
     Events: a row every ``output_every_steps`` (checked, then the stop rule), a progress
-    line every ``progress_every_steps``, a checkpoint every ``checkpoint_every_steps``.
+    line every ``progress_every_steps``, a checkpoint every ``checkpoint_every_steps`` or
+    ``checkpoint_every_s`` of wall time, whichever comes first (a kill loses minutes).
     """
     state, rec, dem, ckpt = run.state, run.rec, run.dem, run.ckpt
     if state.step == 0 and not rec.rows["step"]:
@@ -371,13 +421,14 @@ def _loop(run, bar, stop_at_step):
             if problem:
                 run.save()
                 raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
-                                 "lower dem.dt_safety or the loading rate")
+                                 residual_advice(rec.energy["whole"], rec.rows["broken_bonds"],
+                                                 rate_key=CONTROLS[dem["control"]].rate_key))
             reason = stop_reason(state, rec, row, dem)
             wall = run.wall()
             bar.bar(state, rec, row, wall)
             if step % every["prog"] == 0 or reason:
                 _log_row(state, row, wall)
-        if step % every["ckpt"] == 0 and reason is None:
+        if reason is None and (step % every["ckpt"] == 0 or run.due()):
             run.save()
         if stop_at_step is not None and step >= stop_at_step and reason is None:
             run.save()
@@ -394,10 +445,12 @@ def _log_row(state, row, wall):
              row["broken_bonds"], state.dt, 100 * res, wall)
 
 
-def _finish(run, output, config, reason, guard_info, more_attrs):
-    """The last checkpoint, the guard's attributes and the one write of sim.h5."""
+def _finish(run, output, config, reason, guard_info, more_attrs, save=True):
+    """The last checkpoint (it remembers the stop reason), the guard's attributes and the
+    one write of sim.h5."""
     state, rec = run.state, run.rec
-    run.save()
+    if save:
+        run.save(stop_reason=reason)
     wall = run.wall()
     log.info("stopped at step %d: %s; P_max %.5g N; wall %.1f s", state.step, reason,
              rec.p_max, wall)
