@@ -2,3 +2,5 @@
 cores: 2
 printshellcmds: true
 show-failed-logs: true
+# every stage writes its outputs atomically, so a job marked incomplete was killed: rerun it
+rerun-incomplete: true
