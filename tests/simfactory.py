@@ -18,6 +18,9 @@ from scipy.spatial import cKDTree
 
 from ctdem.formats.hdf5 import write_h5
 
+#: The ``stop_reason`` the solver writes when the test ran past its peak (dem.stop_fraction 0.3).
+STOP_CRITERION = "P below 0.30 P_max after the peak"
+
 BAND_FRACTIONS = {"elastic_normal": 0.3, "elastic_shear": 0.3, "friction": 0.5,
                   "kinetic": 0.5, "damping": 0.8, "removed_tensile": 1.0,
                   "removed_shear": 1.0}
@@ -41,7 +44,7 @@ def _disc(D, rng):
 
 def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_mm=0.02,
              snap_back=False, fpz_width_mm=3.9, crack_x_mm=0.0, samples=300, seed=0,
-             pre_peak_fraction=0.4, residual_share=0.002):
+             pre_peak_fraction=0.4, residual_share=0.002, stop_reason=STOP_CRITERION):
     """Write a synthetic ``sim.h5`` and return the known answers.
 
     Parameters
@@ -65,6 +68,9 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
         Share of the band's bonds broken by the peak.
     residual_share : float
         Energy balance residual as a fraction of W.
+    stop_reason : str or None
+        The root attribute ``stop_reason`` (default: the stop criterion, a complete run);
+        None leaves it out (an older file).
 
     Returns
     -------
@@ -191,6 +197,8 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
              "diameter_m": D, "thickness_m": L, "loading_kind": "rod",
              "control": "cmod" if snap_back else "velocity",
              "series/energy_band/band_width_m": 0.004}
+    if stop_reason is not None:
+        attrs["stop_reason"] = stop_reason
     dn = np.hypot(x0[bj] - x0[bi], y0[bj] - y0[bi])
     ny2 = ((y0[bj] - y0[bi]) / dn) ** 2
     for name, k in states.items():

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from ctdem.analysis import contacts, energy, fpz, strength
+from ctdem.analysis import completeness, contacts, energy, fpz, strength
 from ctdem.errors import InputError
 from ctdem.formats.sim import SNAPSHOT_STATES, Sim
 
@@ -135,6 +135,12 @@ def peak(c: Context) -> dict:
         "v_over_D_end": float(v[-1]) / D,
         "sigma_end_MPa": float(sigma[-1]) / 1e6,
     }
+
+
+def completion(c: Context) -> dict:
+    """How the run ended (``stop_reason``) and whether it is complete: it passed its peak and
+    ended by the stop criterion (:func:`ctdem.analysis.completeness.completeness`)."""
+    return completeness.completeness(c.sim.attrs.get("stop_reason"), c.series["P"])
 
 
 def brittleness(c: Context) -> dict:
@@ -270,6 +276,7 @@ def curves(c: Context) -> dict:
 #: The sections of ``metrics.json``, in the order of its keys.
 SECTIONS = [
     peak,
+    completion,
     brittleness,
     snap_back,
     coordination_and_bonds,
@@ -298,6 +305,8 @@ def analyze(sim: Sim, options: dict | None = None) -> dict:
     -------
     dict
         JSON-ready metrics (NaN where an input was missing); see docs/file-formats.md.
+        An incomplete run (``complete`` False) is logged as a WARNING naming the file and
+        why: its sigma_max is a lower bound.
 
     Raises
     ------
@@ -315,4 +324,6 @@ def analyze(sim: Sim, options: dict | None = None) -> dict:
     metrics = {}
     for section in SECTIONS:
         metrics.update(section(context))
+    if not metrics["complete"]:
+        log.warning("%s", completeness.incomplete_message(sim.path, metrics))
     return metrics
