@@ -23,7 +23,7 @@ from ctdem.report.canvas import add_caption, colours, new_figure
 
 __all__ = ["FIGURES", "make_figures", "fig_sigma_vd", "fig_p_cmod", "fig_energy",
            "fig_energy_split", "fig_broken_bonds", "fig_coordination", "fig_crack_displacements",
-           "fig_size_effect"]
+           "fig_size_effect", "incomplete_label"]
 
 ENERGY_LABELS = {"W": "W external work", "E": "E total internal",
                  "elastic_normal": "E_e(n) normal elastic",
@@ -47,7 +47,7 @@ def fig_sigma_vd(report):
         c = _curve(spec)
         if not c:
             continue
-        ax.plot(100 * c["v_over_D"], c["sigma_MPa"], color=colour, label=spec.label)
+        ax.plot(100 * c["v_over_D"], c["sigma_MPa"], color=colour, label=spec.name)
         m = spec.metrics
         ax.plot(100 * m["v_over_D_peak"], m["sigma_max_MPa"], "o", color=colour, ms=5)
     ax.set_xlabel("normalised top displacement v/D [%]")
@@ -71,7 +71,7 @@ def fig_p_cmod(report):
     for spec, colour in zip(specs, colours(len(specs))):
         c = _curve(spec)
         if c:
-            ax.plot(1000 * c["cmod_mm"], c["P_N"], color=colour, label=spec.label)
+            ax.plot(1000 * c["cmod_mm"], c["P_N"], color=colour, label=spec.name)
     ax.set_xlabel(r"crack mouth opening displacement CMOD [$\mu$m]")
     ax.set_ylabel("vertical force P [N]")
     ax.grid(alpha=0.3)
@@ -124,7 +124,7 @@ def fig_energy(report):
         ax.set_ylabel(r"energy $E/(0.25\pi D^2)$ [kJ/m$^2$]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, ncol=2)
-        ax.set_title(f"Energy ledger, {spec.label} (paper Fig. 7)")
+        ax.set_title(f"Energy ledger, {spec.name} (paper Fig. 7)")
         shares = m.get("energy_shares_peak") or {}
         pct = ", ".join(f"{k} {100 * shares[k]:.1f} %" for k in ("elastic", "damping", "removed")
                         if shares.get(k) is not None)
@@ -167,7 +167,7 @@ def fig_energy_split(report):
         axes[0].set_ylabel(r"energy $E/(0.25\pi D^2)$ [kJ/m$^2$]")
         axes[0].legend(fontsize=7)
         axes[2].legend(fontsize=8)
-        fig.suptitle(f"Energy in the fractured band and the rest, {spec.label} (paper Fig. 8)")
+        fig.suptitle(f"Energy in the fractured band and the rest, {spec.name} (paper Fig. 8)")
         m = spec.metrics
         width = m.get("band_width_mm")
         ar_pk = (m.get("energy_absorbed_released_peak") or {}).get("ratio")
@@ -198,16 +198,16 @@ def fig_broken_bonds(report):
         if sim is None:
             continue
         vd = 100 * sim.series["v_top"] / sim.diameter_m
-        axes[0].plot(vd, sim.series["broken_bonds"], color=colour, lw=2, label=f"{spec.label} all")
+        axes[0].plot(vd, sim.series["broken_bonds"], color=colour, lw=2, label=f"{spec.name} all")
         b = sim.broken
         if b:
             for kind, ls in (("matrix", "--"), ("itz", ":")):
                 n = sum(b[k] for k in b if k.startswith(kind))
                 name = "ITZ" if kind == "itz" else kind
-                axes[0].plot(vd, n, color=colour, ls=ls, label=f"{spec.label} {name}")
+                axes[0].plot(vd, n, color=colour, ls=ls, label=f"{spec.name} {name}")
             for mode, ls in (("tension", "-"), ("shear", "--")):
                 n = sum(b[k] for k in b if k.endswith(mode))
-                axes[1].plot(vd, n, color=colour, ls=ls, label=f"{spec.label} {mode}")
+                axes[1].plot(vd, n, color=colour, ls=ls, label=f"{spec.name} {mode}")
     axes[0].set_title("(a) by kind", fontsize=10)
     axes[1].set_title("(b) by mode", fontsize=10)
     for ax in axes:
@@ -241,7 +241,7 @@ def fig_coordination(report):
         sim = spec.sim
         if sim is not None:
             ax.plot(100 * sim.series["v_top"] / sim.diameter_m, sim.series["coordination"],
-                    color=colour, label=spec.label)
+                    color=colour, label=spec.name)
     ax.set_xlabel("normalised top displacement v/D [%]")
     ax.set_ylabel("coordination number N [-]")
     ax.grid(alpha=0.3)
@@ -272,9 +272,9 @@ def fig_crack_displacements(report):
             continue
         any_data = True
         vd, wn, ws = (np.array(p, dtype=float) for p in zip(*pts))
-        ax.plot(100 * vd, 1000 * wn, "o-", color=colour, label=rf"{spec.label} normal $\omega$")
+        ax.plot(100 * vd, 1000 * wn, "o-", color=colour, label=rf"{spec.name} normal $\omega$")
         ax.plot(100 * vd, 1000 * ws, "s--", color=colour,
-                label=rf"{spec.label} tangential $\delta$")
+                label=rf"{spec.name} tangential $\delta$")
     ax.set_xlabel("normalised top displacement v/D [%]")
     ax.set_ylabel(r"crack displacement [$\mu$m]")
     ax.grid(alpha=0.3)
@@ -299,7 +299,11 @@ def fig_size_effect(report):
     sig = np.array([s.metrics["sigma_max_MPa"] for s in specs], dtype=float)
     alpha = np.array([np.nan if s.metrics.get("alpha_deg") is None else s.metrics["alpha_deg"]
                       for s in specs], dtype=float)
-    ax_s.plot(D, sig, "ko", label="DEM")
+    done = np.array([s.complete for s in specs], dtype=bool)
+    ax_s.plot(D[done], sig[done], "ko", label="DEM")
+    if not done.all():
+        ax_s.plot(D[~done], sig[~done], "o", mfc="none", mec="C3",
+                  label=incomplete_label(specs))
     if fit is not None:
         grid = np.geomspace(max(D.min() / 2, 1e-3), D.max() * 4, 200)
         p = fit.params
@@ -320,7 +324,11 @@ def fig_size_effect(report):
     ax_s.grid(alpha=0.3, which="both")
     ax_s.legend(fontsize=7)
     ax_s.set_title("(a) strength", fontsize=10)
-    ax_a.plot(D, alpha, "ks")
+    ax_a.plot(D[done], alpha[done], "ks", label="DEM")
+    if not done.all():
+        ax_a.plot(D[~done], alpha[~done], "s", mfc="none", mec="C3",
+                  label=incomplete_label(specs))
+        ax_a.legend(fontsize=7)
     ax_a.set_xscale("log")
     ax_a.set_xlabel("specimen diameter D [mm] (log)")
     unit = (specs[0].metrics.get("alpha") or {}).get("unit_cmod_over_D", "permille")
@@ -333,8 +341,8 @@ def fig_size_effect(report):
     ax_a.set_title(r"(b) brittleness angle $\alpha$", fontsize=10)
     fig.suptitle("Size effect (paper Fig. 15)")
     a = specs[0].metrics.get("alpha") or {}
-    fit_text = "no fit (fewer than two diameters)" if fit is None else (
-        f"{fit.model} fit over {fit.points} specimens, rms misfit {fit.rms:.3f} MPa")
+    fit_text = "no fit" if fit is None else (
+        f"{fit.model} fit, rms misfit {fit.rms:.3f} MPa")
     caption = ("(a) Nominal strength sigma_max against D with Bazant's size-effect law "
                f"sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r ({fit_text}); "
                "(b) inclination alpha of the initial softening branch of sigma [MPa] against "
@@ -343,8 +351,17 @@ def fig_size_effect(report):
                "90 deg = vertical drop, larger = more brittle).")
     if experiments is not None and len(experiments):
         caption += " Red triangles: measured strengths."
+    if not done.all():
+        caption += " Open red markers: incomplete runs (their sigma_max a lower bound)."
+    caption += " " + report.fit_note
     add_caption(fig, caption)
     return [("fig15_size_effect", fig, caption)]
+
+
+def incomplete_label(specs) -> str:
+    """The legend label of the incomplete specimens among ``specs``: ``DEM, left out of the
+    fit: D100 (incomplete: max_steps)``."""
+    return "DEM, left out of the fit: " + ", ".join(s.name for s in specs if not s.complete)
 
 
 #: Every figure of the report, in the order of its pages.

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ctdem.analysis.completeness import completeness
 from ctdem.config import load_sample
 from ctdem.errors import InputError
 from ctdem.formats.metrics import load_metrics
@@ -24,7 +25,7 @@ from ctdem.formats.speed_accuracy import pareto_figures
 from ctdem.report.sizeeffect import fit_size_effect
 
 __all__ = ["Specimen", "ReportData", "load_inputs", "load_specimens", "read_experiments",
-           "read_table", "check_files", "fit_specimens"]
+           "read_table", "check_files", "fit_specimens", "fit_note"]
 
 
 log = logging.getLogger(__name__)
@@ -52,6 +53,32 @@ class Specimen:
     def D_mm(self) -> float:
         return float(self.metrics["D_mm"])
 
+    @property
+    def completeness(self) -> dict:
+        """``stop_reason``, ``complete`` and ``complete_from`` as metrics.json says; a file
+        written before ``ctdem analyze`` recorded them is judged from its curve of P
+        (:func:`ctdem.analysis.completeness.completeness`)."""
+        if "complete" in self.metrics:
+            return {"stop_reason": self.metrics.get("stop_reason") or "unknown",
+                    "complete": bool(self.metrics["complete"]),
+                    "complete_from": self.metrics.get("complete_from", "stop_reason")}
+        return completeness(None, (self.metrics.get("curves") or {}).get("P_N", []))
+
+    @property
+    def complete(self) -> bool:
+        """Whether the run passed its peak and ended by the stop criterion."""
+        return self.completeness["complete"]
+
+    @property
+    def mark(self) -> str:
+        """``"(incomplete: max_steps)"`` for an incomplete run, else empty."""
+        return "" if self.complete else f"(incomplete: {self.completeness['stop_reason']})"
+
+    @property
+    def name(self) -> str:
+        """The label with its mark, for legends and titles: ``D100 (incomplete: max_steps)``."""
+        return f"{self.label} {self.mark}" if self.mark else self.label
+
 
 @dataclasses.dataclass
 class ReportData:
@@ -66,7 +93,7 @@ class ReportData:
     sample : dict
         The sample description (empty when none could be read).
     fit : ctdem.report.sizeeffect.SizeEffectFit or None
-        The size-effect fit; None below two diameters.
+        The size-effect fit of the complete specimens; None below two diameters.
     experiments : pandas.DataFrame or None
         Measured strengths (``D_mm``, ``sigma_MPa``), when ``report.experiments_csv`` is set.
     speed : pandas.DataFrame or None
@@ -86,6 +113,16 @@ class ReportData:
     speed_figures: list
     extra_figures: list
     input_tables: list
+
+    @property
+    def incomplete(self) -> list:
+        """The specimens whose run did not end by the stop criterion (left out of the fit)."""
+        return [s for s in self.specs if not s.complete]
+
+    @property
+    def fit_note(self) -> str:
+        """Which specimens the fit uses and which it leaves out, and why (:func:`fit_note`)."""
+        return fit_note(self.specs, self.fit)
 
     @property
     def options(self) -> dict:
@@ -239,15 +276,47 @@ def _sample_description(config) -> dict:
 
 
 def fit_specimens(specs, model):
-    """The size-effect fit of sigma_max against D (``report.size_effect_model``).
+    """The size-effect fit of sigma_max against D (``report.size_effect_model``) over the
+    complete specimens: an incomplete run's sigma_max is only a lower bound.
 
     Returns
     -------
     ctdem.report.sizeeffect.SizeEffectFit or None
-        None (with a warning) when the specimens have fewer than two diameters.
+        None (with a warning) when the complete specimens have fewer than two diameters.
     """
-    D = [s.D_mm for s in specs]
-    if len(set(D)) < 2:
-        log.warning("one diameter only: no size-effect fit")
+    used = [s for s in specs if s.complete]
+    if len(used) < len(specs):
+        log.warning("size-effect fit: %s", _left_out_text(specs))
+    if len({s.D_mm for s in used}) < 2:
+        log.warning("fewer than two diameters among the complete specimens: no size-effect fit")
         return None
-    return fit_size_effect(D, [s.metrics["sigma_max_MPa"] for s in specs], model=model)
+    return fit_size_effect([s.D_mm for s in used], [s.metrics["sigma_max_MPa"] for s in used],
+                           model=model)
+
+
+def _left_out_text(specs):
+    out = [s for s in specs if not s.complete]
+    names = ", ".join(f"{s.label} ({s.completeness['stop_reason']})" for s in out)
+    return (f"{len(out)} of {len(specs)} specimen{'s' if len(specs) > 1 else ''} left out as "
+            f"incomplete (the run ended before its stop criterion, so sigma_max is a lower "
+            f"bound): {names}")
+
+
+def fit_note(specs, fit) -> str:
+    """One sentence for the report: the specimens the fit uses, those left out and why.
+
+    Parameters
+    ----------
+    specs : list of Specimen
+    fit : ctdem.report.sizeeffect.SizeEffectFit or None
+        As :func:`fit_specimens` gave it.
+    """
+    used = [s for s in specs if s.complete]
+    if fit is None:
+        diameters = len({s.D_mm for s in used})
+        head = (f"No size-effect fit: {diameters} diameter{'' if diameters == 1 else 's'} "
+                f"among the complete specimens, two are needed.")
+    else:
+        head = (f"Size-effect fit over {fit.points} complete specimen"
+                f"{'' if fit.points == 1 else 's'} ({', '.join(s.label for s in used)}).")
+    return head if len(used) == len(specs) else f"{head} {_left_out_text(specs)}."

@@ -106,7 +106,7 @@ def _deformed(spec, magnification):
                                    facecolor="c", alpha=0.35, edgecolor="c"))
         P = float(shot.attrs.get("P", math.nan))
         _frame(ax, D_mm, f"{name}: P = {P:.0f} N, displacements x {mag:.0f}")
-    fig.suptitle(f"Deformed specimen and cracks, {spec.label} (paper Figs. 6 and 16)")
+    fig.suptitle(f"Deformed specimen and cracks, {spec.name} (paper Figs. 6 and 16)")
     fw = spec.metrics.get("fpz_width_mm")
     caption = (f"Specimen {spec.label} at 0.8 P_max after the peak and at the end; the part of "
                f"the displacements that differs from the best-fit uniform deformation is "
@@ -150,7 +150,7 @@ def _broken_map(spec):
                                              rasterized=True))
         ax.legend(loc="upper right", fontsize=7)
         _frame(ax, spec.D_mm, title)
-    fig.suptitle(f"Broken bonds, {spec.label} (paper Fig. 10)")
+    fig.suptitle(f"Broken bonds, {spec.name} (paper Fig. 10)")
     caption = (f"Broken bonds of {spec.label} drawn between the initial centres of their two "
                "particles (light grey: matrix, darker: aggregates): (a) broken up to the peak "
                "load, matrix in black and ITZ in orange; (b) broken between the peak and the end "
@@ -206,7 +206,7 @@ def _force_network(spec, fraction):
             above = 100 * float(np.mean(f > f.mean())) if f.size else math.nan
             _frame(ax, spec.D_mm, f"{label}, {name}: max {top:.1f} N\n"
                                   f"> {fraction:g} max: {share:.0f} %, > mean: {above:.0f} %")
-    fig.suptitle(f"Normal contact forces, {spec.label} (paper Fig. 12)")
+    fig.suptitle(f"Normal contact forces, {spec.name} (paper Fig. 12)")
     caption = (f"Normal contact forces of {spec.label} at the peak and at the end (contacts "
                "with the loading bodies left out): top row compressive, bottom row tensile; "
                f"line width proportional to |F_n|; red/blue: strong forces above {fraction:g} of "

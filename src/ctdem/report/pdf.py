@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_pdf import PdfPages
 
+from ctdem.analysis.completeness import SERIES_FALL_FRACTION
 from ctdem.formats.hdf5 import atomic_path
 from ctdem.formats.speed_accuracy import pareto_metric
 from ctdem.report.canvas import add_caption
@@ -82,32 +83,42 @@ def _table_on(ax, frame: pd.DataFrame, transpose=False, fontsize=7.5, col_width=
     table.scale(1.0, 1.25)
 
 
-def summary_page(pdf, tables, fit, title):
-    """The first page: the size-effect table (one column per specimen), the fit, notes."""
+def summary_page(pdf, report, tables, title):
+    """The first page: the size-effect table (one column per specimen, an incomplete one
+    flagged ``*``), the fit over the complete specimens, the specimens left out, notes."""
     fig = plt.figure(figsize=PAGE)
     fig.text(0.5, 0.965, title, ha="center", fontsize=15, weight="bold")
     fig.text(0.5, 0.945, f"ctdem size-effect report, {_dt.date.today().isoformat()}",
              ha="center", fontsize=9)
-    table = tables["size_effect"].drop(columns=["D_mm"])
+    table = tables["size_effect"].drop(columns=["D_mm", "stop_reason"])
+    table["specimen"] = [s.label if s.complete else f"{s.label} *" for s in report.specs]
     n = len(table)
     ax = fig.add_axes([0.36, 0.45, 0.6, 0.47])
     _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6,
               col_width=[min(0.9 / n, 0.25)] * n)
+    if report.incomplete:
+        flagged = "; ".join(f"{s.label}: {s.completeness['stop_reason']}"
+                            for s in report.incomplete)
+        footnote = (f"* incomplete: the run ended before its stop criterion ({flagged}), so its "
+                    "sigma_max is a lower bound; left out of the fit.")
+        fig.text(0.1, 0.435, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
     ax2 = fig.add_axes([0.1, 0.22, 0.85, 0.15])
     fig.text(0.1, 0.385, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
              fontsize=10, weight="bold")
-    fig.text(0.1, 0.372, "least squares; standard errors from the covariance (n/a: exactly "
-             "determined or fixed)", fontsize=8)
-    if fit is None:
+    fig.text(0.1, 0.372, "least squares over the complete specimens; standard errors from the "
+             "covariance (n/a: exactly determined or fixed)", fontsize=8)
+    if report.fit is None:
         ax2.axis("off")
-        ax2.text(0, 0.8, "No fit: fewer than two diameters.", fontsize=9)
+        ax2.text(0, 0.8, textwrap.fill(report.fit_note, 100), fontsize=9, va="top")
     else:
-        _table_on(ax2, tables["size_effect_fit"], fontsize=8)
+        _table_on(ax2, tables["size_effect_fit"].drop(columns=["specimens"]), fontsize=8)
+        fig.text(0.1, 0.2, textwrap.fill(report.fit_note, 120), fontsize=8, va="top")
     notes = ("sigma_max = 2 P_max / (pi D L); v/D and CMOD at the peak; alpha: angle to the "
              "horizontal of the initial softening branch of sigma [MPa] against CMOD/D; FPZ width "
              "from the jump of the horizontal displacement at mid-height (bond band: the broken "
              "bonds' spread, a cross-check); energy shares as % of the external work W at the "
-             "peak. Tables: tables/*.csv; figures: figures/*.png.")
+             "peak; complete: the run passed its peak and ended by the stop criterion (see "
+             "Methods). Tables: tables/*.csv; figures: figures/*.png.")
     fig.text(0.1, 0.06, textwrap.fill(notes, 105), fontsize=8, va="bottom")
     pdf.savefig(fig)
     plt.close(fig)
@@ -148,7 +159,7 @@ def input_lines(inputs: pd.DataFrame, input_tables) -> list[str]:
     return lines
 
 
-METHODS = """\
+METHODS = f"""\
 Strength. sigma = 2 P / (pi D L), P the force on the top loading body, L the out-of-plane
 length (analysis.thickness_mm, else the specimen's thickness_m). The peak is the sample of
 largest P; v/D and CMOD are read there.
@@ -181,8 +192,18 @@ analysis.strong_force_fraction of the largest compressive (tensile) one, as the 
 text defines them; the share above the mean force (its Fig. 12 caption) is given beside
 them. Contacts with the loading bodies are left out.
 
-Size effect. sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r by nonlinear least squares; the
-residual term sigma_r (the large-size asymptote) from 4 diameters on (report.size_effect_model).
+Complete runs. A run is complete when it passed its peak and the solver ended it by the stop
+criterion: bonds broke, the crack opened and P stayed below dem.stop_fraction P_max after the
+peak (sim.h5's stop_reason "P below ... P_max after the peak"). A run ended by dem.max_steps,
+dem.max_displacement_mm or dem.max_cmod_mm is incomplete even if P fell a little: its peak may
+not have been reached, so its sigma_max is a lower bound. A sim.h5 without stop_reason is
+complete when P fell below {SERIES_FALL_FRACTION:g} P_max after the peak (complete_from =
+series). Incomplete runs are flagged in every table (complete = no; * on the first page) and
+figure ("(incomplete: <reason>)" in legends and titles) and left out of the size-effect fit.
+
+Size effect. sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r by nonlinear least squares over the
+complete runs; the residual term sigma_r (the large-size asymptote) from 4 diameters on
+(report.size_effect_model); no fit below two diameters.
 """
 
 
@@ -228,7 +249,7 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
     title = f"Size effect in the Brazilian test: {report.sample.get('name', 'specimens')}"
     with atomic_path(pdf_path) as tmp_pdf:
         with PdfPages(tmp_pdf) as pdf:
-            summary_page(pdf, tables, report.fit, title)
+            summary_page(pdf, report, tables, title)
             text_pages(pdf, "Inputs", input_lines(tables["inputs"], report.input_tables))
             text_pages(pdf, "Methods", METHODS.splitlines())
             text_pages(pdf, "Speed and accuracy of the runs",

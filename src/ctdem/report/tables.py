@@ -47,7 +47,8 @@ def report_tables(report) -> dict:
         ``curves_<label>`` per specimen.
     """
     specs = report.specs
-    tables = {"size_effect": size_effect_table(specs), "size_effect_fit": fit_table(report.fit),
+    tables = {"size_effect": size_effect_table(specs),
+              "size_effect_fit": fit_table(report.fit, specs),
               "energy": energy_table(specs), "contacts": contacts_table(specs),
               "numerics": numerics_table(specs),
               "inputs": inputs_table(report.sample, report.config, specs)}
@@ -58,14 +59,22 @@ def report_tables(report) -> dict:
     return tables
 
 
+def _run_end(spec) -> dict:
+    """The ``complete`` and ``stop_reason`` columns of a specimen's row."""
+    verdict = spec.completeness
+    return {"complete": verdict["complete"], "stop_reason": verdict["stop_reason"]}
+
+
 def size_effect_table(specs) -> pd.DataFrame:
-    """One row per specimen: the quantities of the paper's size-effect study."""
+    """One row per specimen: the quantities of the paper's size-effect study; ``complete``
+    says whether the run ended by the stop criterion (else sigma_max is a lower bound)."""
     rows = []
     for s in specs:
         m = s.metrics
         by = m.get("broken_bonds_by") or {}
         rows.append({
-            "specimen": s.label, "D_mm": m["D_mm"], "particles": m.get("particles"),
+            "specimen": s.label, "D_mm": m["D_mm"], **_run_end(s),
+            "particles": m.get("particles"),
             "sigma_max_MPa": m["sigma_max_MPa"], "P_max_N": _get(m, "P_max_N"),
             "v_over_D_peak_percent": _pct(_get(m, "v_over_D_peak")),
             "cmod_peak_um": 1000 * _get(m, "cmod_peak_mm"),
@@ -87,12 +96,14 @@ def size_effect_table(specs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def fit_table(fit) -> pd.DataFrame:
-    """The size-effect fit parameters with their standard errors."""
+def fit_table(fit, specs) -> pd.DataFrame:
+    """The size-effect fit parameters with their standard errors, and the specimens fitted
+    (the complete ones, :func:`ctdem.report.inputs.fit_specimens`)."""
     if fit is None:
         return pd.DataFrame(columns=["parameter", "value", "std_error", "unit", "model",
-                                     "points", "rms_MPa"])
-    return pd.DataFrame(fit.rows())
+                                     "points", "rms_MPa", "specimens"])
+    used = " ".join(s.label for s in specs if s.complete)
+    return pd.DataFrame([{**row, "specimens": used} for row in fit.rows()])
 
 
 def energy_table(specs) -> pd.DataFrame:
@@ -100,7 +111,8 @@ def energy_table(specs) -> pd.DataFrame:
     rows = []
     for s in specs:
         m = s.metrics
-        row = {"specimen": s.label, "D_mm": m["D_mm"], "W_peak_J": _get(m, "energy_W_peak_J"),
+        row = {"specimen": s.label, "D_mm": m["D_mm"], "complete": s.complete,
+               "W_peak_J": _get(m, "energy_W_peak_J"),
                "W_end_J": _get(m, "energy_W_end_J")}
         for when in ("peak", "end"):
             for key, value in (m.get(f"energy_shares_{when}") or {}).items():
@@ -120,7 +132,7 @@ def contacts_table(specs) -> pd.DataFrame:
     rows = []
     for s in specs:
         m = s.metrics
-        row = {"specimen": s.label, "D_mm": m["D_mm"]}
+        row = {"specimen": s.label, "D_mm": m["D_mm"], "complete": s.complete}
         row.update({f"broken_{k}": v for k, v in (m.get("broken_bonds_by") or {}).items()})
         for when in ("peak", "end"):
             f = m.get(f"forces_{when}") or {}
@@ -144,8 +156,9 @@ def numerics_table(specs) -> pd.DataFrame:
     for s in specs:
         m = s.metrics
         wall, ps = _get(m, "wall_s"), _get(m, "particle_steps")
-        rows.append({"specimen": s.label, "D_mm": m["D_mm"], "particles": m.get("particles"),
-                     "control": m.get("control"), "loading": m.get("loading_kind"),
+        rows.append({"specimen": s.label, "D_mm": m["D_mm"], **_run_end(s),
+                     "particles": m.get("particles"), "control": m.get("control"),
+                     "loading": m.get("loading_kind"),
                      "dt_s": _get(m, "dt_s"), "steps": m.get("steps"), "particle_steps": ps,
                      "wall_s": wall,
                      "particle_steps_per_s": ps / wall if wall and wall > 0 else math.nan,
@@ -188,7 +201,8 @@ def inputs_table(sample: dict | None, config: dict, specs) -> pd.DataFrame:
         m = s.metrics
         rows.append(("runs", s.label, f"D = {m['D_mm']:g} mm, {m.get('particles')} particles, "
                      f"L = {_get(m, 'thickness_mm'):g} mm, control {m.get('control') or 'n/a'}, "
-                     f"dt = {_get(m, 'dt_s'):.3g} s"))
+                     f"dt = {_get(m, 'dt_s'):.3g} s, ended by "
+                     f"{s.completeness['stop_reason']}{'' if s.complete else ' (incomplete)'}"))
     for k, v in versions().items():
         rows.append(("versions", k, v))
     return pd.DataFrame(rows, columns=["section", "key", "value"])
