@@ -112,7 +112,7 @@ def summary_page(pdf, report, tables, title):
         ax2.text(0, 0.8, textwrap.fill(report.fit_note, 100), fontsize=9, va="top")
     else:
         _table_on(ax2, tables["size_effect_fit"].drop(columns=["specimens"]), fontsize=8)
-        fig.text(0.1, 0.2, textwrap.fill(report.fit_note, 120), fontsize=8, va="top")
+        fig.text(0.1, 0.275, textwrap.fill(report.fit_note, 120), fontsize=8, va="top")
     notes = ("sigma_max = 2 P_max / (pi D L); v/D and CMOD at the peak; alpha: angle to the "
              "horizontal of the initial softening branch of sigma [MPa] against CMOD/D; FPZ width "
              "from the jump of the horizontal displacement at mid-height (bond band: the broken "
