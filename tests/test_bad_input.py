@@ -126,6 +126,9 @@ CASES = [
          str(t / "none.yaml")], "none.yaml"),
     Case("config not YAML", lambda w, t, o: ["pack", str(w.phases), "-o", str(o), "--config",
          str(_config(t, "pack: [unclosed\n"))], "bad.yaml"),
+    # --- phantom --------------------------------------------------------------------------
+    Case("phantom truth is the image", lambda w, t, o: ["phantom", "-o", str(t / "p.tif"),
+         "--truth", str(t / "p.tif")], "is also the output of -o", output="p.tif"),
     # --- segment --------------------------------------------------------------------------
     Case("segment missing image", lambda w, t, o: ["segment", str(t / "none.pgm"),
          "--pixel-size-mm", "0.2", "-o", str(o)], "file not found"),

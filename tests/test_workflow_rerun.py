@@ -22,6 +22,8 @@ import numpy as np
 import pytest
 import yaml
 
+from h5_helpers import datasets
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = {"sample": "data/sample/sample.yaml", "specimen": {"diameters_mm": [20]},
         "dem": {"checkpoint_every_s": 1.0}}
@@ -67,18 +69,10 @@ def _kill_when(command, marker: Path, predicate=lambda: True, timeout_s=600):
     return not finished
 
 
-def _datasets(path):
-    out = {}
-    with h5py.File(path) as h5:
-        h5.visititems(lambda name, obj: out.__setitem__(name, obj[()])
-                      if isinstance(obj, h5py.Dataset) else None)
-    return out
-
-
 def _results(results):
     sample = results / "mortar"
     metrics = json.loads((sample / "D20/metrics.json").read_text())
-    return (_datasets(sample / "D20/sim.h5"),
+    return (datasets(sample / "D20/sim.h5"),
             {k: v for k, v in metrics.items() if k not in VOLATILE})
 
 

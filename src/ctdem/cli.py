@@ -125,8 +125,10 @@ def _add_phantom(subparsers):
 
 
 def _run_phantom(args):
+    from ctdem.formats.outputs import claim_outputs
     from ctdem.segment.phantom import make_phantom, write_phantom
 
+    claim_outputs([], {"-o": args.output, "--truth": args.truth})
     phantom = make_phantom(size_mm=tuple(args.size_mm), pixel_size_mm=args.pixel_size_mm,
                            seed=args.seed, disc=args.disc, noise=args.noise, bias=args.bias,
                            bias_kind=args.bias_kind, rings=args.rings, blur_px=args.blur_px)

@@ -20,6 +20,7 @@ from ctdem.dem.layout import ISC_STEP
 from ctdem.dem.scene import load_specimen, materials_from_config
 from ctdem.dem.synthetic import lattice_disc, write_specimen
 from ctdem.errors import InputError
+from h5_helpers import datasets
 
 FAST = {"control": "velocity", "velocity_m_s": 0.05, "output_every_steps": 100,
         "progress_every_steps": 5000, "checkpoint_every_steps": 5000}
@@ -198,20 +199,11 @@ def test_stop_rule_needs_the_crack_open_or_the_top_moved_on():
     assert _stop_rows(0.4, 0.008, P=90.0) == [None] * STOP_HOLD_ROWS
 
 
-def _sim_bytes(path):
-    """Every dataset of a sim.h5 (attributes left out: wall_s and created_utc differ)."""
-    out = {}
-    with h5py.File(path) as h5:
-        h5.visititems(lambda name, obj: out.__setitem__(name, obj[()])
-                      if isinstance(obj, h5py.Dataset) else None)
-    return out
-
-
 def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):
     cfg = validate_config({"dem": {**FAST, "max_steps": 4000}})
     out = tmp_path / "sim.h5"
     first = run_scene(_scene(specimen, cfg), cfg, out)
-    before, stamp = _sim_bytes(out), out.stat().st_mtime_ns
+    before, stamp = datasets(out), out.stat().st_mtime_ns
     with caplog.at_level("INFO"):
         again = run_scene(_scene(specimen, cfg), cfg, out, resume=True)
     assert again["unchanged"] and again["steps"] == first["steps"] == 4000
@@ -220,7 +212,7 @@ def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):
     out.unlink()  # a finished checkpoint without its sim.h5: written again, no step taken
     third = run_scene(_scene(specimen, cfg), cfg, out, resume=True)
     assert third["steps"] == 4000
-    after = _sim_bytes(out)
+    after = datasets(out)
     assert before.keys() == after.keys()
     assert all(np.array_equal(before[k], after[k]) for k in before)
 
@@ -238,7 +230,7 @@ def test_a_checkpoint_of_other_settings_is_set_aside_and_the_run_starts_afresh(s
     run_scene(_scene(specimen, new), new, out, resume=True, foreign_checkpoint="set_aside")
     aside = list(tmp_path.glob("sim.ckpt.set-aside-*.h5"))
     assert len(aside) == 1
-    a, b = _sim_bytes(clean), _sim_bytes(out)
+    a, b = datasets(clean), datasets(out)
     assert all(np.array_equal(a[k], b[k]) for k in a if not k.startswith("provenance"))
 
 
@@ -247,7 +239,7 @@ def test_wall_time_checkpoints_leave_the_bits_alone(specimen, tmp_path):
     often = validate_config({"dem": {**FAST, "max_steps": 3000, "checkpoint_every_s": 1e-9}})
     run_scene(_scene(specimen, every_step), every_step, tmp_path / "a.h5")
     run_scene(_scene(specimen, often), often, tmp_path / "b.h5")
-    a, b = _sim_bytes(tmp_path / "a.h5"), _sim_bytes(tmp_path / "b.h5")
+    a, b = datasets(tmp_path / "a.h5"), datasets(tmp_path / "b.h5")
     assert all(np.array_equal(a[k], b[k]) for k in a)
 
 

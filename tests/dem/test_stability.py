@@ -24,6 +24,7 @@ from ctdem.dem.scene import build_scene, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.dem.timestep import critical_dt
 from ctdem.errors import InputError
+from ctdem.memory import available_bytes
 from dem_helpers import hex_lattice, make_state, total_energy
 
 R = 0.5e-3
@@ -449,4 +450,4 @@ def test_largest_specimen_that_fits_and_refusal_above(tmp_path):
     with pytest.raises(InputError, match="at most 40 fit"):
         run_scene(scene, cfg, tmp_path / "sim.h5")
     # the machine's own limit: the largest disc is known before any run
-    assert guard.largest_particles(guard.available_memory_bytes()) > 0
+    assert guard.largest_particles(available_bytes()) > 0

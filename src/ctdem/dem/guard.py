@@ -32,16 +32,16 @@ from __future__ import annotations
 import copy
 import logging
 import math
-import os
 
 import numpy as np
 
 from ctdem.codes import KIND_TOP
 from ctdem.dem.controls import CONTROLS, nominal_rate
 from ctdem.errors import InputError
+from ctdem.memory import available_bytes
 
 __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
-           "available_memory_bytes", "estimate_steps", "before_run", "annotate",
+           "estimate_steps", "before_run", "annotate",
            "GuardInfo", "check_size", "apply_rate_guard"]
 
 log = logging.getLogger(__name__)
@@ -189,21 +189,6 @@ def largest_particles(memory_bytes, *, n_rows=2000) -> int:
     return lo
 
 
-def available_memory_bytes() -> int:
-    """Physical memory available now (``MemAvailable`` of /proc/meminfo, or total RAM)."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
-    except (ValueError, OSError, AttributeError):
-        return 2**62
-
-
 def estimate_steps(scene, dem, material, dt, rate=None) -> float:
     """Steps a test will take at most (to the stop criterion), from the peak strain.
 
@@ -265,7 +250,7 @@ def before_run(scene, config):
     need = predict_memory_bytes(scene.n, n_rows=min(dem["max_steps"] // dem["output_every_steps"]
                                                      + 1, 10**6), n_clusters=scene.n_clusters)
     limit = g.get("memory_limit_gb")
-    limit_b = available_memory_bytes() if limit is None else int(limit * 2**30)
+    limit_b = available_bytes() if limit is None else int(limit * 2**30)
     info["memory_predicted_bytes"] = need
     info["memory_limit_bytes"] = limit_b
     if need > limit_b:

@@ -31,6 +31,7 @@ __all__ = [
     "Dataset",
     "table_units",
     "dataset_shape",
+    "open_h5",
     "atomic_path",
     "file_sha256",
     "provenance",
@@ -191,6 +192,18 @@ def write_h5(
     return path
 
 
+def open_h5(path, expected: str = "a file written by ctdem") -> h5py.File:
+    """Open an existing HDF5 file for reading, or raise :class:`InputError` naming it.
+
+    ``expected`` is what the fix asks for (``"a sim.h5 written by ctdem"``).
+    """
+    path = require_file(path)
+    try:
+        return h5py.File(path, "r")
+    except OSError:
+        raise InputError(path, None, "not an HDF5 file", f"give {expected}") from None
+
+
 def require_file(path) -> Path:
     """Return ``Path(path)`` or raise :class:`InputError` if it is not a readable file."""
     path = Path(path)
@@ -220,14 +233,9 @@ def read_datasets(path, names: Iterable[str], units: Mapping[str, str] | None = 
     InputError
         If the file is not HDF5, a dataset is missing, or its units differ.
     """
-    path = require_file(path)
     units = units or {}
     out = {}
-    try:
-        h5 = h5py.File(path, "r")
-    except OSError:
-        raise InputError(path, None, "not an HDF5 file", "give a file written by ctdem") from None
-    with h5:
+    with open_h5(path) as h5:
         for name in names:
             if name not in h5:
                 raise InputError(path, f"/{name.lstrip('/')}", "dataset missing",
@@ -253,12 +261,7 @@ def dataset_shape(path, name: str) -> tuple:
     InputError
         If the file is not HDF5 or the dataset is missing.
     """
-    path = require_file(path)
-    try:
-        h5 = h5py.File(path, "r")
-    except OSError:
-        raise InputError(path, None, "not an HDF5 file", "give a file written by ctdem") from None
-    with h5:
+    with open_h5(path) as h5:
         if name not in h5:
             raise InputError(path, f"/{name.lstrip('/')}", "dataset missing",
                              "regenerate the file with the stage that writes it")
@@ -267,8 +270,7 @@ def dataset_shape(path, name: str) -> tuple:
 
 def read_attrs(path, group: str = "/") -> dict:
     """Attributes of a group of an HDF5 file, as plain Python values."""
-    path = require_file(path)
-    with h5py.File(path, "r") as h5:
+    with open_h5(path) as h5:
         if group not in h5:
             raise InputError(path, group, "group missing", "regenerate the file")
         return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h5[group].attrs.items()}

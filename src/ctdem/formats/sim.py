@@ -18,11 +18,10 @@ import logging
 from pathlib import Path
 from typing import NamedTuple
 
-import h5py
 import numpy as np
 
 from ctdem.errors import InputError
-from ctdem.formats.hdf5 import require_file, write_h5
+from ctdem.formats.hdf5 import open_h5, require_file, write_h5
 
 __all__ = ["Sim", "Snapshot", "Field", "load_sim", "write_sim", "layout", "SERIES", "BROKEN",
            "ENERGY_GROUPS", "ENERGY_TERMS", "BONDS", "PARTICLES", "SNAPSHOT_FIELDS",
@@ -212,11 +211,7 @@ def load_sim(path) -> Sim:
         than 3 samples.
     """
     path = require_file(path)
-    try:
-        h5 = h5py.File(path, "r")
-    except OSError:
-        raise InputError(path, None, "not an HDF5 file", "give a sim.h5 written by ctdem") from None
-    with h5:
+    with open_h5(path, "a sim.h5 written by ctdem") as h5:
         attrs = _attrs(h5)
         for key in ("diameter_m", "thickness_m"):
             if key not in attrs:
