@@ -212,9 +212,10 @@ def _add_import(subparsers):
                     "hand); rows marked load_top/load_bottom are the loading bodies.")
     parser.add_argument("csv", metavar="PACKING.csv")
     parser.add_argument("-o", "--output", required=True, metavar="SPECIMEN.h5")
-    parser.add_argument("--loading", choices=["rod", "plates"], default=None,
-                        help="loading bodies to generate when the CSV has none "
-                             "(default specimen.loading)")
+    parser.add_argument("--loading", default=None, metavar="KIND",
+                        help="loading bodies to generate when the CSV has none, one of "
+                             "ctdem.specimen.loading.LOADING_BODIES (rod, plates; default "
+                             "specimen.loading)")
     parser.add_argument("--figure", metavar="FILE.png", default=None)
     parser.add_argument("--allow-implausible", action="store_true",
                         help="import a disc wider than 1 m, a sphere larger than D/4 or spheres "

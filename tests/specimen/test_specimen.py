@@ -298,3 +298,11 @@ def test_solver_series_uses_the_packing_reports_coordination(tmp_path, assembly)
                     a.thickness, a.mass_rule, dict(a.attrs))
     assert row["coordination"] == pytest.approx(packing_report(only)["coordination"], rel=1e-12)
     assert 4.0 < row["coordination"] < 5.5
+
+
+def test_the_schema_offers_exactly_the_registered_loading_bodies():
+    from ctdem.config import load_schema
+    from ctdem.specimen.loading import LOADING_BODIES
+
+    schema = load_schema()["properties"]["specimen"]["properties"]["loading"]
+    assert sorted(schema["enum"]) == sorted(LOADING_BODIES)

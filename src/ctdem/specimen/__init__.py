@@ -44,7 +44,7 @@ from ctdem.specimen.build import make_specimen
 from ctdem.specimen.checks import check_memory
 from ctdem.specimen.cut import clean_disc, cut_disc
 from ctdem.specimen.imported import import_csv
-from ctdem.specimen.loading import rod_contacts, seat_rods
+from ctdem.specimen.loading import LOADING_BODIES, rod_contacts, seat_rods
 
 __all__ = ["run", "run_import"]
 
@@ -102,7 +102,7 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
                          "no sphere of the disc has enough bonds to stay",
                          "give a larger diameter or a smaller specimen.min_bonds")
     seat = {}
-    if spec_cfg["loading"] == "rod":
+    if LOADING_BODIES[spec_cfg["loading"]].seated:
         rod = spec_cfg.get("rod_radius_mm")
         disc, seat = seat_rods(disc, 1e-3 * rod if rod else 5.0 * diameter_m,
                                int(spec_cfg.get("rod_seat_spheres", 3)),

@@ -1,19 +1,67 @@
 """The loading bodies of the disc and the rod seats.
 
-:func:`add_loading` places the paper's stiff rod or plates just touching the disc;
-:func:`seat_rods` trims the poles so that a rod sits on a firm sphere; :func:`rod_contacts`
-counts the spheres a loader touches.
+:data:`LOADING_BODIES` is the registry of loading bodies: each entry says which spheres make
+the body for a disc of diameter D (offsets along x and radii) and whether the poles are
+seated under it; adding a body is one entry (and, when its contact is not the sphere-sphere
+law of the solver, that contact's kernel).  :func:`add_loading` places the chosen body just
+touching the disc at the top and the bottom; :func:`seat_rods` trims the poles so that a rod
+sits on a firm sphere; :func:`rod_contacts` counts the spheres a loader touches.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 
 from ctdem.codes import PHASE_LOAD
+from ctdem.errors import InputError
 from ctdem.formats.assembly import Assembly
 from ctdem.specimen.cut import body_graph, clean_disc, subset_assembly
 
-__all__ = ["add_loading", "rod_contacts", "seat_rods"]
+__all__ = ["LoadingBody", "LOADING_BODIES", "add_loading", "rod_contacts", "seat_rods"]
+
+
+def _rod_spheres(diameter, *, rod_radius=None, **_):
+    """One stiff sphere of radius ``rod_radius`` (default 5 D, as the YADE reference)."""
+    return np.zeros(1), np.array([rod_radius if rod_radius else 5.0 * diameter])
+
+
+def _plate_spheres(diameter, *, plate_width=None, plate_sphere_radius=0.5e-3, **_):
+    """A row of touching spheres of radius ``plate_sphere_radius`` over the width b (D/6)."""
+    b = plate_width if plate_width else diameter / 6
+    rp = plate_sphere_radius
+    count = max(int(np.ceil((b - 2 * rp) / (2 * rp))) + 1, 1)
+    xs = np.linspace(-b / 2 + rp, b / 2 - rp, count) if count > 1 else np.zeros(1)
+    return xs, np.full(xs.size, rp)
+
+
+@dataclass(frozen=True)
+class LoadingBody:
+    """A kind of loading body.
+
+    Attributes
+    ----------
+    name : str
+        Its value of ``specimen.loading``.
+    spheres : callable
+        ``spheres(diameter_m, **options) -> (x_offsets_m, radii_m)``: the body's spheres,
+        centred on the loaded diameter (options: ``rod_radius``, ``plate_width``,
+        ``plate_sphere_radius``, in m).
+    seated : bool
+        Whether the poles are trimmed so the body bears on a firm sphere (:func:`seat_rods`).
+    """
+
+    name: str
+    spheres: Callable
+    seated: bool
+
+
+LOADING_BODIES = {body.name: body for body in (
+    LoadingBody("rod", _rod_spheres, seated=True),  # the paper's stiff rod, Sect. 4
+    LoadingBody("plates", _plate_spheres, seated=False),  # plates of width b, Sect. 8
+)}
 
 
 def _touching_height(x, y, r, xs, rs, top=True):
@@ -41,17 +89,12 @@ def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_widt
     top, bottom : (K,) int64 ndarray
         Their particle ids.
     """
-    if kind == "rod":
-        rk = np.array([rod_radius if rod_radius else 5.0 * diameter])
-        xs = np.zeros(1)
-    elif kind == "plates":
-        b = plate_width if plate_width else diameter / 6
-        rp = plate_sphere_radius
-        count = max(int(np.ceil((b - 2 * rp) / (2 * rp))) + 1, 1)
-        xs = np.linspace(-b / 2 + rp, b / 2 - rp, count) if count > 1 else np.zeros(1)
-        rk = np.full(xs.size, rp)
-    else:
-        raise ValueError(f"unknown loading kind {kind!r}")
+    if kind not in LOADING_BODIES:
+        raise InputError(None, "specimen.loading", f"unknown loading body {kind!r}",
+                         "use one of " + ", ".join(sorted(LOADING_BODIES)))
+    xs, rk = LOADING_BODIES[kind].spheres(diameter, rod_radius=rod_radius,
+                                          plate_width=plate_width,
+                                          plate_sphere_radius=plate_sphere_radius)
     y_top = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=True)
     y_bot = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=False)
     n = asm.n
