@@ -33,3 +33,10 @@ def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     assert pdf.stat().st_size > 10_000
     pdfium = pytest.importorskip("pypdfium2")
     assert len(pdfium.PdfDocument(str(pdf))) >= 5
+
+
+def test_the_workflow_passes_snakemakes_lint():
+    done = subprocess.run([sys.executable, "-m", "snakemake", "--lint", "--quiet",
+                           "--directory", str(ROOT)], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]

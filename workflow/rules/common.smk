@@ -1,5 +1,5 @@
-# Configuration checks and helpers shared by every rule (no heavy imports: this runs while
-# Snakemake parses the DAG).
+# Configuration checks and helpers shared by every rule file; no heavy imports here, since
+# this runs while Snakemake parses the DAG.
 import ctdem.config
 
 
