@@ -2,13 +2,15 @@
 
 :func:`run` is the stage's one entry point. :func:`.metrics.analyze` computes every metric of
 one Brazilian test from a simulation, section by section (:data:`.metrics.SECTIONS`):
-strength (:mod:`.strength`), whether the run is complete (:mod:`.completeness`), fracture
-process zone and crack displacements (:mod:`.fpz`), energy (:mod:`.energy`), bonds and
-contacts (:mod:`.contacts`).
+strength (:mod:`.strength`), whether the run is complete (:mod:`.completeness`), how it
+failed (:mod:`.failure`: central split, pole crushing or mixed), fracture process zone and
+crack displacements (:mod:`.fpz`), energy (:mod:`.energy`), bonds and contacts
+(:mod:`.contacts`).
 Key names follow DESIGN.md (``D_mm, particles, sigma_max_MPa, v_over_D_peak,
 cmod_peak_mm, alpha_deg, fpz_width_mm, snap_back, coordination_{start,peak,end},
 broken_bonds_{peak,end}, energy_shares_peak{...}, wall_s``) with more beside them
-(``stop_reason, complete, complete_from``: how the run ended);
+(``stop_reason, complete, complete_from``: how the run ended; ``failure_mode, failure``:
+how the disc failed);
 ``v_over_D_*`` are plain ratios (not percent).
 """
 

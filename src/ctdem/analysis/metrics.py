@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from ctdem.analysis import completeness, contacts, energy, fpz, strength
+from ctdem.analysis import completeness, contacts, energy, failure, fpz, strength
 from ctdem.errors import InputError
 from ctdem.formats.sim import SNAPSHOT_STATES, Sim
 
@@ -184,6 +184,16 @@ def bonds_by_kind_and_mode(c: Context) -> dict:
             "bonds": int(b["kind"].size)}
 
 
+def failure_mode(c: Context) -> dict:
+    """Central split, pole crushing or mixed, and the shares and crack behind it
+    (:func:`ctdem.analysis.failure.classify`); ``unclassified`` without break steps."""
+    b, p = c.sim.bonds, c.sim.particles
+    if not all(k in b for k in ("i", "j", "break_step")):
+        return {"failure_mode": failure.UNCLASSIFIED, "failure": {}}
+    return failure.classify(p["x0"], p["y0"], b["i"], b["j"], b["break_step"], c.step_peak,
+                            c.diameter_m)
+
+
 def energy_balance(c: Context) -> dict:
     """Energy shares of W, W, absorbed against released, the residual, the band width."""
     sim, ipk = c.sim, c.ipk
@@ -281,6 +291,7 @@ SECTIONS = [
     snap_back,
     coordination_and_bonds,
     bonds_by_kind_and_mode,
+    failure_mode,
     energy_balance,
     states_and_forces,
     process_zone,
