@@ -44,7 +44,8 @@ def _disc(D, rng):
 
 def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_mm=0.02,
              snap_back=False, fpz_width_mm=3.9, crack_x_mm=0.0, samples=300, seed=0,
-             pre_peak_fraction=0.4, residual_share=0.002, stop_reason=STOP_CRITERION):
+             pre_peak_fraction=0.4, residual_share=0.002, stop_reason=STOP_CRITERION,
+             breaks=None):
     """Write a synthetic ``sim.h5`` and return the known answers.
 
     Parameters
@@ -71,13 +72,19 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
     stop_reason : str or None
         The root attribute ``stop_reason`` (default: the stop criterion, a complete run);
         None leaves it out (an older file).
+    breaks : callable, optional
+        ``breaks(mid_x_m, mid_y_m, R_m)`` of the bonds' midpoints (from x0, y0) and the disc
+        radius gives each bond's break: 0 intact, 1 broken up to the peak, 2 broken after it
+        (break steps spread evenly over the second half of the loading, or over the softening);
+        by default the crack band's bonds break from the centre outwards.
 
     Returns
     -------
     dict
         ``path``, ``sigma_max_MPa``, ``alpha_deg`` (permille unit), ``v_over_D_peak``,
         ``cmod_peak_mm``, ``fpz_width_mm``, ``snap_back``, ``broken`` (counts by key),
-        ``band_fractions``, ``particles``, ``jump_end_mm`` and ``D_mm``.
+        ``band_fractions``, ``particles``, ``jump_end_mm``, ``D_mm``, ``bond_mid_m`` (the
+        bonds' midpoints x, y) and ``break_class`` (0, 1 or 2 per bond, as for ``breaks``).
     """
     rng = np.random.default_rng(seed)
     D, L = D_mm / 1e3, L_mm / 1e3
@@ -134,8 +141,16 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
                           s_pk + 1 + (s_end - s_pk - 1) * (rank - pre_peak_fraction)
                           / (1 - pre_peak_fraction) * 0.9)
     break_step[band] = band_steps.astype(np.int64)
+    if breaks is not None:
+        break_class = np.asarray(breaks(mx, my, 0.5 * D), dtype=np.int64)
+        break_step[:] = -1
+        spans = ((1, 0.5 * s_pk, s_pk), (2, s_pk + 1, s_pk + 0.9 * (s_end - s_pk)))
+        for cls, first, last in spans:
+            chosen = np.flatnonzero(break_class == cls)
+            break_step[chosen] = np.linspace(first, last, chosen.size).astype(np.int64)
+    break_class = np.where(break_step < 0, 0, np.where(break_step <= s_pk, 1, 2))
     break_mode = np.zeros(nb, dtype=np.uint8)
-    broken_ids = np.flatnonzero(band)
+    broken_ids = np.flatnonzero(break_step >= 0)
     break_mode[broken_ids] = np.where(np.arange(broken_ids.size) % 5 == 0, 2, 1)
     broken_by = {}
     for when, limit in (("peak", s_pk), ("end", s_end)):
@@ -233,4 +248,5 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
             "alpha_deg": math.degrees(math.atan(-slope)), "v_over_D_peak": v[ipk] / D,
             "cmod_peak_mm": cmod_peak_mm, "fpz_width_mm": fpz_width_mm, "snap_back": snap_back,
             "broken": broken_by, "band_fractions": BAND_FRACTIONS, "particles": n,
-            "jump_end_mm": opening[-1] * 1e3, "bonds": nb, "states": states}
+            "jump_end_mm": opening[-1] * 1e3, "bonds": nb, "states": states,
+            "bond_mid_m": (mx, my), "break_class": break_class}

@@ -1,0 +1,174 @@
+"""The failure mode on constructed bond maps: a central split, crushing under the loaders, both.
+
+Each map is placed with make_sim(breaks=...) on a disc of D = 50 mm (particle radius 1 mm, so
+a 0.1 R half-width line holds broken bonds in every 0.2 R bin of y) and analysed from the
+file; the shares are those the map implies, counted here from the bonds' midpoints with
+regions that lie well inside the classifier's (no bond near a boundary decides a test).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import ctdem.analysis
+from ctdem.analysis import failure
+from ctdem.analysis.metrics import analyze
+from ctdem.config import defaults
+from ctdem.formats.metrics import load_metrics
+from ctdem.formats.sim import load_sim
+from simfactory import make_sim
+
+#: Half-width of the constructed crack line, in R: inside the central band and the crack strip.
+LINE = 0.1
+
+
+def _line(mx, my, R):
+    return np.abs(mx) < LINE * R
+
+
+def central_line(mx, my, R):
+    """A crack along the loaded diameter: its middle (|y| < 0.5 R) breaks up to the peak, the
+    rest to the poles after it."""
+    line = _line(mx, my, R)
+    return np.where(line & (np.abs(my) < 0.5 * R), 1, np.where(line, 2, 0))
+
+
+def _under_loaders(mx, my, R):
+    return (np.abs(my) > 0.7 * R) & (np.abs(mx) < 0.3 * R)
+
+
+def loader_clusters(mx, my, R):
+    """Breaks clustered under the loaders (|y| > 0.7 R) up to the peak, more beside them
+    (|y| > 0.65 R) after it; none in the middle."""
+    under = _under_loaders(mx, my, R)
+    return np.where(under, 1, np.where(np.abs(my) > 0.65 * R, 2, 0))
+
+
+def both(mx, my, R):
+    """The loader clusters and the middle of the line up to the peak, the line's ends after."""
+    return np.where(_under_loaders(mx, my, R), 1, central_line(mx, my, R))
+
+
+def issue_shares(mx, my, R):
+    """The landed sample's damage (issue 13: 45 % under the loaders, 33 % central, the rest
+    elsewhere) up to the peak, then a full crack along the diameter."""
+    cls = central_line(mx, my, R)
+    centre = np.flatnonzero(cls == 1)
+    loader = np.flatnonzero(_under_loaders(mx, my, R))
+    elsewhere = np.flatnonzero((np.abs(my) < 0.5 * R) & (np.abs(mx) > 0.4 * R)
+                               & (np.abs(mx) < 0.8 * R))
+    cls[loader[:round(centre.size * 45 / 33)]] = 1
+    cls[elsewhere[:round(centre.size * 22 / 33)]] = 1
+    return cls
+
+
+def gapped_line(mx, my, R):
+    """The central line with the bin 0.2 R <= y < 0.4 R left intact."""
+    cls = central_line(mx, my, R)
+    cls[(my >= 0.2 * R) & (my < 0.4 * R)] = 0
+    return cls
+
+
+def late_line(mx, my, R):
+    """Nothing broken up to the peak; the whole line after it."""
+    return np.where(_line(mx, my, R), 2, 0)
+
+
+def _run(tmp_path, breaks):
+    sim = tmp_path / "sim.h5"
+    known = make_sim(sim, D_mm=50.0, breaks=breaks)
+    ctdem.analysis.run(sim, tmp_path / "metrics.json", defaults())
+    return load_metrics(tmp_path / "metrics.json"), known
+
+
+def _counts(known, region):
+    """Bonds broken up to the peak: all of them, and those in ``region(mx, my, R)``."""
+    mx, my = known["bond_mid_m"]
+    pre = known["break_class"] == 1
+    return int(pre.sum()), int(np.sum(pre & region(mx, my, 0.5 * known["D_mm"] / 1e3)))
+
+
+@pytest.mark.parametrize("breaks, mode, central, loader, bins", [
+    (central_line, "central_split", 1.0, 0.0, failure.CRACK_BINS),
+    (loader_clusters, "pole_crushing", 0.0, 1.0, 2),
+])
+def test_a_pure_map_gives_its_mode_and_all_its_damage_in_one_region(tmp_path, breaks, mode,
+                                                                     central, loader, bins):
+    m, known = _run(tmp_path, breaks)
+    f = m["failure"]
+    assert m["failure_mode"] == mode
+    assert f["central_share_peak"] == central and f["loader_share_peak"] == loader
+    assert f["broken_peak"] == int(np.sum(known["break_class"] == 1)) > 0
+    assert f["broken_end"] == int(np.sum(known["break_class"] > 0))
+    assert f["crack_bins_broken"] == bins and f["crack_bins"] == failure.CRACK_BINS
+    assert f["crack_pole_to_pole"] is (bins == failure.CRACK_BINS)
+    assert f["crack_strip_half_width_mm"] == pytest.approx(0.25 * 25.0, rel=1e-12)
+    assert f["rule"] == failure.RULE
+
+
+@pytest.mark.parametrize("breaks", [both, issue_shares])
+def test_loader_damage_beside_a_full_crack_is_mixed_with_the_shares_the_map_implies(tmp_path,
+                                                                                    breaks):
+    m, known = _run(tmp_path, breaks)
+    f = m["failure"]
+    total, in_loaders = _counts(known, _under_loaders)
+    _, in_centre = _counts(known, lambda mx, my, R: _line(mx, my, R) & (np.abs(my) < 0.5 * R))
+    assert f["broken_peak"] == total
+    assert f["loader_share_peak"] == in_loaders / total
+    assert f["central_share_peak"] == in_centre / total
+    assert f["loader_share_peak"] > failure.LOADER_AREA_SHARE  # the map's premise
+    assert f["crack_pole_to_pole"] is True
+    assert m["failure_mode"] == "mixed"
+
+
+def test_the_issue_shares_are_not_a_central_split(tmp_path):
+    m, _ = _run(tmp_path, issue_shares)
+    f = m["failure"]
+    assert f["loader_share_peak"] == pytest.approx(45 / 100, abs=0.02)  # rounding of counts
+    assert f["central_share_peak"] == pytest.approx(33 / 100, abs=0.02)
+    assert m["failure_mode"] != "central_split"
+
+
+def test_a_gap_in_the_line_is_no_crack_from_pole_to_pole(tmp_path):
+    m, _ = _run(tmp_path, gapped_line)
+    f = m["failure"]
+    assert f["crack_bins_broken"] == failure.CRACK_BINS - 1
+    assert f["crack_pole_to_pole"] is False
+    assert f["central_share_peak"] == 1.0
+    assert m["failure_mode"] == "mixed"
+
+
+def test_a_split_without_damage_before_the_peak_is_central_with_undefined_shares(tmp_path):
+    m, _ = _run(tmp_path, late_line)
+    f = m["failure"]
+    assert f["broken_peak"] == 0
+    assert f["central_share_peak"] is None and f["loader_share_peak"] is None  # NaN in JSON
+    assert m["failure_mode"] == "central_split"
+
+
+def test_without_break_steps_the_run_is_unclassified(tmp_path):
+    make_sim(tmp_path / "sim.h5")
+    sim = load_sim(tmp_path / "sim.h5")
+    del sim.bonds["break_step"]
+    m = analyze(sim)
+    assert m["failure_mode"] == failure.UNCLASSIFIED and m["failure"] == {}
+
+
+def test_the_loader_zones_cover_their_closed_form_share_of_the_disc():
+    # Two circular segments of height 0.4 R: 2 (acos 0.6 - 0.6 * 0.8) / pi.
+    assert failure.LOADER_AREA_SHARE == pytest.approx(2 * (math.acos(0.6) - 0.48) / math.pi,
+                                                      rel=1e-15)
+    rng = np.random.default_rng(0)
+    xy = rng.uniform(-1.0, 1.0, (400_000, 2))
+    inside = xy[np.hypot(xy[:, 0], xy[:, 1]) < 1.0]
+    # Monte Carlo: 3 standard errors of a share p over n points, sqrt(p (1 - p) / n) ~ 8e-4.
+    share = np.mean(np.abs(inside[:, 1]) > failure.LOADER_ZONE_FROM)
+    assert share == pytest.approx(failure.LOADER_AREA_SHARE, abs=3e-3)
+
+
+def test_crack_bins_count_only_the_central_strip_within_the_span():
+    R = 1.0
+    x = [0.0, 0.3, 0.0, 0.0, 0.1]  # in, outside the strip, above the span, in, in
+    y = [-0.75, 0.0, 0.85, 0.05, 0.79]
+    assert failure.crack_bins_broken(x, y, R).tolist() == [1, 0, 0, 0, 1, 0, 0, 1]
