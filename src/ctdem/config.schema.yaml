@@ -789,6 +789,19 @@ properties:
         type: string
         enum: [auto, bazant, bazant_residual]
         default: auto
+      fit_failure_modes:
+        description: >
+          The failure modes (metrics.json failure_mode, ctdem.analysis.failure) whose
+          specimens the size-effect fit takes; a specimen of another mode is marked in every
+          table and figure and left out. A Brazilian test measures the tensile strength only
+          when the disc splits from the centre, hence the default.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: string
+          enum: [central_split, pole_crushing, mixed, unclassified]
+        default: [central_split]
       experiments_csv:
         description: >
           Optional CSV of measured strengths (columns D_mm, sigma_MPa) plotted against the

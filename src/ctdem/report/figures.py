@@ -299,7 +299,7 @@ def fig_size_effect(report):
     sig = np.array([s.metrics["sigma_max_MPa"] for s in specs], dtype=float)
     alpha = np.array([np.nan if s.metrics.get("alpha_deg") is None else s.metrics["alpha_deg"]
                       for s in specs], dtype=float)
-    done = np.array([s.complete for s in specs], dtype=bool)
+    done = np.array([s.fitted for s in specs], dtype=bool)
     ax_s.plot(D[done], sig[done], "ko", label="DEM")
     if not done.all():
         ax_s.plot(D[~done], sig[~done], "o", mfc="none", mec="C3",
@@ -352,16 +352,17 @@ def fig_size_effect(report):
     if experiments is not None and len(experiments):
         caption += " Red triangles: measured strengths."
     if not done.all():
-        caption += " Open red markers: incomplete runs (their sigma_max a lower bound)."
+        caption += (" Open red markers: runs left out of the fit (incomplete: their sigma_max a "
+                    "lower bound; or of a failure mode not in report.fit_failure_modes).")
     caption += " " + report.fit_note
     add_caption(fig, caption)
     return [("fig15_size_effect", fig, caption)]
 
 
 def incomplete_label(specs) -> str:
-    """The legend label of the incomplete specimens among ``specs``: ``DEM, left out of the
-    fit: D100 (incomplete: max_steps)``."""
-    return "DEM, left out of the fit: " + ", ".join(s.name for s in specs if not s.complete)
+    """The legend label of the specimens among ``specs`` the fit leaves out: ``DEM, left out of
+    the fit: D100 (incomplete: max_steps), D25 (pole_crushing)``."""
+    return "DEM, left out of the fit: " + ", ".join(s.name for s in specs if not s.fitted)
 
 
 #: Every figure of the report, in the order of its pages.

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ctdem.analysis import failure
 from ctdem.analysis.completeness import completeness
 from ctdem.config import load_sample
 from ctdem.errors import InputError
@@ -24,11 +25,15 @@ from ctdem.formats.sim import load_sim
 from ctdem.formats.speed_accuracy import pareto_figures
 from ctdem.report.sizeeffect import fit_size_effect
 
-__all__ = ["Specimen", "ReportData", "load_inputs", "load_specimens", "read_experiments",
-           "read_table", "check_files", "fit_specimens", "fit_note"]
+__all__ = ["DEFAULT_FIT_MODES", "Specimen", "ReportData", "load_inputs", "load_specimens",
+           "read_experiments", "read_table", "check_files", "fit_specimens", "fit_note"]
 
 
 log = logging.getLogger(__name__)
+
+#: The failure modes the size-effect fit takes unless ``report.fit_failure_modes`` says
+#: otherwise: a Brazilian test measures the tensile strength only when the disc splits.
+DEFAULT_FIT_MODES = ("central_split",)
 
 
 @dataclasses.dataclass
@@ -43,11 +48,14 @@ class Specimen:
         Its metrics.json.
     sim : ctdem.formats.sim.Sim or None
         The simulation, when it could be read.
+    fit_modes : tuple of str
+        The failure modes the size-effect fit takes (``report.fit_failure_modes``).
     """
 
     label: str
     metrics: dict
     sim: object = None
+    fit_modes: tuple = DEFAULT_FIT_MODES
 
     @property
     def D_mm(self) -> float:
@@ -70,13 +78,43 @@ class Specimen:
         return self.completeness["complete"]
 
     @property
+    def failure_mode(self) -> str:
+        """``central_split``, ``pole_crushing`` or ``mixed`` as metrics.json says; a file
+        written before ``ctdem analyze`` recorded it is classified from its simulation
+        (:func:`ctdem.analysis.failure.classify`), ``unclassified`` without one."""
+        if "failure_mode" in self.metrics:
+            return str(self.metrics["failure_mode"])
+        bonds = getattr(self.sim, "bonds", {})
+        if "step_peak" not in self.metrics or not {"i", "j", "break_step"} <= set(bonds):
+            return failure.UNCLASSIFIED
+        p = self.sim.particles
+        return failure.classify(p["x0"], p["y0"], bonds["i"], bonds["j"], bonds["break_step"],
+                                int(self.metrics["step_peak"]),
+                                self.D_mm / 1e3)["failure_mode"]
+
+    @property
+    def mode_accepted(self) -> bool:
+        """Whether its failure mode is one the size-effect fit takes."""
+        return self.failure_mode in self.fit_modes
+
+    @property
+    def fitted(self) -> bool:
+        """Whether the size-effect fit takes it: complete, and of an accepted failure mode."""
+        return self.complete and self.mode_accepted
+
+    @property
     def mark(self) -> str:
-        """``"(incomplete: max_steps)"`` for an incomplete run, else empty."""
-        return "" if self.complete else f"(incomplete: {self.completeness['stop_reason']})"
+        """``"(incomplete: max_steps)"`` for an incomplete run, ``"(pole_crushing)"`` for one of
+        a failure mode the fit does not take, both for both; else empty."""
+        marks = [] if self.complete else [f"(incomplete: {self.completeness['stop_reason']})"]
+        if not self.mode_accepted:
+            marks.append(f"({self.failure_mode})")
+        return " ".join(marks)
 
     @property
     def name(self) -> str:
-        """The label with its mark, for legends and titles: ``D100 (incomplete: max_steps)``."""
+        """The label with its mark, for legends and titles: ``D100 (incomplete: max_steps)``,
+        ``D25 (pole_crushing)``."""
         return f"{self.label} {self.mark}" if self.mark else self.label
 
 
@@ -93,7 +131,8 @@ class ReportData:
     sample : dict
         The sample description (empty when none could be read).
     fit : ctdem.report.sizeeffect.SizeEffectFit or None
-        The size-effect fit of the complete specimens; None below two diameters.
+        The size-effect fit of the complete specimens of an accepted failure mode
+        (:attr:`Specimen.fitted`); None below two diameters.
     experiments : pandas.DataFrame or None
         Measured strengths (``D_mm``, ``sigma_MPa``), when ``report.experiments_csv`` is set.
     speed : pandas.DataFrame or None
@@ -118,6 +157,16 @@ class ReportData:
     def incomplete(self) -> list:
         """The specimens whose run did not end by the stop criterion (left out of the fit)."""
         return [s for s in self.specs if not s.complete]
+
+    @property
+    def off_mode(self) -> list:
+        """The specimens of a failure mode the fit does not take (left out of the fit)."""
+        return [s for s in self.specs if not s.mode_accepted]
+
+    @property
+    def left_out(self) -> list:
+        """The specimens the size-effect fit leaves out: incomplete, or of another mode."""
+        return [s for s in self.specs if not s.fitted]
 
     @property
     def fit_note(self) -> str:
@@ -150,7 +199,8 @@ def load_inputs(metrics_paths, config, *, sims=None, extra_figures=(), input_tab
         For any input that is missing or malformed.
     """
     options = config["report"]
-    specs = load_specimens(metrics_paths, sims)
+    specs = load_specimens(metrics_paths, sims,
+                           fit_failure_modes=options["fit_failure_modes"])
     experiments = None
     if options.get("experiments_csv"):
         experiments = read_experiments(options["experiments_csv"])
@@ -180,7 +230,7 @@ def _labels(D_values):
     return labels
 
 
-def load_specimens(metrics_paths, sims=None):
+def load_specimens(metrics_paths, sims=None, *, fit_failure_modes=DEFAULT_FIT_MODES):
     """Read every metrics file and, where it can be found, its simulation.
 
     Parameters
@@ -189,6 +239,8 @@ def load_specimens(metrics_paths, sims=None):
     sims : list of path-like, optional
         The simulations in the same order; by default each metrics file's ``sim_file``
         (relative to it), or ``sim.h5`` beside it.
+    fit_failure_modes : sequence of str, optional
+        The failure modes the size-effect fit takes (``report.fit_failure_modes``).
 
     Returns
     -------
@@ -221,7 +273,7 @@ def load_specimens(metrics_paths, sims=None):
             if sim is None:
                 log.warning("%s: simulation not found; its maps and series are left out",
                             m["_path"])
-        specs.append(Specimen("", m, sim))
+        specs.append(Specimen("", m, sim, tuple(fit_failure_modes)))
     specs.sort(key=lambda s: s.D_mm)
     for spec, label in zip(specs, _labels([s.D_mm for s in specs])):
         spec.label = label
@@ -277,29 +329,50 @@ def _sample_description(config) -> dict:
 
 def fit_specimens(specs, model):
     """The size-effect fit of sigma_max against D (``report.size_effect_model``) over the
-    complete specimens: an incomplete run's sigma_max is only a lower bound.
+    complete specimens of an accepted failure mode (:attr:`Specimen.fitted`): an incomplete
+    run's sigma_max is only a lower bound, and a disc that did not split from the centre did
+    not measure the tensile strength.
 
     Returns
     -------
     ctdem.report.sizeeffect.SizeEffectFit or None
-        None (with a warning) when the complete specimens have fewer than two diameters.
+        None (with a warning) when the fitted specimens have fewer than two diameters.
     """
-    used = [s for s in specs if s.complete]
+    used = [s for s in specs if s.fitted]
     if len(used) < len(specs):
         log.warning("size-effect fit: %s", _left_out_text(specs))
     if len({s.D_mm for s in used}) < 2:
-        log.warning("fewer than two diameters among the complete specimens: no size-effect fit")
+        log.warning("fewer than two diameters among the complete specimens%s: no size-effect "
+                    "fit", _mode_clause(specs))
         return None
     return fit_size_effect([s.D_mm for s in used], [s.metrics["sigma_max_MPa"] for s in used],
                            model=model)
 
 
+def _mode_clause(specs) -> str:
+    """`` of failure mode central_split`` when the failure mode left a specimen out, else empty."""
+    if all(s.mode_accepted for s in specs):
+        return ""
+    return f" of failure mode {' or '.join(specs[0].fit_modes)}"
+
+
 def _left_out_text(specs):
+    """How many specimens the fit leaves out, and why: incomplete, of another failure mode."""
+    of = f"of {len(specs)} specimen{'s' if len(specs) > 1 else ''}"
+    parts = []
     out = [s for s in specs if not s.complete]
-    names = ", ".join(f"{s.label} ({s.completeness['stop_reason']})" for s in out)
-    return (f"{len(out)} of {len(specs)} specimen{'s' if len(specs) > 1 else ''} left out as "
-            f"incomplete (the run ended before its stop criterion, so sigma_max is a lower "
-            f"bound): {names}")
+    if out:
+        names = ", ".join(f"{s.label} ({s.completeness['stop_reason']})" for s in out)
+        parts.append(f"{len(out)} {of} left out as incomplete (the run ended before its stop "
+                     f"criterion, so sigma_max is a lower bound): {names}")
+    off = [s for s in specs if not s.mode_accepted]
+    if off:
+        names = ", ".join(f"{s.label} ({s.failure_mode})" for s in off)
+        parts.append(f"{len(off)} {of} left out for their failure mode (the fit takes "
+                     f"{', '.join(specs[0].fit_modes)}, report.fit_failure_modes; a disc that "
+                     f"does not split from the centre does not measure the tensile strength): "
+                     f"{names}")
+    return "; ".join(parts)
 
 
 def fit_note(specs, fit) -> str:
@@ -311,12 +384,13 @@ def fit_note(specs, fit) -> str:
     fit : ctdem.report.sizeeffect.SizeEffectFit or None
         As :func:`fit_specimens` gave it.
     """
-    used = [s for s in specs if s.complete]
+    used = [s for s in specs if s.fitted]
     if fit is None:
         diameters = len({s.D_mm for s in used})
         head = (f"No size-effect fit: {diameters} diameter{'' if diameters == 1 else 's'} "
-                f"among the complete specimens, two are needed.")
+                f"among the complete specimens{_mode_clause(specs)}, two are needed.")
     else:
         head = (f"Size-effect fit over {fit.points} complete specimen"
-                f"{'' if fit.points == 1 else 's'} ({', '.join(s.label for s in used)}).")
+                f"{'' if fit.points == 1 else 's'}{_mode_clause(specs)} "
+                f"({', '.join(s.label for s in used)}).")
     return head if len(used) == len(specs) else f"{head} {_left_out_text(specs)}."

@@ -15,13 +15,14 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_pdf import PdfPages
 
+from ctdem.analysis import failure
 from ctdem.analysis.completeness import SERIES_FALL_FRACTION
 from ctdem.formats.hdf5 import atomic_path
 from ctdem.formats.speed_accuracy import pareto_metric
 from ctdem.report.canvas import add_caption
 
-__all__ = ["EXTRA_CAPTIONS", "METHODS", "PAGE", "write_pdf", "summary_page", "text_pages",
-           "input_lines", "image_page", "display_name"]
+__all__ = ["EXTRA_CAPTIONS", "FAILURE_METHOD", "METHODS", "PAGE", "write_pdf", "summary_page",
+           "text_pages", "input_lines", "image_page", "display_name"]
 
 
 matplotlib.use("Agg")
@@ -84,23 +85,33 @@ def _table_on(ax, frame: pd.DataFrame, transpose=False, fontsize=7.5, col_width=
 
 
 def summary_page(pdf, report, tables, title):
-    """The first page: the size-effect table (one column per specimen, an incomplete one
-    flagged ``*``), the fit over the complete specimens, the specimens left out, notes."""
+    """The first page: the size-effect table (one column per specimen, one the fit leaves out,
+    incomplete or of another failure mode, flagged ``*``), the fit over the others, the
+    specimens left out and why, notes."""
     fig = plt.figure(figsize=PAGE)
     fig.text(0.5, 0.965, title, ha="center", fontsize=15, weight="bold")
     fig.text(0.5, 0.945, f"ctdem size-effect report, {_dt.date.today().isoformat()}",
              ha="center", fontsize=9)
     table = tables["size_effect"].drop(columns=["D_mm", "stop_reason"])
-    table["specimen"] = [s.label if s.complete else f"{s.label} *" for s in report.specs]
+    table["specimen"] = [s.label if s.fitted else f"{s.label} *" for s in report.specs]
     n = len(table)
     ax = fig.add_axes([0.36, 0.45, 0.6, 0.47])
     _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6,
               col_width=[min(0.9 / n, 0.25)] * n)
+    footnotes = []
     if report.incomplete:
         flagged = "; ".join(f"{s.label}: {s.completeness['stop_reason']}"
                             for s in report.incomplete)
-        footnote = (f"* incomplete: the run ended before its stop criterion ({flagged}), so its "
-                    "sigma_max is a lower bound; left out of the fit.")
+        footnotes.append(f"* incomplete: the run ended before its stop criterion ({flagged}), "
+                         "so its sigma_max is a lower bound; left out of the fit.")
+    if report.off_mode:
+        flagged = "; ".join(f"{s.label}: {s.failure_mode}" for s in report.off_mode)
+        footnotes.append(f"* failure mode not in report.fit_failure_modes "
+                         f"({', '.join(report.options['fit_failure_modes'])}): {flagged}; the "
+                         "disc did not split from the centre, so it did not measure the tensile "
+                         "strength; left out of the fit.")
+    if footnotes:
+        footnote = " ".join(footnotes)
         fig.text(0.1, 0.435, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
     ax2 = fig.add_axes([0.1, 0.22, 0.85, 0.15])
     fig.text(0.1, 0.385, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
@@ -117,7 +128,8 @@ def summary_page(pdf, report, tables, title):
              "horizontal of the initial softening branch of sigma [MPa] against CMOD/D; FPZ width "
              "from the jump of the horizontal displacement at mid-height (bond band: the broken "
              "bonds' spread, a cross-check); energy shares as % of the external work W at the "
-             "peak; complete: the run passed its peak and ended by the stop criterion (see "
+             "peak; complete: the run passed its peak and ended by the stop criterion; failure "
+             "mode: central split, pole crushing or mixed, from where the bonds broke (see "
              "Methods). Tables: tables/*.csv; figures: figures/*.png.")
     fig.text(0.1, 0.06, textwrap.fill(notes, 105), fontsize=8, va="bottom")
     pdf.savefig(fig)
@@ -157,6 +169,24 @@ def input_lines(inputs: pd.DataFrame, input_tables) -> list[str]:
         frame = pd.read_csv(path)
         lines.extend("  " + ln for ln in frame.head(25).to_string(index=False).splitlines())
     return lines
+
+
+#: The Methods paragraph on the failure mode, with the constants of ctdem.analysis.failure.
+FAILURE_METHOD = textwrap.fill(
+    "Failure mode. A Brazilian test measures the tensile strength only when the disc splits "
+    "along the loaded diameter from the centre. Positions are the bonds' midpoints (initial "
+    "centres), R = D/2. Of the bonds broken up to the peak, the central share lies in the band "
+    f"|x| < {failure.CENTRAL_BAND_HALF_WIDTH:g} R, |y| < {failure.CENTRAL_BAND_HALF_HEIGHT:g} R, "
+    f"the loader share in the zones |y| > {failure.LOADER_ZONE_FROM:g} R. The final crack runs "
+    f"from pole to pole when each of {failure.CRACK_BINS} equal bins of y over "
+    f"|y| <= {failure.CRACK_HALF_SPAN:g} R holds a bond broken by the end within "
+    f"|x| < {failure.CRACK_STRIP_HALF_WIDTH:g} R. central_split: a crack from pole to pole and a "
+    f"loader share below {failure.LOADER_AREA_SHARE:.3f} (the zones' share of the disc's area: "
+    "no more damage there than a uniform spread would put); pole_crushing: a loader share of "
+    f"at least {failure.POLE_CRUSHING_SHARE:g} and no crack from pole to pole; mixed: otherwise. "
+    "A run whose mode is not in report.fit_failure_modes (default central_split) is marked in "
+    "every table (failure_mode; * on the first page) and figure (\"(<mode>)\" in legends and "
+    "titles) and left out of the size-effect fit.", 94)
 
 
 METHODS = f"""\
@@ -201,9 +231,11 @@ complete when P fell below {SERIES_FALL_FRACTION:g} P_max after the peak (comple
 series). Incomplete runs are flagged in every table (complete = no; * on the first page) and
 figure ("(incomplete: <reason>)" in legends and titles) and left out of the size-effect fit.
 
+{FAILURE_METHOD}
+
 Size effect. sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r by nonlinear least squares over the
-complete runs; the residual term sigma_r (the large-size asymptote) from 4 diameters on
-(report.size_effect_model); no fit below two diameters.
+complete runs of an accepted failure mode; the residual term sigma_r (the large-size
+asymptote) from 4 diameters on (report.size_effect_model); no fit below two diameters.
 """
 
 

@@ -60,9 +60,10 @@ def report_tables(report) -> dict:
 
 
 def _run_end(spec) -> dict:
-    """The ``complete`` and ``stop_reason`` columns of a specimen's row."""
+    """The ``complete``, ``stop_reason`` and ``failure_mode`` columns of a specimen's row."""
     verdict = spec.completeness
-    return {"complete": verdict["complete"], "stop_reason": verdict["stop_reason"]}
+    return {"complete": verdict["complete"], "stop_reason": verdict["stop_reason"],
+            "failure_mode": spec.failure_mode}
 
 
 def size_effect_table(specs) -> pd.DataFrame:
@@ -98,11 +99,11 @@ def size_effect_table(specs) -> pd.DataFrame:
 
 def fit_table(fit, specs) -> pd.DataFrame:
     """The size-effect fit parameters with their standard errors, and the specimens fitted
-    (the complete ones, :func:`ctdem.report.inputs.fit_specimens`)."""
+    (the complete ones of an accepted failure mode, :func:`ctdem.report.inputs.fit_specimens`)."""
     if fit is None:
         return pd.DataFrame(columns=["parameter", "value", "std_error", "unit", "model",
                                      "points", "rms_MPa", "specimens"])
-    used = " ".join(s.label for s in specs if s.complete)
+    used = " ".join(s.label for s in specs if s.fitted)
     return pd.DataFrame([{**row, "specimens": used} for row in fit.rows()])
 
 
@@ -112,7 +113,7 @@ def energy_table(specs) -> pd.DataFrame:
     for s in specs:
         m = s.metrics
         row = {"specimen": s.label, "D_mm": m["D_mm"], "complete": s.complete,
-               "W_peak_J": _get(m, "energy_W_peak_J"),
+               "failure_mode": s.failure_mode, "W_peak_J": _get(m, "energy_W_peak_J"),
                "W_end_J": _get(m, "energy_W_end_J")}
         for when in ("peak", "end"):
             for key, value in (m.get(f"energy_shares_{when}") or {}).items():
@@ -128,11 +129,17 @@ def energy_table(specs) -> pd.DataFrame:
 
 
 def contacts_table(specs) -> pd.DataFrame:
-    """Broken bonds by kind and mode, forces at the peak and the end, crack displacements."""
+    """Broken bonds by kind and mode, where they broke (the failure mode's shares and crack),
+    forces at the peak and the end, crack displacements."""
     rows = []
     for s in specs:
         m = s.metrics
-        row = {"specimen": s.label, "D_mm": m["D_mm"], "complete": s.complete}
+        f = m.get("failure") or {}
+        row = {"specimen": s.label, "D_mm": m["D_mm"], "complete": s.complete,
+               "failure_mode": s.failure_mode,
+               "central_share_peak_percent": _pct(_get(f, "central_share_peak")),
+               "loader_share_peak_percent": _pct(_get(f, "loader_share_peak")),
+               "crack_pole_to_pole": f.get("crack_pole_to_pole")}
         row.update({f"broken_{k}": v for k, v in (m.get("broken_bonds_by") or {}).items()})
         for when in ("peak", "end"):
             f = m.get(f"forces_{when}") or {}
@@ -202,7 +209,8 @@ def inputs_table(sample: dict | None, config: dict, specs) -> pd.DataFrame:
         rows.append(("runs", s.label, f"D = {m['D_mm']:g} mm, {m.get('particles')} particles, "
                      f"L = {_get(m, 'thickness_mm'):g} mm, control {m.get('control') or 'n/a'}, "
                      f"dt = {_get(m, 'dt_s'):.3g} s, ended by "
-                     f"{s.completeness['stop_reason']}{'' if s.complete else ' (incomplete)'}"))
+                     f"{s.completeness['stop_reason']}{'' if s.complete else ' (incomplete)'}, "
+                     f"failure mode {s.failure_mode}"))
     for k, v in versions().items():
         rows.append(("versions", k, v))
     return pd.DataFrame(rows, columns=["section", "key", "value"])
