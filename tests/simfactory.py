@@ -250,3 +250,38 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
             "broken": broken_by, "band_fractions": BAND_FRACTIONS, "particles": n,
             "jump_end_mm": opening[-1] * 1e3, "bonds": nb, "states": states,
             "bond_mid_m": (mx, my), "break_class": break_class}
+
+
+# Bond maps for make_sim(breaks=...): 0 intact, 1 broken up to the peak, 2 after it.
+
+#: Half-width of the constructed crack line, in R: inside the central band and the crack strip.
+LINE = 0.1
+
+
+def on_line(mx, my, R):
+    """The bonds of a crack line along the loaded diameter, |x| < LINE R."""
+    return np.abs(mx) < LINE * R
+
+
+def central_line(mx, my, R):
+    """A crack along the loaded diameter: its middle (|y| < 0.5 R) breaks up to the peak, the
+    rest to the poles after it."""
+    line = on_line(mx, my, R)
+    return np.where(line & (np.abs(my) < 0.5 * R), 1, np.where(line, 2, 0))
+
+
+def under_loaders(mx, my, R):
+    """The bonds under the loaders: |y| > 0.7 R, |x| < 0.3 R (inside the loader zones)."""
+    return (np.abs(my) > 0.7 * R) & (np.abs(mx) < 0.3 * R)
+
+
+def loader_clusters(mx, my, R):
+    """Breaks clustered under the loaders (|y| > 0.7 R) up to the peak, more beside them
+    (|y| > 0.65 R) after it; none in the middle."""
+    under = under_loaders(mx, my, R)
+    return np.where(under, 1, np.where(np.abs(my) > 0.65 * R, 2, 0))
+
+
+def both(mx, my, R):
+    """The loader clusters and the middle of the line up to the peak, the line's ends after."""
+    return np.where(under_loaders(mx, my, R), 1, central_line(mx, my, R))

@@ -14,40 +14,10 @@ import pytest
 import ctdem.analysis
 from ctdem.analysis import failure
 from ctdem.analysis.metrics import analyze
-from ctdem.config import defaults
+from ctdem.config import defaults, load_schema
 from ctdem.formats.metrics import load_metrics
 from ctdem.formats.sim import load_sim
-from simfactory import make_sim
-
-#: Half-width of the constructed crack line, in R: inside the central band and the crack strip.
-LINE = 0.1
-
-
-def _line(mx, my, R):
-    return np.abs(mx) < LINE * R
-
-
-def central_line(mx, my, R):
-    """A crack along the loaded diameter: its middle (|y| < 0.5 R) breaks up to the peak, the
-    rest to the poles after it."""
-    line = _line(mx, my, R)
-    return np.where(line & (np.abs(my) < 0.5 * R), 1, np.where(line, 2, 0))
-
-
-def _under_loaders(mx, my, R):
-    return (np.abs(my) > 0.7 * R) & (np.abs(mx) < 0.3 * R)
-
-
-def loader_clusters(mx, my, R):
-    """Breaks clustered under the loaders (|y| > 0.7 R) up to the peak, more beside them
-    (|y| > 0.65 R) after it; none in the middle."""
-    under = _under_loaders(mx, my, R)
-    return np.where(under, 1, np.where(np.abs(my) > 0.65 * R, 2, 0))
-
-
-def both(mx, my, R):
-    """The loader clusters and the middle of the line up to the peak, the line's ends after."""
-    return np.where(_under_loaders(mx, my, R), 1, central_line(mx, my, R))
+from simfactory import both, central_line, loader_clusters, make_sim, on_line, under_loaders
 
 
 def issue_shares(mx, my, R):
@@ -55,7 +25,7 @@ def issue_shares(mx, my, R):
     elsewhere) up to the peak, then a full crack along the diameter."""
     cls = central_line(mx, my, R)
     centre = np.flatnonzero(cls == 1)
-    loader = np.flatnonzero(_under_loaders(mx, my, R))
+    loader = np.flatnonzero(under_loaders(mx, my, R))
     elsewhere = np.flatnonzero((np.abs(my) < 0.5 * R) & (np.abs(mx) > 0.4 * R)
                                & (np.abs(mx) < 0.8 * R))
     cls[loader[:round(centre.size * 45 / 33)]] = 1
@@ -72,7 +42,7 @@ def gapped_line(mx, my, R):
 
 def late_line(mx, my, R):
     """Nothing broken up to the peak; the whole line after it."""
-    return np.where(_line(mx, my, R), 2, 0)
+    return np.where(on_line(mx, my, R), 2, 0)
 
 
 def _run(tmp_path, breaks):
@@ -112,8 +82,8 @@ def test_loader_damage_beside_a_full_crack_is_mixed_with_the_shares_the_map_impl
                                                                                     breaks):
     m, known = _run(tmp_path, breaks)
     f = m["failure"]
-    total, in_loaders = _counts(known, _under_loaders)
-    _, in_centre = _counts(known, lambda mx, my, R: _line(mx, my, R) & (np.abs(my) < 0.5 * R))
+    total, in_loaders = _counts(known, under_loaders)
+    _, in_centre = _counts(known, lambda mx, my, R: on_line(mx, my, R) & (np.abs(my) < 0.5 * R))
     assert f["broken_peak"] == total
     assert f["loader_share_peak"] == in_loaders / total
     assert f["central_share_peak"] == in_centre / total
@@ -172,3 +142,9 @@ def test_crack_bins_count_only_the_central_strip_within_the_span():
     x = [0.0, 0.3, 0.0, 0.0, 0.1]  # in, outside the strip, above the span, in, in
     y = [-0.75, 0.0, 0.85, 0.05, 0.79]
     assert failure.crack_bins_broken(x, y, R).tolist() == [1, 0, 0, 0, 1, 0, 0, 1]
+
+
+def test_the_report_accepts_exactly_the_modes_the_classifier_gives():
+    schema = load_schema()["properties"]["report"]["properties"]["fit_failure_modes"]
+    assert schema["items"]["enum"] == [*failure.MODES, failure.UNCLASSIFIED]
+    assert schema["default"] == ["central_split"]
