@@ -116,8 +116,8 @@ def summary_page(pdf, report, tables, title):
     ax2 = fig.add_axes([0.1, 0.22, 0.85, 0.15])
     fig.text(0.1, 0.385, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
              fontsize=10, weight="bold")
-    fig.text(0.1, 0.372, "least squares over the complete specimens; standard errors from the "
-             "covariance (n/a: exactly determined or fixed)", fontsize=8)
+    fig.text(0.1, 0.372, "least squares over the complete specimens of an accepted failure mode; "
+             "standard errors from the covariance (n/a: exactly determined or fixed)", fontsize=8)
     if report.fit is None:
         ax2.axis("off")
         ax2.text(0, 0.8, textwrap.fill(report.fit_note, 100), fontsize=9, va="top")
