@@ -85,7 +85,7 @@ def test_tables_hold_the_metrics_and_the_fit(report):
         assert row.alpha_deg == pytest.approx(m["alpha_deg"])
         assert row.fpz_width_mm == pytest.approx(m["fpz_width_mm"])
     fit = pd.read_csv(out / "tables" / "size_effect_fit.csv")
-    assert list(fit["parameter"]) == ["B f_t", "D0", "sigma_r"]
+    assert list(fit["parameter"]) == ["B f_t", "D0", "sigma_r", "fall D 50-100 mm"]
     s = table["sigma_max_MPa"].to_numpy()
     b, d0 = fit["value"][0], fit["value"][1]
     assert b / np.sqrt(1 + 50.0 / d0) == pytest.approx(s[0], rel=1e-6)  # 2 points: exact

@@ -20,6 +20,7 @@ import numpy as np
 from ctdem.analysis.energy import internal_total
 from ctdem.report import maps
 from ctdem.report.canvas import add_caption, colours, new_figure
+from ctdem.report.statistics import CONFIDENCE, group_by, summarize
 
 __all__ = ["FIGURES", "make_figures", "fig_sigma_vd", "fig_p_cmod", "fig_energy",
            "fig_energy_split", "fig_broken_bonds", "fig_coordination", "fig_crack_displacements",
@@ -290,17 +291,33 @@ def fig_crack_displacements(report):
     return [("fig13_crack_displacements", fig, caption)]
 
 
+def _means_with_intervals(ax, D, values, marker, label):
+    """The per-diameter mean of ``values`` and its Student t 95 % interval (error bars; a
+    diameter with one finite value gets its mean without a bar)."""
+    groups = group_by(D, values)
+    summaries = [summarize(v) for v in groups.values()]
+    centre = np.array([s.mean for s in summaries])
+    low = np.array([s.mean - s.ci_low if s.n >= 2 else 0.0 for s in summaries])
+    high = np.array([s.ci_high - s.mean if s.n >= 2 else 0.0 for s in summaries])
+    ax.errorbar(list(groups), centre, yerr=[low, high], fmt=marker, color="C0", ms=7,
+                capsize=4, zorder=3, label=label)
+
+
 def fig_size_effect(report):
-    """Fig. 15: strength and brittleness angle against D (log axis) with the fit."""
+    """Fig. 15: strength and brittleness angle against D (log axis): every replicate, the
+    per-diameter mean with its 95 % interval, the fit with its bootstrap band."""
     specs, fit, experiments = report.specs, report.fit, report.experiments
-    fig = new_figure(width=11.0, height=5.0, caption_lines=4)
+    fig = new_figure(width=11.0, height=5.0, caption_lines=5)
     ax_s, ax_a = fig.subplots(1, 2)
     D = np.array([s.D_mm for s in specs])
     sig = np.array([s.metrics["sigma_max_MPa"] for s in specs], dtype=float)
     alpha = np.array([np.nan if s.metrics.get("alpha_deg") is None else s.metrics["alpha_deg"]
                       for s in specs], dtype=float)
     done = np.array([s.complete for s in specs], dtype=bool)
-    ax_s.plot(D[done], sig[done], "ko", label="DEM")
+    ax_s.plot(D[done], sig[done], "k.", ms=5, label="DEM, every replicate")
+    if done.any():
+        _means_with_intervals(ax_s, D[done], sig[done], "D",
+                              f"mean per diameter, {100 * CONFIDENCE:g} % CI (Student t)")
     if not done.all():
         ax_s.plot(D[~done], sig[~done], "o", mfc="none", mec="C3",
                   label=incomplete_label(specs))
@@ -312,8 +329,10 @@ def fig_size_effect(report):
                          rf"$D_0$={p['D0']:.0f} mm, $\sigma_r$={p['sigma_r']:.2f} MPa"))
         band = fit.band(grid)
         if band is not None:
+            what = (f"{100 * CONFIDENCE:g} % bootstrap band" if fit.boot is not None
+                    else "+/- 1 std. (parameter covariance)")
             ax_s.fill_between(grid, band[0], band[1], color="0.8", alpha=0.6,
-                              label="fit +/- 1 std. (parameter covariance)")
+                              label=f"fit, {what}")
         if p["sigma_r"] > 0:
             ax_s.axhline(p["sigma_r"], color="0.5", ls=":", lw=1, label="asymptote")
     if experiments is not None and len(experiments):
@@ -324,11 +343,14 @@ def fig_size_effect(report):
     ax_s.grid(alpha=0.3, which="both")
     ax_s.legend(fontsize=7)
     ax_s.set_title("(a) strength", fontsize=10)
-    ax_a.plot(D[done], alpha[done], "ks", label="DEM")
+    ax_a.plot(D[done], alpha[done], "k.", ms=5, label="DEM, every replicate")
+    if np.isfinite(alpha[done]).any():
+        _means_with_intervals(ax_a, D[done], alpha[done], "s",
+                              f"mean, {100 * CONFIDENCE:g} % CI")
     if not done.all():
         ax_a.plot(D[~done], alpha[~done], "s", mfc="none", mec="C3",
                   label=incomplete_label(specs))
-        ax_a.legend(fontsize=7)
+    ax_a.legend(fontsize=7)
     ax_a.set_xscale("log")
     ax_a.set_xlabel("specimen diameter D [mm] (log)")
     unit = (specs[0].metrics.get("alpha") or {}).get("unit_cmod_over_D", "permille")
@@ -342,9 +364,13 @@ def fig_size_effect(report):
     fig.suptitle("Size effect (paper Fig. 15)")
     a = specs[0].metrics.get("alpha") or {}
     fit_text = "no fit" if fit is None else (
-        f"{fit.model} fit, rms misfit {fit.rms:.3f} MPa")
-    caption = ("(a) Nominal strength sigma_max against D with Bazant's size-effect law "
-               f"sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r ({fit_text}); "
+        f"{fit.model} fit, {fit.weighting}, rms misfit {fit.rms:.3f} MPa")
+    band_text = "" if fit is None else (
+        f" and its band (grey): {fit.boot_note}" if fit.boot is not None
+        else f" ({fit.boot_note}; grey: +/- 1 std. from the parameter covariance, if any)")
+    caption = ("(a) Nominal strength sigma_max against D: every replicate (dots), the mean "
+               "of each diameter with its 95 % Student t interval, and Bazant's size-effect law "
+               f"sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r ({fit_text}){band_text}; "
                "(b) inclination alpha of the initial softening branch of sigma [MPa] against "
                f"CMOD/D [{unit}] to the horizontal (least-squares line between "
                f"{a.get('upper', 0.9)} and {a.get('lower', 0.6)} sigma_max after the peak; "

@@ -22,7 +22,7 @@ from ctdem.errors import InputError
 from ctdem.formats.metrics import load_metrics
 from ctdem.formats.sim import load_sim
 from ctdem.formats.speed_accuracy import pareto_figures
-from ctdem.report.sizeeffect import fit_size_effect
+from ctdem.report.sizeeffect import fit_replicates
 
 __all__ = ["Specimen", "ReportData", "load_inputs", "load_specimens", "read_experiments",
            "read_table", "check_files", "fit_specimens", "fit_note"]
@@ -290,8 +290,8 @@ def fit_specimens(specs, model):
     if len({s.D_mm for s in used}) < 2:
         log.warning("fewer than two diameters among the complete specimens: no size-effect fit")
         return None
-    return fit_size_effect([s.D_mm for s in used], [s.metrics["sigma_max_MPa"] for s in used],
-                           model=model)
+    return fit_replicates([s.D_mm for s in used], [s.metrics["sigma_max_MPa"] for s in used],
+                          model=model)
 
 
 def _left_out_text(specs):

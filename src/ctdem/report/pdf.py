@@ -19,9 +19,10 @@ from ctdem.analysis.completeness import SERIES_FALL_FRACTION
 from ctdem.formats.hdf5 import atomic_path
 from ctdem.formats.speed_accuracy import pareto_metric
 from ctdem.report.canvas import add_caption
+from ctdem.report.sizeeffect import size_effect_sentence
 
 __all__ = ["EXTRA_CAPTIONS", "METHODS", "PAGE", "write_pdf", "summary_page", "text_pages",
-           "input_lines", "image_page", "display_name"]
+           "input_lines", "image_page", "display_name", "statistics_display", "replicates_page"]
 
 
 matplotlib.use("Agg")
@@ -83,43 +84,103 @@ def _table_on(ax, frame: pd.DataFrame, transpose=False, fontsize=7.5, col_width=
     table.scale(1.0, 1.25)
 
 
+def statistics_display(table: pd.DataFrame) -> pd.DataFrame:
+    """The size-effect statistics table (:func:`ctdem.report.tables.
+    size_effect_statistics_table`) as the first page shows it: per quantity the rows n,
+    mean, sd, se and the 95 % CI as ``low to high``; ``n = 1: no scatter`` where a
+    diameter has one replicate."""
+    diameters = [c for c in table.columns if c not in ("quantity", "statistic")]
+    header = {c: f"D = {c[1:-3]} mm" for c in diameters}
+    rows = []
+    for quantity, group in table.groupby("quantity", sort=False):
+        by = group.set_index("statistic")
+        if quantity == "specimens":
+            rows.append({"": "specimens (fitted)", **{header[c]: _fmt(by.loc["n", c])
+                                                      for c in diameters}})
+            continue
+        name = display_name(quantity)
+        for k, statistic in enumerate(("n", "mean", "sd", "se", "ci95")):
+            row = {"": f"{name} {statistic}" if k == 0 else f"{statistic}"}
+            for c in diameters:
+                n = by.loc["n", c]
+                if statistic == "ci95":
+                    cell = (f"{_fmt(by.loc['ci95_low', c])} to {_fmt(by.loc['ci95_high', c])}"
+                            if n >= 2 else "n/a")
+                elif statistic == "sd" and n == 1:
+                    cell = "n = 1: no scatter"
+                else:
+                    cell = _fmt(by.loc[statistic, c])
+                row[header[c]] = cell
+            rows.append(row)
+    return pd.DataFrame(rows).rename(columns={"": "statistic"})
+
+
 def summary_page(pdf, report, tables, title):
-    """The first page: the size-effect table (one column per specimen, an incomplete one
-    flagged ``*``), the fit over the complete specimens, the specimens left out, notes."""
+    """The first page: the sentence on the size effect, the size-effect table (the
+    statistics of the fitted replicates, one column per diameter), the fit with its
+    bootstrap intervals, the specimens left out (flagged ``*``), notes."""
     fig = plt.figure(figsize=PAGE)
     fig.text(0.5, 0.965, title, ha="center", fontsize=15, weight="bold")
     fig.text(0.5, 0.945, f"ctdem size-effect report, {_dt.date.today().isoformat()}",
              ha="center", fontsize=9)
-    table = tables["size_effect"].drop(columns=["D_mm", "stop_reason"])
-    table["specimen"] = [s.label if s.complete else f"{s.label} *" for s in report.specs]
-    n = len(table)
-    ax = fig.add_axes([0.36, 0.45, 0.6, 0.47])
-    _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6,
-              col_width=[min(0.9 / n, 0.25)] * n)
+    sentence = size_effect_sentence(report.fit, report.fit_note)
+    fig.text(0.5, 0.925, textwrap.fill(sentence, 95), ha="center",
+             va="top", fontsize=10.5, weight="bold")
+    display = statistics_display(tables["size_effect_statistics"])
+    n = display.shape[1] - 1
+    ax = fig.add_axes([0.08, 0.43, 0.88, 0.45])
+    ax.axis("off")
+    cells = ax.table(cellText=display.iloc[:, 1:].values.tolist(),
+                     rowLabels=list(display["statistic"]), colLabels=list(display.columns[1:]),
+                     loc="upper right", cellLoc="center",
+                     colWidths=[min(0.62 / max(n, 1), 0.2)] * n)
+    cells.auto_set_font_size(False)
+    cells.set_fontsize(6.5)
+    fig.text(0.1, 0.885, "Size effect: statistics of the replicates per diameter "
+             "(mean, sd with n - 1, se = sd/sqrt(n), Student t 95 % CI)", fontsize=9,
+             weight="bold")
     if report.incomplete:
-        flagged = "; ".join(f"{s.label}: {s.completeness['stop_reason']}"
+        flagged = "; ".join(f"{s.label} *: {s.completeness['stop_reason']}"
                             for s in report.incomplete)
         footnote = (f"* incomplete: the run ended before its stop criterion ({flagged}), so its "
-                    "sigma_max is a lower bound; left out of the fit.")
-        fig.text(0.1, 0.435, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
-    ax2 = fig.add_axes([0.1, 0.22, 0.85, 0.15])
+                    "sigma_max is a lower bound; left out of the statistics and the fit.")
+        fig.text(0.1, 0.425, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
+    ax2 = fig.add_axes([0.06, 0.2, 0.9, 0.15])
     fig.text(0.1, 0.385, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
              fontsize=10, weight="bold")
-    fig.text(0.1, 0.372, "least squares over the complete specimens; standard errors from the "
-             "covariance (n/a: exactly determined or fixed)", fontsize=8)
     if report.fit is None:
         ax2.axis("off")
         ax2.text(0, 0.8, textwrap.fill(report.fit_note, 100), fontsize=9, va="top")
     else:
-        _table_on(ax2, tables["size_effect_fit"].drop(columns=["specimens"]), fontsize=8)
-        fig.text(0.1, 0.275, textwrap.fill(report.fit_note, 120), fontsize=8, va="top")
+        fig.text(0.1, 0.372, textwrap.fill(
+            f"Weighted least squares over the fitted replicates ({report.fit.weighting}); "
+            f"standard errors from the covariance (n/a: exactly determined, fixed or D0 = inf); "
+            f"CI: {report.fit.boot_note}.", 125), fontsize=7, va="top")
+        _table_on(ax2, tables["size_effect_fit"].drop(
+            columns=["specimens", "weighting", "bootstrap", "model"]), fontsize=7)
+        fig.text(0.1, 0.215, textwrap.fill(report.fit_note, 120), fontsize=8, va="top")
     notes = ("sigma_max = 2 P_max / (pi D L); v/D and CMOD at the peak; alpha: angle to the "
              "horizontal of the initial softening branch of sigma [MPa] against CMOD/D; FPZ width "
-             "from the jump of the horizontal displacement at mid-height (bond band: the broken "
-             "bonds' spread, a cross-check); energy shares as % of the external work W at the "
-             "peak; complete: the run passed its peak and ended by the stop criterion (see "
-             "Methods). Tables: tables/*.csv; figures: figures/*.png.")
+             "from the jump of the horizontal displacement at mid-height; energy shares as % of "
+             "the external work W at the peak; n counts the replicates with a value; complete: "
+             "the run passed its peak and ended by the stop criterion (see Methods). Every "
+             "replicate: the next page. Tables: tables/*.csv; figures: figures/*.png.")
     fig.text(0.1, 0.06, textwrap.fill(notes, 105), fontsize=8, va="bottom")
+    pdf.savefig(fig)
+    plt.close(fig)
+
+
+def replicates_page(pdf, report, tables):
+    """Every specimen's row of the size-effect table, one column each (an incomplete one
+    flagged ``*``)."""
+    fig = plt.figure(figsize=PAGE)
+    fig.text(0.06, 0.965, "Size effect: every replicate", fontsize=13, weight="bold", va="top")
+    table = tables["size_effect"].drop(columns=["D_mm", "stop_reason"])
+    table["specimen"] = [s.label if s.complete else f"{s.label} *" for s in report.specs]
+    n = len(table)
+    ax = fig.add_axes([0.3, 0.1, 0.66, 0.82])
+    _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6 if n <= 8 else 5,
+              col_width=[min(0.95 / n, 0.25)] * n)
     pdf.savefig(fig)
     plt.close(fig)
 
@@ -201,9 +262,18 @@ complete when P fell below {SERIES_FALL_FRACTION:g} P_max after the peak (comple
 series). Incomplete runs are flagged in every table (complete = no; * on the first page) and
 figure ("(incomplete: <reason>)" in legends and titles) and left out of the size-effect fit.
 
-Size effect. sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r by nonlinear least squares over the
-complete runs; the residual term sigma_r (the large-size asymptote) from 4 diameters on
-(report.size_effect_model); no fit below two diameters.
+Size effect. Per diameter, over the replicates the fit uses: n (the replicates with a value),
+mean, sd (n - 1 in the denominator), se = sd / sqrt(n) and the 95 % CI of the mean, Student t
+with n - 1 degrees of freedom; n = 1 gives the mean only. sigma_N = B f_t / sqrt(1 + D/D0)
++ sigma_r by weighted least squares over every replicate (weights 1/sd_D^2, sd_D the scatter
+of its diameter; the pooled sd of all diameters where a diameter has one replicate or sd 0),
+searched over 1/D0 >= 0 (1/D0 = 0: a constant strength, no size effect); the residual term
+sigma_r (the large-size asymptote) from 4 diameters on (report.size_effect_model); no fit
+below two diameters. 95 % CIs of the parameters and of the fall of the law from the smallest
+to the largest D: percentile bootstrap, the replicates of each diameter resampled with
+replacement and refitted (weights kept, fixed seed). The size effect is resolved when the
+fall's CI excludes 0. With few replicates per diameter the percentile bootstrap interval is
+narrower than a t interval (it uses no t quantile): read it as a lower bound of the spread.
 """
 
 
@@ -250,6 +320,7 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
     with atomic_path(pdf_path) as tmp_pdf:
         with PdfPages(tmp_pdf) as pdf:
             summary_page(pdf, report, tables, title)
+            replicates_page(pdf, report, tables)
             text_pages(pdf, "Inputs", input_lines(tables["inputs"], report.input_tables))
             text_pages(pdf, "Methods", METHODS.splitlines())
             text_pages(pdf, "Speed and accuracy of the runs",

@@ -45,7 +45,8 @@ from ctdem.report.statistics import (
 )
 
 __all__ = ["BOOTSTRAP_RESAMPLES", "BOOTSTRAP_SEED", "SizeEffectFit", "bazant", "fall_percent",
-           "fit_size_effect", "fit_replicates"]
+           "fit_size_effect", "fit_replicates",
+           "size_effect_sentence"]
 
 #: Bootstrap resamples of the replicate fit: 1000 or more for a 95 % percentile interval
 #: (Efron & Tibshirani 1993, sect. 13.3); 2000 take about a second (the fit is small).
@@ -398,3 +399,32 @@ def fit_replicates(D_mm, sigma_MPa, model="auto", resamples=BOOTSTRAP_RESAMPLES,
     if not len(fit.boot):
         fit.boot = None
     return fit
+
+
+def size_effect_sentence(fit, why_no_fit="") -> str:
+    """The report's one sentence on the size effect.
+
+    ``sigma_max falls by X % (95 % CI a to b %) from D = ... to D = ... mm`` (the fall of
+    the fitted law, its bootstrap interval), or that the data do not resolve a size effect:
+    the interval contains 0, there is no interval, or no fit (``why_no_fit`` says why).
+
+    Parameters
+    ----------
+    fit : SizeEffectFit or None
+    why_no_fit : str
+        The reason when ``fit`` is None.
+    """
+    if fit is None:
+        return f"The data do not resolve a size effect: no size-effect fit ({why_no_fit})."
+    D_small, D_large = fit.D_range
+    span = f"from D = {D_small:g} to D = {D_large:g} mm"
+    low, high = fit.intervals()["fall"]
+    level = f"{100 * CONFIDENCE:g} %"
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return (f"The data do not resolve a size effect: the fitted sigma_max falls by "
+                f"{fit.fall:.1f} % {span}, without a confidence interval ({fit.boot_note}).")
+    if low <= 0.0:
+        return (f"The data do not resolve a size effect: the fitted sigma_max falls by "
+                f"{fit.fall:.1f} % {span}, but its {level} CI ({low:.1f} to {high:.1f} %) "
+                "contains 0.")
+    return f"sigma_max falls by {fit.fall:.1f} % ({level} CI {low:.1f} to {high:.1f} %) {span}."

@@ -14,9 +14,18 @@ from importlib import metadata
 import pandas as pd
 
 from ctdem.analysis.strength import nominal_stress
+from ctdem.report.statistics import summarize
 
-__all__ = ["report_tables", "size_effect_table", "fit_table", "energy_table", "contacts_table",
+__all__ = ["report_tables", "size_effect_table", "size_effect_statistics_table", "fitted_specimens",
+           "STATISTICS_QUANTITIES", "STATISTICS", "fit_table", "energy_table", "contacts_table",
            "numerics_table", "inputs_table", "curves_table", "versions"]
+
+#: Columns of :func:`size_effect_table` summarised per diameter, in the order of the rows.
+STATISTICS_QUANTITIES = ("sigma_max_MPa", "v_over_D_peak_percent", "alpha_deg", "fpz_width_mm",
+                         "elastic_share_peak_percent", "damping_share_peak_percent",
+                         "removed_share_peak_percent")
+#: Statistics of each quantity (:class:`ctdem.report.statistics.Summary`), in row order.
+STATISTICS = ("n", "mean", "sd", "se", "ci95_low", "ci95_high")
 
 
 def _get(metrics, *keys, default=math.nan):
@@ -42,12 +51,13 @@ def report_tables(report) -> dict:
     Returns
     -------
     dict of str to pandas.DataFrame
-        ``size_effect``, ``size_effect_fit``, ``energy``, ``contacts``, ``numerics``,
-        ``inputs``, ``speed_accuracy`` (when the report has that table), then
-        ``curves_<label>`` per specimen.
+        ``size_effect_statistics``, ``size_effect``, ``size_effect_fit``, ``energy``,
+        ``contacts``, ``numerics``, ``inputs``, ``speed_accuracy`` (when the report has
+        that table), then ``curves_<label>`` per specimen.
     """
     specs = report.specs
-    tables = {"size_effect": size_effect_table(specs),
+    tables = {"size_effect_statistics": size_effect_statistics_table(specs),
+              "size_effect": size_effect_table(specs),
               "size_effect_fit": fit_table(report.fit, specs),
               "energy": energy_table(specs), "contacts": contacts_table(specs),
               "numerics": numerics_table(specs),
@@ -96,14 +106,45 @@ def size_effect_table(specs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def fitted_specimens(specs) -> list:
+    """The specimens the size-effect fit and the per-diameter statistics use: those
+    :func:`ctdem.report.inputs.fit_specimens` fits (the complete ones)."""
+    return [s for s in specs if s.complete]
+
+
+def size_effect_statistics_table(specs) -> pd.DataFrame:
+    """The size-effect table: per diameter (one column ``D<D>_mm`` each), the statistics
+    :data:`STATISTICS` of each of :data:`STATISTICS_QUANTITIES` over the replicates the fit
+    uses (:func:`fitted_specimens`), NaN values skipped (``n`` counts the finite ones);
+    ``n = 1`` gives the mean only.  The first row, ``specimens``, counts the replicates."""
+    used = fitted_specimens(specs)
+    per_specimen = size_effect_table(used) if used else pd.DataFrame(columns=["D_mm"])
+    diameters = sorted({float(s.D_mm) for s in specs})
+    columns = {D: f"D{D:g}_mm" for D in diameters}
+    rows = [{"quantity": "specimens", "statistic": "n",
+             **{columns[D]: int((per_specimen["D_mm"] == D).sum()) for D in diameters}}]
+    for quantity in STATISTICS_QUANTITIES:
+        summaries = {D: summarize(pd.to_numeric(per_specimen.loc[per_specimen["D_mm"] == D,
+                                                                 quantity], errors="coerce"))
+                     if quantity in per_specimen else summarize([]) for D in diameters}
+        for statistic in STATISTICS:
+            key = {"ci95_low": "ci_low", "ci95_high": "ci_high"}.get(statistic, statistic)
+            rows.append({"quantity": quantity, "statistic": statistic,
+                         **{columns[D]: getattr(summaries[D], key) for D in diameters}})
+    return pd.DataFrame(rows)
+
+
 def fit_table(fit, specs) -> pd.DataFrame:
-    """The size-effect fit parameters with their standard errors, and the specimens fitted
-    (the complete ones, :func:`ctdem.report.inputs.fit_specimens`)."""
+    """The size-effect fit parameters with their standard errors and bootstrap 95 %
+    intervals, the fall of the law over the diameters, the weighting and the bootstrap in
+    words, and the specimens fitted (:func:`fitted_specimens`)."""
     if fit is None:
-        return pd.DataFrame(columns=["parameter", "value", "std_error", "unit", "model",
-                                     "points", "rms_MPa", "specimens"])
-    used = " ".join(s.label for s in specs if s.complete)
-    return pd.DataFrame([{**row, "specimens": used} for row in fit.rows()])
+        return pd.DataFrame(columns=["parameter", "value", "std_error", "ci95_low", "ci95_high",
+                                     "unit", "model", "points", "rms_MPa", "weighting",
+                                     "bootstrap", "specimens"])
+    used = " ".join(s.label for s in fitted_specimens(specs))
+    return pd.DataFrame([{**row, "weighting": fit.weighting, "bootstrap": fit.boot_note,
+                          "specimens": used} for row in fit.rows()])
 
 
 def energy_table(specs) -> pd.DataFrame:
