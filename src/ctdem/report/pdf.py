@@ -99,15 +99,16 @@ def statistics_display(table: pd.DataFrame) -> pd.DataFrame:
                                                       for c in diameters}})
             continue
         name = display_name(quantity)
-        for k, statistic in enumerate(("n", "mean", "sd", "se", "ci95")):
-            row = {"": f"{name} {statistic}" if k == 0 else f"{statistic}"}
+        for k, statistic in enumerate(("n", "mean", "sd / se", "95 % CI")):
+            row = {"": f"{name}: n" if k == 0 else statistic}
             for c in diameters:
                 n = by.loc["n", c]
-                if statistic == "ci95":
+                if statistic == "95 % CI":
                     cell = (f"{_fmt(by.loc['ci95_low', c])} to {_fmt(by.loc['ci95_high', c])}"
                             if n >= 2 else "n/a")
-                elif statistic == "sd" and n == 1:
-                    cell = "n = 1: no scatter"
+                elif statistic == "sd / se":
+                    cell = (f"{_fmt(by.loc['sd', c])} / {_fmt(by.loc['se', c])}" if n != 1
+                            else "n = 1: no scatter")
                 else:
                     cell = _fmt(by.loc[statistic, c])
                 row[header[c]] = cell
@@ -128,31 +129,33 @@ def summary_page(pdf, report, tables, title):
              va="top", fontsize=10.5, weight="bold")
     display = statistics_display(tables["size_effect_statistics"])
     n = display.shape[1] - 1
-    ax = fig.add_axes([0.08, 0.43, 0.88, 0.45])
+    fig.text(0.1, 0.895, "Size effect: the replicates of each diameter (sd with n - 1, "
+             "se = sd / sqrt(n), 95 % CI of the mean: Student t)", fontsize=8.5, weight="bold")
+    ax = fig.add_axes([0.08, 0.475, 0.88, 0.405])
     ax.axis("off")
-    cells = ax.table(cellText=display.iloc[:, 1:].values.tolist(),
-                     rowLabels=list(display["statistic"]), colLabels=list(display.columns[1:]),
-                     loc="upper right", cellLoc="center",
-                     colWidths=[min(0.62 / max(n, 1), 0.2)] * n)
+    label_width = 0.3
+    cells = ax.table(cellText=display.values.tolist(), colLabels=["", *display.columns[1:]],
+                     cellLoc="center", bbox=[0.0, 0.0, 1.0, 1.0],
+                     colWidths=[label_width] + [(1.0 - label_width) / n] * n)
+    for (row, col), cell in cells.get_celld().items():
+        if col == 0:
+            cell.set_text_props(ha="left")
     cells.auto_set_font_size(False)
-    cells.set_fontsize(6.5)
-    fig.text(0.1, 0.885, "Size effect: statistics of the replicates per diameter "
-             "(mean, sd with n - 1, se = sd/sqrt(n), Student t 95 % CI)", fontsize=9,
-             weight="bold")
+    cells.set_fontsize(6.5 if n <= 4 else 5.5)
     if report.incomplete:
         flagged = "; ".join(f"{s.label} *: {s.completeness['stop_reason']}"
                             for s in report.incomplete)
         footnote = (f"* incomplete: the run ended before its stop criterion ({flagged}), so its "
                     "sigma_max is a lower bound; left out of the statistics and the fit.")
-        fig.text(0.1, 0.425, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
-    ax2 = fig.add_axes([0.06, 0.2, 0.9, 0.15])
-    fig.text(0.1, 0.385, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
+        fig.text(0.1, 0.465, textwrap.fill(footnote, 110), fontsize=8, va="top", color="C3")
+    ax2 = fig.add_axes([0.06, 0.21, 0.9, 0.15])
+    fig.text(0.1, 0.415, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
              fontsize=10, weight="bold")
     if report.fit is None:
         ax2.axis("off")
         ax2.text(0, 0.8, textwrap.fill(report.fit_note, 100), fontsize=9, va="top")
     else:
-        fig.text(0.1, 0.372, textwrap.fill(
+        fig.text(0.1, 0.402, textwrap.fill(
             f"Weighted least squares over the fitted replicates ({report.fit.weighting}); "
             f"standard errors from the covariance (n/a: exactly determined, fixed or D0 = inf); "
             f"CI: {report.fit.boot_note}.", 125), fontsize=7, va="top")
