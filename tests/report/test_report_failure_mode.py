@@ -114,7 +114,7 @@ def test_the_summary_says_how_many_and_why_and_the_methods_state_the_rule(three)
     assert "D100 (pole_crushing)" in first
     assert "Size-effect fit over 2 complete specimens of failure mode central_split" in first
     methods = " ".join(" ".join(pdf[k].get_textpage().get_text_range().split())
-                       for k in range(1, 5))
+                       for k in range(1, len(pdf)))
     assert "Failure mode. A Brazilian test measures the tensile strength only" in methods
     assert "loader share below 0.285" in methods
 

@@ -108,7 +108,7 @@ def test_the_summary_page_names_it_and_the_methods_say_what_complete_means(three
     assert "D100 *" in first and "max_steps" in first
     assert "1 of 3 specimens left out" in " ".join(first.split())
     methods = " ".join(" ".join(pdf[k].get_textpage().get_text_range().split())
-                       for k in range(1, 5))
+                       for k in range(1, len(pdf)))
     assert "A run is complete when it passed its peak" in methods
 
 
