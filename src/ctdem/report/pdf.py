@@ -41,6 +41,8 @@ EXTRA_CAPTIONS = {
 
 
 PAGE = (8.27, 11.69)  # A4 portrait, inches
+#: the height of one line of the first page's bold sentence, as a fraction of the page
+SENTENCE_LINE = 0.017
 
 
 def _fmt(value):
@@ -127,14 +129,14 @@ def summary_page(pdf, report, tables, title):
     fig.text(0.5, 0.965, title, ha="center", fontsize=15, weight="bold")
     fig.text(0.5, 0.945, f"ctdem size-effect report, {_dt.date.today().isoformat()}",
              ha="center", fontsize=9)
-    sentence = size_effect_sentence(report.fit, report.fit_note)
-    fig.text(0.5, 0.925, textwrap.fill(sentence, 95), ha="center",
-             va="top", fontsize=10.5, weight="bold")
+    sentence = textwrap.fill(size_effect_sentence(report.fit, report.fit_note), 95)
+    fig.text(0.5, 0.925, sentence, ha="center", va="top", fontsize=10.5, weight="bold")
+    below = SENTENCE_LINE * (sentence.count("\n"))  # a longer sentence moves the table down
     display = statistics_display(tables["size_effect_statistics"])
     n = display.shape[1] - 1
-    fig.text(0.1, 0.895, "Size effect: the replicates of each diameter (sd with n - 1, "
+    fig.text(0.1, 0.895 - below, "Size effect: the replicates of each diameter (sd with n - 1, "
              "se = sd / sqrt(n), 95 % CI of the mean: Student t)", fontsize=8.5, weight="bold")
-    ax = fig.add_axes([0.08, 0.475, 0.88, 0.405])
+    ax = fig.add_axes([0.08, 0.475, 0.88, 0.405 - below])
     ax.axis("off")
     label_width = 0.3
     cells = ax.table(cellText=display.values.tolist(), colLabels=["", *display.columns[1:]],

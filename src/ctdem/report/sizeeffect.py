@@ -412,10 +412,14 @@ def size_effect_sentence(fit, why_no_fit="") -> str:
     ----------
     fit : SizeEffectFit or None
     why_no_fit : str
-        The reason when ``fit`` is None.
+        The reason when ``fit`` is None: its first sentence is quoted (the report gives the
+        rest below the sentence).
     """
     if fit is None:
-        return f"The data do not resolve a size effect: no size-effect fit ({why_no_fit})."
+        reason = why_no_fit.split(". ")[0].rstrip(".")
+        if reason.lower().startswith("no size-effect fit: "):
+            reason = reason[len("no size-effect fit: "):]
+        return f"The data do not resolve a size effect: no size-effect fit ({reason})."
     D_small, D_large = fit.D_range
     span = f"from D = {D_small:g} to D = {D_large:g} mm"
     low, high = fit.intervals()["fall"]
