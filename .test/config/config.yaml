@@ -4,3 +4,4 @@ sample: data/sample/sample.yaml
 results_dir: results
 specimen:
   diameters_mm: [20, 30]
+  replicates: [2, 1]              # two loading axes (0 and 90 degrees) of D20: the replicates' jobs

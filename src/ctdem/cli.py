@@ -188,6 +188,13 @@ def _add_cut(subparsers):
     parser.add_argument("--center-mm", type=float, nargs=2, metavar=("X", "Y"), default=None,
                         help="disc centre in the assembly (default: specimen.center_mm, or "
                              "the field's centre)")
+    parser.add_argument("--center-index", type=int, default=None, metavar="K",
+                        help="disc centre K of specimen.replicate_centers_mm (a list, or auto: "
+                             "refused, naming how many fit and where, when K is beyond them)")
+    parser.add_argument("--angle-deg", type=float, default=0.0, metavar="A",
+                        help="loading axis, counter-clockwise from the slice's vertical: the "
+                             "disc is cut at the same place and turned so that this diameter "
+                             "is loaded (default 0)")
     parser.add_argument("-o", "--output", required=True, metavar="SPECIMEN.h5")
     parser.add_argument("--figure", metavar="FILE.png", default=None)
     _add_config_option(parser)
@@ -200,8 +207,12 @@ def _run_cut(args):
 
     center = None if args.center_mm is None else (args.center_mm[0] * 1e-3,
                                                   args.center_mm[1] * 1e-3)
+    if center is not None and args.center_index is not None:
+        raise InputError(None, "--center-index", "given with --center-mm",
+                         "give one of --center-mm and --center-index")
     specimen.run(args.assembly, args.output, load_config(args.config),
-                 diameter_m=args.diameter_mm * 1e-3, center=center, figure=args.figure)
+                 diameter_m=args.diameter_mm * 1e-3, center=center, angle_deg=args.angle_deg,
+                 center_index=args.center_index, figure=args.figure)
 
 
 @verb

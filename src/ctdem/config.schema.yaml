@@ -295,6 +295,46 @@ properties:
         minItems: 1
         items: {type: number, exclusiveMinimum: 0}
         default: [25, 35, 45]
+      replicates:
+        description: >
+          Specimens per diameter (one integer, or one per entry of diameters_mm), one job
+          each, named by what made them (D45_a060_s0: D, loading axis in degrees, pack seed;
+          _c1 with replicate_centers_mm); 1 keeps one specimen D45 per diameter. Without
+          replicate_angles_deg and replicate_centers_mm, replicate k is loaded along the
+          diameter at k 180/n degrees from the slice's vertical (ctdem.specimen.replicates).
+        type: [integer, array]
+        minimum: 1
+        items: {type: integer, minimum: 1}
+        default: 1
+      replicate_angles_deg:
+        description: >
+          Loading axis of each replicate, counter-clockwise from the slice's vertical, in
+          [0, 180) to 0.01 degree: the disc is cut at the same place and turned so that this
+          diameter is loaded; null = k 180/n (or 0 with replicate_centers_mm).
+        type: [array, "null"]
+        items: {type: number, minimum: 0, exclusiveMaximum: 180}
+        default: null
+      replicate_centers_mm:
+        description: >
+          Disc centre of each replicate, [x, y] in the assembly's coordinates, or auto: a
+          square grid replicate_center_spacing_mm apart about the field's centre (centre
+          first, then by distance), every disc inside the field; a replicate beyond those
+          that fit is refused naming how many fit and where. null = one centre (center_mm).
+        oneOf:
+          - type: "null"
+          - {type: string, enum: [auto]}
+          - type: array
+            items:
+              type: array
+              items: {type: number}
+              minItems: 2
+              maxItems: 2
+        default: null
+      replicate_center_spacing_mm:
+        description: Spacing of the auto replicate centres; null = the largest grain's diameter d_max of the assembly.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
       center_mm:
         description: Centre of the discs in the assembly's coordinates; null = centre of the field.
         type: [array, "null"]

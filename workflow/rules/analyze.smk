@@ -1,24 +1,22 @@
-# Stage 5: metrics of every simulated specimen (ctdem.analysis), one job per diameter.
+# Stage 5: metrics of every simulated specimen (ctdem.analysis), one job per specimen.
 
 
 rule analyze:
     input:
-        sim=f"{RESULTS}/D{{d}}/sim.h5",
+        sim=f"{RESULTS}/{{name}}/sim.h5",
     output:
-        metrics=f"{RESULTS}/D{{d}}/metrics.json",
-        row=f"{RESULTS}/D{{d}}/metrics.csv",
+        metrics=f"{RESULTS}/{{name}}/metrics.json",
+        row=f"{RESULTS}/{{name}}/metrics.csv",
     log:
-        f"logs/analyze/{SAMPLE['name']}_D{{d}}.log",
+        f"logs/analyze/{SAMPLE['name']}_{{name}}.log",
     params:
         config={"analysis": config["analysis"]},
     wildcard_constraints:
-        d=r"\d+(\.\d+)?",
+        name=NAME_PATTERN,
     conda:
         "../envs/ctdem.yaml"
     script:
         "../scripts/analyze.py"
 
 
-FINAL_TARGETS["analyze"] = [
-    f"{RESULTS}/D{d:g}/metrics.json" for d in config["specimen"]["diameters_mm"]
-]
+FINAL_TARGETS["analyze"] = [f"{RESULTS}/{name}/metrics.json" for name in SPECIMENS]

@@ -1,14 +1,13 @@
-# Stage 6: the size-effect report over every diameter (ctdem.report).
+# Stage 6: the size-effect report over every specimen, all replicates (ctdem.report).
 from ctdem.formats.speed_accuracy import pareto_figures
 
 REPORT_DIR = config["results_dir"]
-REPORT_DIAMETERS = [f"{d:g}" for d in config["specimen"]["diameters_mm"]]
 
 
 rule report:
     input:
-        metrics=expand(f"{RESULTS}/D{{d}}/metrics.json", d=REPORT_DIAMETERS),
-        sims=expand(f"{RESULTS}/D{{d}}/sim.h5", d=REPORT_DIAMETERS),
+        metrics=expand(f"{RESULTS}/{{name}}/metrics.json", name=SPECIMENS),
+        sims=expand(f"{RESULTS}/{{name}}/sim.h5", name=SPECIMENS),
         overlay=f"{RESULTS}/segment/overlay.png",
         assembly=f"{RESULTS}/pack/assembly.png",
         grading=f"{RESULTS}/pack/grading.png",

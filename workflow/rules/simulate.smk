@@ -1,19 +1,19 @@
-# Stage 4: the DEM Brazilian test of every specimen (ctdem.dem), one job per diameter.
+# Stage 4: the DEM Brazilian test of every specimen (ctdem.dem), one job per specimen.
 
 
 rule simulate:
     input:
-        specimen=f"{RESULTS}/specimen_D{{d}}.h5",
+        specimen=f"{RESULTS}/specimen_{{name}}.h5",
     output:
-        sim=f"{RESULTS}/D{{d}}/sim.h5",
+        sim=f"{RESULTS}/{{name}}/sim.h5",
     log:
-        f"logs/simulate/{SAMPLE['name']}_D{{d}}.log",
+        f"logs/simulate/{SAMPLE['name']}_{{name}}.log",
     benchmark:
-        f"logs/simulate/{SAMPLE['name']}_D{{d}}.benchmark.tsv"
+        f"logs/simulate/{SAMPLE['name']}_{{name}}.benchmark.tsv"
     params:
         config={"material": config["material"], "dem": config["dem"]},
     wildcard_constraints:
-        d=r"\d+(\.\d+)?",
+        name=NAME_PATTERN,
     threads: 1
     resources:
         mem_mb=2000,

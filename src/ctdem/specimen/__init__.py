@@ -32,19 +32,9 @@ rod seats), :mod:`ctdem.specimen.gauge` (the CMOD gauge), :mod:`ctdem.specimen.b
 from __future__ import annotations
 
 import logging
+import math
 
-import numpy as np
-
-from ctdem.codes import PHASE_LOAD
 from ctdem.errors import InputError
-from ctdem.formats.assembly import read_assembly, sphere_count
-from ctdem.formats.outputs import claim_outputs
-from ctdem.formats.specimen import write_specimen
-from ctdem.specimen.build import make_specimen
-from ctdem.specimen.checks import check_memory
-from ctdem.specimen.cut import clean_disc, cut_disc
-from ctdem.specimen.imported import import_csv
-from ctdem.specimen.loading import LOADING_BODIES, rod_contacts, seat_rods
 
 __all__ = ["run", "run_import"]
 
@@ -52,8 +42,12 @@ __all__ = ["run", "run_import"]
 log = logging.getLogger(__name__)
 
 
-def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
+def run(assembly, specimen, config, *, diameter_m, center=None, angle_deg=0.0,
+        center_index=None, replicate=0, seed=None, figure=None):
     """Stage 3, ``ctdem cut``: read an assembly, cut a disc, add loading and gauge, write it.
+
+    The file records what made it (root attributes ``replicate``, ``angle_deg``, ``seed``,
+    ``center_m``; :mod:`ctdem.specimen.replicates`).
 
     Parameters
     ----------
@@ -66,8 +60,17 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
     diameter_m : float
         The disc's diameter D (m).
     center : (float, float), optional
-        The disc's centre in the assembly (m); default ``specimen.center_mm``, else the
-        field's centre.
+        The disc's centre in the assembly (m); default centre ``center_index`` of the
+        replicates, else ``specimen.center_mm``, else the field's centre.
+    angle_deg : float
+        The loading axis, counter-clockwise from the slice's vertical (degrees): the disc is
+        cut at the same place and turned so that this diameter is loaded.
+    center_index : int, optional
+        The replicate centre (:func:`ctdem.specimen.replicates.replicate_center`).
+    replicate : int
+        The replicate's position among those of its diameter (recorded).
+    seed : int, optional
+        The pack seed of the assembly (recorded; default ``pack.seed`` of ``config``).
     figure : path-like, optional
         The specimen's figure (PNG).
 
@@ -78,19 +81,38 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
     Raises
     ------
     InputError
-        For a non-positive diameter, a disc that does not fit the field, or nothing left
-        after the cleaning.
+        For a non-positive diameter, a disc that does not fit the field, a replicate centre
+        beyond those that fit, or nothing left after the cleaning.
     """
+    import numpy as np
+
+    from ctdem.codes import PHASE_LOAD
+    from ctdem.formats.assembly import read_assembly, sphere_count
+    from ctdem.formats.outputs import claim_outputs
+    from ctdem.formats.specimen import write_specimen
+    from ctdem.specimen.build import make_specimen
+    from ctdem.specimen.checks import check_memory
+    from ctdem.specimen.cut import clean_disc, cut_disc, field_of
+    from ctdem.specimen.loading import LOADING_BODIES, rod_contacts, seat_rods
+    from ctdem.specimen.replicates import replicate_center
+
     if not np.isfinite(diameter_m) or diameter_m <= 0:
         raise InputError(None, "--diameter-mm", f"must be positive, got {diameter_m * 1e3:g}",
                          "give the disc diameter in mm")
     claim_outputs([assembly], {"-o": specimen, "--figure": figure})
     check_memory(sphere_count(assembly), 0.0, 1.0, assembly, "particles")
     spec_cfg = config["specimen"]
+    if not math.isfinite(angle_deg):
+        raise InputError(None, "--angle-deg", f"must be finite, got {angle_deg}",
+                         "give the loading axis in degrees from the vertical")
     asm = read_assembly(assembly)
+    if center is None and center_index is not None:
+        center = replicate_center(spec_cfg, int(center_index), field_of(asm), diameter_m,
+                                  float(asm.attrs.get("d_max_m", 2 * asm.r.max())))
     if center is None and spec_cfg.get("center_mm") is not None:
         center = tuple(1e-3 * np.asarray(spec_cfg["center_mm"], float))
-    disc = cut_disc(asm, diameter_m, center, source=str(assembly))
+    disc = cut_disc(asm, diameter_m, center, source=str(assembly),
+                    angle=math.radians(angle_deg))
     if spec_cfg.get("thickness_mm"):
         disc.thickness = 1e-3 * spec_cfg["thickness_mm"]
     min_members = int(spec_cfg.get("min_cluster_members", 5))
@@ -124,9 +146,15 @@ def run(assembly, specimen, config, *, diameter_m, center=None, figure=None):
              clean["fragments_dropped"], min_members, clean["loose_spheres_dropped"],
              min_bonds, seat, spec.cut_report["contacts_top"],
              spec.cut_report["contacts_bottom"])
+    field = field_of(asm)
+    center_m = center if center is not None else ((field[0] + field[2]) / 2,
+                                                  (field[1] + field[3]) / 2)
+    spec.asm.attrs.update(replicate=int(replicate), angle_deg=float(angle_deg),
+                          seed=int(config["pack"]["seed"] if seed is None else seed),
+                          center_m=[float(center_m[0]), float(center_m[1])])
     write_specimen(specimen, spec, inputs=[assembly],
                    parameters={"specimen": spec_cfg, "diameter_m": diameter_m,
-                               "center_m": center})
+                               "center_m": center, "angle_deg": angle_deg})
     if figure is not None:
         from ctdem.specimen.figures import specimen_figure
         specimen_figure(spec, figure)
@@ -158,6 +186,11 @@ def run_import(packing, specimen, config, *, loading=None, figure=None,
     -------
     Specimen
     """
+    from ctdem.codes import PHASE_LOAD
+    from ctdem.formats.outputs import claim_outputs
+    from ctdem.formats.specimen import write_specimen
+    from ctdem.specimen.imported import import_csv
+
     claim_outputs([packing], {"-o": specimen, "--figure": figure})
     spec = import_csv(packing, config, loading, allow_implausible=allow_implausible)
     if allow_implausible:

@@ -13,7 +13,7 @@ from ctdem.formats.assembly import Assembly
 from ctdem.pack.clusters import cluster_properties
 from ctdem.pack.quality import contacts
 
-__all__ = ["subset_assembly", "cut_disc", "body_graph", "connected_keep", "clean_disc"]
+__all__ = ["subset_assembly", "field_of", "rotate_assembly", "cut_disc", "body_graph", "connected_keep", "clean_disc"]
 
 
 log = logging.getLogger(__name__)
@@ -45,18 +45,59 @@ def subset_assembly(asm: Assembly, keep, shift=(0.0, 0.0)) -> Assembly:
                     asm.density, asm.thickness, asm.mass_rule, dict(asm.attrs))
 
 
-def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5") -> Assembly:
-    """Cut a disc of ``diameter`` m centred at ``center`` (m; default the field's centre).
+def field_of(asm: Assembly):
+    """The packed field [x0, y0, x1, y1] (m): ``field_m``, else the spheres' bounding box."""
+    return np.asarray(asm.attrs.get("field_m", [asm.x.min() - asm.r.max(),
+                                                asm.y.min() - asm.r.max(),
+                                                asm.x.max() + asm.r.max(),
+                                                asm.y.max() + asm.r.max()]), float)
+
+
+def rotate_assembly(asm: Assembly, angle, center=(0.0, 0.0)) -> Assembly:
+    """The assembly turned counter-clockwise by ``angle`` (rad) about ``center`` (m).
+
+    Sphere and cluster centres turn; masses and inertias (about z through the centroid) do
+    not change.  A graded band (a strip in x) would no longer be one, so it is refused.
 
     Raises
     ------
     InputError
-        When the disc does not fit in the assembly's field.
+        For an assembly with a graded band (``graded_band_center_x_m``).
     """
-    field = np.asarray(asm.attrs.get("field_m", [asm.x.min() - asm.r.max(),
-                                                 asm.y.min() - asm.r.max(),
-                                                 asm.x.max() + asm.r.max(),
-                                                 asm.y.max() + asm.r.max()]), float)
+    if "graded_band_center_x_m" in asm.attrs:
+        raise InputError(None, "--angle-deg", "a graded-resolution assembly cannot be turned: "
+                         "its fine band would no longer be vertical",
+                         "give angle 0, or pack without pack.graded.band_width_mm")
+    c, s = np.cos(angle), np.sin(angle)
+    cx, cy = float(center[0]), float(center[1])
+
+    def turn(x, y):
+        return cx + c * (x - cx) - s * (y - cy), cy + s * (x - cx) + c * (y - cy)
+
+    x, y = turn(asm.x, asm.y)
+    cl_x, cl_y = turn(asm.cluster_x, asm.cluster_y)
+    return Assembly(x, y, asm.r.copy(), asm.phase.copy(), asm.cluster.copy(),
+                    asm.cluster_mass.copy(), asm.cluster_inertia.copy(), cl_x, cl_y,
+                    asm.density, asm.thickness, asm.mass_rule, dict(asm.attrs))
+
+
+def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5",
+             angle=0.0) -> Assembly:
+    """Cut a disc of ``diameter`` m centred at ``center`` (m; default the field's centre).
+
+    ``angle`` (rad) turns the loading axis through the slice: the disc is cut at the same
+    place and then turned clockwise by ``angle`` about its centre, so that the diameter at
+    ``angle`` counter-clockwise from the slice's vertical becomes the specimen's vertical,
+    the loading axis.  This equals cutting the assembly turned by ``-angle`` about the
+    centre (tests/specimen); ``angle`` 0 turns nothing.
+
+    Raises
+    ------
+    InputError
+        When the disc does not fit in the assembly's field, or ``angle`` is not 0 for a
+        graded-resolution assembly.
+    """
+    field = field_of(asm)
     width, height = field[2] - field[0], field[3] - field[1]
     if center is None:
         center = ((field[0] + field[2]) / 2, (field[1] + field[3]) / 2)
@@ -80,6 +121,8 @@ def cut_disc(asm: Assembly, diameter, center=None, source="assembly.h5") -> Asse
         raise InputError(source, "--diameter-mm", "the disc holds no sphere",
                          "give a larger diameter")
     disc = subset_assembly(asm, keep, (cx, cy))
+    if angle:
+        disc = rotate_assembly(disc, -angle)
     if "graded_band_center_x_m" in disc.attrs:
         # the band centre moves with the disc to the specimen's coordinates
         disc.attrs["graded_band_center_x_m"] = float(disc.attrs["graded_band_center_x_m"]) - cx
