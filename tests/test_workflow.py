@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import h5py
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -22,10 +23,18 @@ def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     done = subprocess.run(command, capture_output=True, text=True, timeout=1500)
     assert done.returncode == 0, done.stderr[-3000:]
     sample = results / "mortar"
-    for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "specimen_D20.h5",
-                 "D20/sim.h5", "D20/metrics.json", "D30/metrics.json"):
+    # D20 has two replicates (.test/config: loading axes 0 and 90 degrees), D30 one
+    for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "specimen_D20_a000_s0.h5",
+                 "specimen_D20_a090_s0.h5", "D20_a000_s0/sim.h5", "D20_a090_s0/metrics.json",
+                 "D30/metrics.json"):
         assert (sample / name).is_file(), name
-    metrics = json.loads((sample / "D20/metrics.json").read_text())
+    assert not (sample / "specimen_D20.h5").exists()
+    with h5py.File(sample / "specimen_D20_a090_s0.h5") as h5:
+        assert (h5.attrs["replicate"], h5.attrs["angle_deg"]) == (1, 90.0)
+    replicates = [json.loads((sample / f"D20_a{a}_s0/metrics.json").read_text())
+                  for a in ("000", "090")]
+    assert replicates[0]["sigma_max_MPa"] != replicates[1]["sigma_max_MPa"]
+    metrics = replicates[0]
     assert metrics["D_mm"] == pytest.approx(20.0)
     assert metrics["particles"] > 100
     assert metrics["sigma_max_MPa"] > 0.0

@@ -13,7 +13,8 @@ from ctdem.formats.assembly import Assembly
 from ctdem.pack.clusters import cluster_properties
 from ctdem.pack.quality import contacts
 
-__all__ = ["subset_assembly", "field_of", "rotate_assembly", "cut_disc", "body_graph", "connected_keep", "clean_disc"]
+__all__ = ["subset_assembly", "field_of", "rotate_assembly", "cut_disc", "body_graph",
+           "connected_keep", "clean_disc"]
 
 
 log = logging.getLogger(__name__)
