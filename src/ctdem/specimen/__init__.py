@@ -54,7 +54,7 @@ def run(assembly, specimen, config, *, diameter_m, center=None, angle_deg=0.0,
     assembly : path-like
         ``assembly.h5`` (:func:`ctdem.formats.assembly.read_assembly`).
     specimen : path-like
-        ``specimen_D{mm}.h5`` to write (:mod:`ctdem.formats.specimen`).
+        ``specimen_{name}.h5`` to write (:mod:`ctdem.formats.specimen`).
     config : dict
         The validated configuration; its ``specimen`` section is used.
     diameter_m : float
