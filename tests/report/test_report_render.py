@@ -161,7 +161,8 @@ def test_one_diameter_without_its_simulation_still_reports(inputs, tmp_path):
     fit = pd.read_csv(tmp_path / "out" / "tables" / "size_effect_fit.csv")
     assert fit.empty
     pages = len(pdfium.PdfDocument(tmp_path / "out" / "report.pdf"))
-    assert 4 + len(names) <= pages <= 6 + len(names)  # text pages (inputs may take two)
+    # text pages: summary, replicates, inputs (1-3), methods (1-2), numerics (0-1)
+    assert 4 + len(names) <= pages <= 8 + len(names)
 
 
 def test_report_cli_arguments_reach_run(monkeypatch, tmp_path):

@@ -10,8 +10,10 @@ such function and one entry of :data:`SECTIONS` (and its key in docs/file-format
 from __future__ import annotations
 
 import functools
+import json
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -141,6 +143,25 @@ def completion(c: Context) -> dict:
     """How the run ended (``stop_reason``) and whether it is complete: it passed its peak and
     ended by the stop criterion (:func:`ctdem.analysis.completeness.completeness`)."""
     return completeness.completeness(c.sim.attrs.get("stop_reason"), c.series["P"])
+
+
+def made_by(c: Context) -> dict:
+    """What made the specimen: its name (the specimen file's, ``specimen_D45_a060_s0.h5``
+    -> ``D45_a060_s0``) and its replicate, loading angle, packing seed and disc centre."""
+    attrs = c.sim.attrs
+    try:
+        inputs = json.loads(attrs.get("inputs", "{}"))
+    except (TypeError, json.JSONDecodeError):
+        inputs = {}
+    names = [Path(p).stem for p in inputs]
+    name = next((n[len("specimen_"):] for n in names if n.startswith("specimen_")),
+                names[0] if names else None)
+    centre = attrs.get("center_m")
+    return {"specimen": name,
+            "replicate": int(attrs["replicate"]) if "replicate" in attrs else None,
+            "angle_deg": float(attrs["angle_deg"]) if "angle_deg" in attrs else None,
+            "seed": int(attrs["seed"]) if "seed" in attrs else None,
+            "center_mm": None if centre is None else [1e3 * float(v) for v in centre]}
 
 
 def brittleness(c: Context) -> dict:
@@ -287,6 +308,7 @@ def curves(c: Context) -> dict:
 SECTIONS = [
     peak,
     completion,
+    made_by,
     brittleness,
     snap_back,
     coordination_and_bonds,

@@ -493,6 +493,7 @@ def _sim(output, state, rec, config, wall, reason):
         "yade_compat": config["dem"]["yade_compat"],
         "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
+        **scene.made_by,  # what made the specimen: its replicate, angle, seed, centre
     }
     return sim_format.Sim(Path(output), attrs, series, broken, energy["whole"], energy["band"],
                energy["rest"], 1e-3 * config["dem"]["band_width_mm"], dict(state.bonds),

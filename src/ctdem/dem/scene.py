@@ -17,7 +17,7 @@ import numpy as np
 
 from ctdem.codes import KIND_BOTTOM, KIND_FREE, KIND_MEMBER, KIND_TOP, PHASE_AGGREGATE
 from ctdem.errors import InputError
-from ctdem.formats.specimen import read_specimen
+from ctdem.formats.specimen import MADE_BY, read_specimen
 
 __all__ = ["Scene", "Materials", "build_scene", "load_specimen", "materials_from_config",
            "MAT_MATRIX", "MAT_AGGREGATE", "MAT_LOADER"]
@@ -127,6 +127,7 @@ class Scene:
     loading_kind: str = "rod"
     source: str = "arrays"
     bond_factor_hint: float = 1.0  # 1 + the specimen file's bond_tolerance attribute
+    made_by: dict = dataclasses.field(default_factory=dict)  # formats.specimen.MADE_BY
 
     @property
     def n(self) -> int:
@@ -274,4 +275,5 @@ def load_specimen(path, material: dict) -> Scene:
         diameter_m=spec.diameter, thickness_m=asm.thickness, loading_kind=spec.loading_kind,
         source=str(path))
     scene.bond_factor_hint = 1.0 + float(asm.attrs.get("bond_tolerance", 0.0))
+    scene.made_by = {key: asm.attrs[key] for key in MADE_BY if key in asm.attrs}
     return scene

@@ -23,7 +23,7 @@ from ctdem.formats.assembly import (
 )
 from ctdem.formats.hdf5 import Dataset
 
-__all__ = ["Specimen", "SPECIMEN_DATASETS", "SPECIMEN_ATTRS", "CUT_REPORT_ATTRS",
+__all__ = ["Specimen", "SPECIMEN_DATASETS", "SPECIMEN_ATTRS", "CUT_REPORT_ATTRS", "MADE_BY",
            "write_specimen", "read_specimen"]
 
 SPECIMEN_DATASETS = ASSEMBLY_DATASETS + (
@@ -37,6 +37,11 @@ SPECIMEN_DATASETS = ASSEMBLY_DATASETS + (
 SPECIMEN_ATTRS = ("diameter_m", "loading/kind", "loading/stiffness_factor", "cmod/kind",
                   "cmod/gauge_length_m")
 """The attributes a specimen file adds to the assembly's (``group/name`` for a group's)."""
+
+MADE_BY = ("replicate", "angle_deg", "seed", "center_m")
+"""The root attributes that say what made a specimen (``ctdem cut``'s replicates); the solver
+copies them into sim.h5 and the analysis into metrics.json, so every result names its
+replicate."""
 
 CUT_REPORT_ATTRS = ("cut_fragments_dropped", "cut_fragment_spheres_dropped",
                     "cut_loose_spheres_dropped", "loading/top_contacts",

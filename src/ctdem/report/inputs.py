@@ -275,7 +275,12 @@ def load_specimens(metrics_paths, sims=None, *, fit_failure_modes=DEFAULT_FIT_MO
                             m["_path"])
         specs.append(Specimen("", m, sim, tuple(fit_failure_modes)))
     specs.sort(key=lambda s: s.D_mm)
-    for spec, label in zip(specs, _labels([s.D_mm for s in specs])):
+    names = [s.metrics.get("specimen") for s in specs]
+    if all(names) and len(set(names)) == len(names):  # what made each: D45_a060_s0
+        labels = names
+    else:
+        labels = _labels([s.D_mm for s in specs])
+    for spec, label in zip(specs, labels):
         spec.label = label
     return specs
 
