@@ -516,6 +516,27 @@ properties:
         exclusiveMinimum: 0
         maximum: 1.0e+6
         default: null
+      bearing_zone_mm:
+        description: >
+          H of the bearing zones (ctdem.dem.bearing), the YADE cross-check's way to a reproducible
+          peak: the bonds with both spheres' centres at |y| > D/2 - H (and |x| <
+          bearing_zone_half_width_mm) get bearing_zone_factor times their tensile and shear
+          strength; must be below D/2; null - off. A run with zones warns and writes sim.h5's
+          bearing_zone_* attributes: its peak is not the plain material's.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      bearing_zone_factor:
+        description: F, the strength factor of the bonds in the bearing zones (cross-check 10).
+        type: number
+        minimum: 1
+        maximum: 1.0e+6
+        default: 10.0
+      bearing_zone_half_width_mm:
+        description: W, the zones' half width (|x| < W); null - the whole width of the disc.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
 
   dem:
     description: Stage 4, numerics and loading of the Brazilian test (ctdem.dem).

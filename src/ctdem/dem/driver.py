@@ -24,7 +24,7 @@ import numba
 import numpy as np
 
 from ctdem.codes import KIND_TOP
-from ctdem.dem import guard, loading
+from ctdem.dem import bearing, guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, read_checkpoint_extra, set_aside, write_checkpoint
 from ctdem.dem.controls import CONTROLS
 from ctdem.dem.diagnosis import residual_advice
@@ -85,14 +85,16 @@ def prepare(scene, config):
     Returns
     -------
     SimState
-        Masses scaled by ``dem.mass_scaling``, the law and loading parameters set, and dt
-        ``dem.dt_s`` or ``dem.dt_safety`` times the critical step.
+        Masses scaled by ``dem.mass_scaling``, the law and loading parameters set, the
+        bonds of the bearing zones strengthened (``material.bearing_zone_mm``,
+        :mod:`ctdem.dem.bearing`), and dt ``dem.dt_s`` or ``dem.dt_safety`` times the
+        critical step.
 
     Raises
     ------
     InputError
-        No loading bodies, no CMOD gauge under CMOD control, a fixed dt above the critical
-        one, or no contact at all.
+        No loading bodies, no CMOD gauge under CMOD control, bearing zones not below the
+        disc's radius, a fixed dt above the critical one, or no contact at all.
     """
     dem, material = config["dem"], config["material"]
     scene = _scale_masses(scene, dem.get("mass_scaling", 1.0))
@@ -110,6 +112,7 @@ def prepare(scene, config):
     parallel = scene.n >= dem["parallel_min_particles"] and numba.get_num_threads() > 1
     prm[PRM_PARALLEL] = float(parallel)
     loading.configure(state, dem)
+    state.bearing_zone_bonds = bearing.strengthen(state, material)
     crit = critical_dt(scene, state.inter, state.p["x"], state.p["y"],
                        include_kr=dem["dt_include_kr"])
     if dem["dt_s"] is not None:
@@ -260,7 +263,7 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     prepared : callable, optional
         ``prepared(state, config)``, called on the state :func:`prepare` made (its config,
         the preset applied) before the rate guard and the first step, to change it in place
-        (the YADE cross-check's bearing zones and bonding step).
+        (the YADE cross-check's bonding step).
     more_attrs : callable, optional
         ``more_attrs(result) -> dict``: root attributes of sim.h5 computed once the run has
         ended, before sim.h5 is written (the convergence study); should it raise, sim.h5 is
@@ -494,6 +497,7 @@ def _sim(output, state, rec, config, wall, reason):
         "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
         **scene.made_by,  # what made the specimen: its replicate, angle, seed, centre
+        **bearing.sim_attrs(scene, config["material"], state.bearing_zone_bonds),
     }
     return sim_format.Sim(Path(output), attrs, series, broken, energy["whole"], energy["band"],
                energy["rest"], 1e-3 * config["dem"]["band_width_mm"], dict(state.bonds),

@@ -86,6 +86,7 @@ class SimState:
         self.prm[PRM_BAND_HALF] = math.inf
         self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), N_ACC))
         self.cl_out = np.zeros(N_CL)
+        self.bearing_zone_bonds = 0  # bonds strengthened (ctdem.dem.bearing.strengthen)
         self.rebuild()
 
     # -- neighbour list -------------------------------------------------------------------
