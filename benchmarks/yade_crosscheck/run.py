@@ -12,8 +12,10 @@ and curve.png beside this script.
         [--stop-fraction f]
 
 Bearing zones (result.md, section 4; off by default), as ``yade_run.py --bearing-mm H``: the
-bonds whose two spheres both have their centre at ``|y| > 25 mm - H`` (and ``|x| < W`` when W >
-0) get F times their tensile and shear strength (YADE takes min(C1, C2) min(R1, R2)^2, so these
+flags set the solver's ``material.bearing_zone_mm`` = H, ``bearing_zone_factor`` = F and
+``bearing_zone_half_width_mm`` = W (0: null, the whole width; ctdem.dem.bearing): the bonds
+whose two spheres both have their centre at ``|y| > 25 mm - H`` (and ``|x| < W`` when W > 0)
+get F times their tensile and shear strength (YADE takes min(C1, C2) min(R1, R2)^2, so these
 are exactly the bonds YADE makes strong).  ``--yade-bonds`` (yade_run.py's ``<out>_bonds.csv``)
 compares the strengths with YADE's normalAdhesion / shearAdhesion, strong bonds included.
 ``--dt-factor`` multiplies dt (round-off-level perturbation), ``--max-mm`` is the displacement
@@ -41,7 +43,6 @@ import numba
 import numpy as np
 import pandas as pd
 
-from ctdem.codes import KIND_TOP
 from ctdem.config import validate_config
 from ctdem.dem.driver import run_scene
 from ctdem.dem.layout import SC_V_TOP
@@ -93,32 +94,6 @@ def bonding_step(state, cfg):
     state.sc[SC_V_TOP] = cfg["dem"]["velocity_m_s"]
     state.advance(1)
     state.inter["u0"][:] = u0
-
-
-def bearing_mask(scene, bonds, h_mm, x_mm, radius_mm=25.0):
-    """Bonds with both spheres in a bearing zone (|y| > R - H, |x| < W when W > 0)."""
-    x, y = scene.x, scene.y
-    zone = np.abs(y) > 1e-3 * (radius_mm - h_mm)
-    if x_mm > 0:
-        zone &= np.abs(x) < 1e-3 * x_mm
-    zone &= scene.kind < KIND_TOP  # spheres of the disc, not the loaders
-    return zone[bonds["i"]] & zone[bonds["j"]]
-
-
-def bearing(h_mm, factor, x_mm):
-    """A ``prepared`` hook of run_scene: F x strength on the bonds of the bearing zones."""
-
-    def strengthen(state, cfg):
-        strong = bearing_mask(state.scene, state.bonds, h_mm, x_mm)
-        state.bonds["tensile_strength"][strong] *= factor
-        state.bonds["shear_cohesion"][strong] *= factor
-        it = state.inter
-        has = it["bond"] >= 0
-        it["an"][has] = state.bonds["tensile_strength"][it["bond"][has]]
-        it["as_"][has] = state.bonds["shear_cohesion"][it["bond"][has]]
-        logging.info("bearing zones: %d strong bonds (x%g)", int(strong.sum()), factor)
-
-    return strengthen
 
 
 def compare_yade_bonds(sim_path, path, ref):
@@ -218,20 +193,14 @@ def main():
     if args.bonding_step:
         # the kick's energy enters without external work: no energy check in this mode
         CONFIG["dem"]["residual_limit"] = None
+    if args.bearing_mm > 0:  # the solver's bearing zones (ctdem.dem.bearing)
+        CONFIG["material"].update(bearing_zone_mm=args.bearing_mm,
+                                  bearing_zone_factor=args.bearing_factor,
+                                  bearing_zone_half_width_mm=args.bearing_x_mm or None)
     scene, cfg = load(ref)
-    hooks = []
-    if args.bearing_mm > 0:
-        hooks.append(bearing(args.bearing_mm, args.bearing_factor, args.bearing_x_mm))
-    if args.bonding_step:
-        hooks.append(bonding_step)
-
-    def prepared(state, cfg):
-        for hook in hooks:
-            hook(state, cfg)
-
     out = HERE / f"sim{args.tag}.h5"
     t0 = time.monotonic()
-    res = run_scene(scene, cfg, out, prepared=prepared)
+    res = run_scene(scene, cfg, out, prepared=bonding_step if args.bonding_step else None)
     wall = time.monotonic() - t0
     import h5py
 
