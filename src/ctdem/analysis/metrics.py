@@ -281,7 +281,8 @@ def crack_displacements(c: Context) -> dict:
 
 
 def numerics(c: Context) -> dict:
-    """Wall time, particle steps, time step, steps, control and loading of the run."""
+    """Wall time, particle steps, time step, steps, control and loading of the run, and its
+    bearing zones (strengthened bonds under the loaders: 0 mm, factor 1, 0 bonds when off)."""
     attrs = c.sim.attrs
     return {
         "wall_s": float(attrs.get("wall_s", math.nan)),
@@ -290,6 +291,9 @@ def numerics(c: Context) -> dict:
         "steps": int(c.series["step"][-1]),
         "control": str(attrs.get("control", "")),
         "loading_kind": str(attrs.get("loading_kind", "")),
+        "bearing_zone_mm": 1e3 * float(attrs.get("bearing_zone_m", 0.0)),
+        "bearing_zone_factor": float(attrs.get("bearing_zone_factor", 1.0)),
+        "bearing_zone_bonds": int(attrs.get("bearing_zone_bonds", 0)),
     }
 
 

@@ -160,6 +160,13 @@ def summary_page(pdf, report, tables, title):
                          f"({', '.join(report.options['fit_failure_modes'])}): {flagged}; the "
                          "disc did not split from the centre, so it did not measure the tensile "
                          "strength; left out of the statistics and the fit.")
+    bearing = [s for s in report.specs if (s.metrics.get("bearing_zone_bonds") or 0) > 0]
+    if bearing:
+        flagged = "; ".join(f"{s.label}: {s.metrics['bearing_zone_bonds']} bonds within "
+                            f"{s.metrics['bearing_zone_mm']:g} mm of the poles at "
+                            f"{s.metrics['bearing_zone_factor']:g} x strength" for s in bearing)
+        footnotes.append(f"Bearing zones (material.bearing_zone_mm) were on: {flagged}; the "
+                         "peak is not the plain material's.")
     if footnotes:
         fig.text(0.1, 0.465, textwrap.fill(" ".join(footnotes), 110), fontsize=8, va="top",
                  color="C3")
@@ -301,6 +308,11 @@ series). Incomplete runs are flagged in every table (complete = no; * on the fir
 figure ("(incomplete: <reason>)" in legends and titles) and left out of the size-effect fit.
 
 {FAILURE_METHOD}
+
+Bearing zones. material.bearing_zone_mm H (off by default) multiplies by
+material.bearing_zone_factor the tensile strength and cohesion of the bonds with both spheres
+within H of a pole (|y| > R - H), as the YADE cross-check does to keep the failure off the
+loaders; a run with them is named on the first page and its metrics carry bearing_zone_*.
 
 Size effect. Per diameter, over the replicates the fit uses (complete runs of an
 accepted failure mode): n (the replicates with a value),
