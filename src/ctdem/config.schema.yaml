@@ -343,9 +343,9 @@ properties:
         maxItems: 2
         default: null
       loading:
-        description: Loading bodies, rod = one stiff sphere top and bottom (Sect. 4), plates = rows of stiff spheres of width b (Sect. 8).
+        description: Loading bodies, rod = one stiff sphere top and bottom (Sect. 4), plates = rows of stiff spheres of width b (Sect. 8), jaws = the ISRM suggested method's curved jaws (radius 1.5 R, bearing on about 10 degrees of the disc), rows of stiff spheres on the jaw's arc.
         type: string
-        enum: [rod, plates]
+        enum: [rod, plates, jaws]
         default: rod
       rod_radius_mm:
         description: Radius of the rod sphere; null = 5 D (as the YADE reference, 0.25 m for D = 50 mm).
@@ -363,6 +363,23 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1.0
+      jaw_radius_fraction:
+        description: Jaws, radius of the jaw's inner surface over the disc radius R (ISRM suggested method, 1.5); the jaw touches the disc at its pole.
+        type: number
+        exclusiveMinimum: 1
+        maximum: 100
+        default: 1.5
+      jaw_contact_deg:
+        description: Jaws, the arc of the disc's circumference the jaw spans (ISRM suggested method, about 10 degrees); the row of spheres spans its chord 2 R sin(jaw_contact_deg / 2).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 180
+        default: 10
+      jaw_sphere_diameter_mm:
+        description: Jaws, diameter of the spheres that make up a jaw; null = plate_sphere_diameter_mm.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
       stiffness_factor:
         description: E of the loading bodies over E of the matrix (stored for the solver).
         type: number

@@ -7,7 +7,7 @@ import numpy as np
 from ctdem.formats.assembly import Assembly
 from ctdem.formats.specimen import Specimen
 from ctdem.specimen.gauge import cmod_gauge
-from ctdem.specimen.loading import add_loading
+from ctdem.specimen.loading import JAW_CONTACT_DEG, JAW_RADIUS_FRACTION, add_loading
 
 __all__ = ["make_specimen"]
 
@@ -15,10 +15,14 @@ __all__ = ["make_specimen"]
 def make_specimen(asm: Assembly, diameter, spec_cfg) -> Specimen:
     """Loading bodies and gauge for a disc already centred at (0, 0)."""
     rod = spec_cfg.get("rod_radius_mm")
+    jaw_sphere = spec_cfg.get("jaw_sphere_diameter_mm")
     asm, top, bottom = add_loading(
         asm, diameter, spec_cfg["loading"], rod_radius=1e-3 * rod if rod else None,
         plate_width=spec_cfg["plate_width_fraction"] * diameter,
-        plate_sphere_radius=0.5e-3 * spec_cfg["plate_sphere_diameter_mm"])
+        plate_sphere_radius=0.5e-3 * spec_cfg["plate_sphere_diameter_mm"],
+        jaw_radius_fraction=spec_cfg.get("jaw_radius_fraction", JAW_RADIUS_FRACTION),
+        jaw_contact_deg=spec_cfg.get("jaw_contact_deg", JAW_CONTACT_DEG),
+        jaw_sphere_radius=0.5e-3 * jaw_sphere if jaw_sphere else None)
     gauge = spec_cfg.get("cmod_gauge_mm")
     left, right, length = cmod_gauge(asm, diameter, spec_cfg["cmod_kind"],
                                      1e-3 * gauge if gauge else None,

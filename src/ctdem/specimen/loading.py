@@ -1,7 +1,7 @@
 """The loading bodies of the disc and the rod seats.
 
 :data:`LOADING_BODIES` is the registry of loading bodies: each entry says which spheres make
-the body for a disc of diameter D (offsets along x and radii) and whether the poles are
+the body for a disc of diameter D (offsets along x and y, radii) and whether the poles are
 seated under it; adding a body is one entry (and, when its contact is not the sphere-sphere
 law of the solver, that contact's kernel).  :func:`add_loading` places the chosen body just
 touching the disc at the top and the bottom; :func:`seat_rods` trims the poles so that a rod
@@ -20,12 +20,17 @@ from ctdem.errors import InputError
 from ctdem.formats.assembly import Assembly
 from ctdem.specimen.cut import body_graph, clean_disc, subset_assembly
 
-__all__ = ["LoadingBody", "LOADING_BODIES", "add_loading", "rod_contacts", "seat_rods"]
+__all__ = ["JAW_CONTACT_DEG", "JAW_RADIUS_FRACTION", "LoadingBody", "LOADING_BODIES", "add_loading",
+           "jaw_geometry", "rod_contacts", "seat_rods"]
+
+
+JAW_RADIUS_FRACTION = 1.5  # ISRM suggested method (1978): jaw radius 1.5 R
+JAW_CONTACT_DEG = 10.0  # ISRM suggested method: the jaw bears on ~10 degrees of the disc
 
 
 def _rod_spheres(diameter, *, rod_radius=None, **_):
     """One stiff sphere of radius ``rod_radius`` (default 5 D, as the YADE reference)."""
-    return np.zeros(1), np.array([rod_radius if rod_radius else 5.0 * diameter])
+    return np.zeros(1), np.zeros(1), np.array([rod_radius if rod_radius else 5.0 * diameter])
 
 
 def _plate_spheres(diameter, *, plate_width=None, plate_sphere_radius=0.5e-3, **_):
@@ -34,7 +39,48 @@ def _plate_spheres(diameter, *, plate_width=None, plate_sphere_radius=0.5e-3, **
     rp = plate_sphere_radius
     count = max(int(np.ceil((b - 2 * rp) / (2 * rp))) + 1, 1)
     xs = np.linspace(-b / 2 + rp, b / 2 - rp, count) if count > 1 else np.zeros(1)
-    return xs, np.full(xs.size, rp)
+    return xs, np.zeros(xs.size), np.full(xs.size, rp)
+
+
+def jaw_geometry(diameter, jaw_radius_fraction=JAW_RADIUS_FRACTION,
+                 jaw_contact_deg=JAW_CONTACT_DEG):
+    """The ISRM jaw's inner radius and the width of its contact with a disc of ``diameter``.
+
+    The jaw's inner surface is a circle of radius ``R_j = jaw_radius_fraction R`` (R = D/2)
+    touching the disc at its pole from outside, so its centre lies on the loaded diameter
+    ``R_j - R`` beyond the disc centre on the far side from the jaw (the top jaw's centre at
+    ``y = R - R_j``, the bottom one's at ``y = R_j - R``).  The jaw spans the chord of the arc
+    of ``jaw_contact_deg`` of the disc's circumference, ``w = 2 R sin(jaw_contact_deg / 2)``.
+
+    Returns
+    -------
+    jaw_radius_m, contact_width_m : float
+    """
+    radius = 0.5 * diameter
+    return jaw_radius_fraction * radius, 2 * radius * np.sin(np.radians(jaw_contact_deg) / 2)
+
+
+def _jaw_spheres(diameter, *, jaw_radius_fraction=JAW_RADIUS_FRACTION,
+                 jaw_contact_deg=JAW_CONTACT_DEG, jaw_sphere_radius=0.5e-3, **_):
+    """A row of touching spheres on the arc of a curved jaw (ISRM suggested method).
+
+    The centres lie on a circle of radius ``R_j + r_s`` about the jaw's centre, evenly in angle,
+    an odd number of them so that one sits on the loaded diameter: the row's inner envelope is
+    the jaw's circle of radius R_j.  Like a plate's, the row spans the contact width w over its
+    spheres' outer edges (end centres at ``x = +-(w/2 - r_s)``); neighbours at most touch.
+    Offsets are of the top jaw, measured from the middle sphere (``y <= 0``: the row bends
+    towards the disc).
+    """
+    jaw_radius, width = jaw_geometry(diameter, jaw_radius_fraction, jaw_contact_deg)
+    rs = jaw_sphere_radius
+    arc_radius = jaw_radius + rs
+    half_angle = np.arcsin(max(width / 2 - rs, 0.0) / arc_radius)
+    step_max = 2 * np.arcsin(min(rs / arc_radius, 1.0))  # chord 2 r_s: neighbours touch
+    count = int(np.ceil(2 * half_angle / step_max)) + 1
+    count += 1 - count % 2  # odd: a sphere on the loaded diameter
+    angles = np.linspace(-half_angle, half_angle, count)
+    return (arc_radius * np.sin(angles), arc_radius * (np.cos(angles) - 1.0),
+            np.full(count, rs))
 
 
 @dataclass(frozen=True)
@@ -46,9 +92,11 @@ class LoadingBody:
     name : str
         Its value of ``specimen.loading``.
     spheres : callable
-        ``spheres(diameter_m, **options) -> (x_offsets_m, radii_m)``: the body's spheres,
-        centred on the loaded diameter (options: ``rod_radius``, ``plate_width``,
-        ``plate_sphere_radius``, in m).
+        ``spheres(diameter_m, **options) -> (x_offsets_m, y_offsets_m, radii_m)``: the top
+        body's spheres, centred on the loaded diameter, y offsets from a common height that
+        :func:`add_loading` sets (zero for a flat row; the bottom body is the mirror image);
+        options: ``rod_radius``, ``plate_width``, ``plate_sphere_radius``,
+        ``jaw_sphere_radius`` (m), ``jaw_radius_fraction`` (of R), ``jaw_contact_deg``.
     seated : bool
         Whether the poles are trimmed so the body bears on a firm sphere (:func:`seat_rods`).
     """
@@ -61,26 +109,48 @@ class LoadingBody:
 LOADING_BODIES = {body.name: body for body in (
     LoadingBody("rod", _rod_spheres, seated=True),  # the paper's stiff rod, Sect. 4
     LoadingBody("plates", _plate_spheres, seated=False),  # plates of width b, Sect. 8
+    LoadingBody("jaws", _jaw_spheres, seated=False),  # ISRM curved jaws, radius 1.5 R
 )}
 
 
-def _touching_height(x, y, r, xs, rs, top=True):
-    """Height of a row of spheres (centres xs, radii rs) that just touches the disc."""
+def _touching_height(x, y, r, xs, rs, top=True, ys=None):
+    """Height of a row of spheres that just touches the disc.
+
+    The row's spheres have centres ``(xs, height + ys)`` for the top body and
+    ``(xs, height - ys)`` for the bottom one (``ys`` the top body's y offsets, default 0).
+    """
     best = -np.inf
     sign = 1.0 if top else -1.0
-    for xk, rk in zip(xs, rs):
+    ys = np.zeros(len(xs)) if ys is None else ys
+    for xk, yk, rk in zip(xs, ys, rs):
         reach = r + rk
         dx = x - xk
         near = np.abs(dx) < reach
         if near.any():
-            h = sign * y[near] + np.sqrt(reach[near] ** 2 - dx[near] ** 2)
+            h = sign * y[near] + np.sqrt(reach[near] ** 2 - dx[near] ** 2) - yk
             best = max(best, float(h.max()))
     return sign * best
 
 
 def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_width=None,
-                plate_sphere_radius=0.5e-3):
+                plate_sphere_radius=0.5e-3, jaw_radius_fraction=JAW_RADIUS_FRACTION,
+                jaw_contact_deg=JAW_CONTACT_DEG, jaw_sphere_radius=None):
     """Append the loading bodies, each placed so that it just touches the disc.
+
+    Parameters
+    ----------
+    asm : Assembly
+        The disc, centred at (0, 0).
+    diameter : float
+        m.
+    kind : str
+        A key of :data:`LOADING_BODIES`.
+    rod_radius, plate_width, plate_sphere_radius : float
+        m; see :data:`LOADING_BODIES`.
+    jaw_radius_fraction, jaw_contact_deg : float
+        The jaw's radius over R and the arc of the disc it spans (degrees).
+    jaw_sphere_radius : float, optional
+        m; default ``plate_sphere_radius``.
 
     Returns
     -------
@@ -92,15 +162,17 @@ def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_widt
     if kind not in LOADING_BODIES:
         raise InputError(None, "specimen.loading", f"unknown loading body {kind!r}",
                          "use one of " + ", ".join(sorted(LOADING_BODIES)))
-    xs, rk = LOADING_BODIES[kind].spheres(diameter, rod_radius=rod_radius,
-                                          plate_width=plate_width,
-                                          plate_sphere_radius=plate_sphere_radius)
-    y_top = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=True)
-    y_bot = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=False)
+    xs, ys, rk = LOADING_BODIES[kind].spheres(
+        diameter, rod_radius=rod_radius, plate_width=plate_width,
+        plate_sphere_radius=plate_sphere_radius, jaw_radius_fraction=jaw_radius_fraction,
+        jaw_contact_deg=jaw_contact_deg,
+        jaw_sphere_radius=plate_sphere_radius if jaw_sphere_radius is None else jaw_sphere_radius)
+    y_top = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=True, ys=ys)
+    y_bot = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=False, ys=ys)
     n = asm.n
     k = xs.size
     out = Assembly(np.concatenate([asm.x, xs, xs]),
-                   np.concatenate([asm.y, np.full(k, y_top), np.full(k, y_bot)]),
+                   np.concatenate([asm.y, y_top + ys, y_bot - ys]),
                    np.concatenate([asm.r, rk, rk]),
                    np.concatenate([asm.phase, np.full(2 * k, PHASE_LOAD, np.uint8)]),
                    np.concatenate([asm.cluster, np.full(2 * k, -1, np.int32)]),

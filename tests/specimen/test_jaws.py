@@ -1,0 +1,186 @@
+"""Curved jaws (ISRM suggested method) as a loading body, and the flat rows kept as they were."""
+
+import h5py
+import numpy as np
+import pytest
+
+from ctdem.cli import main
+from ctdem.codes import KIND_BOTTOM, KIND_TOP
+from ctdem.config import defaults
+from ctdem.dem.scene import load_specimen
+from ctdem.formats.assembly import Assembly, write_assembly
+from ctdem.pack.phasemap import pack_phase_map
+from ctdem.specimen.build import make_specimen
+from ctdem.specimen.cut import cut_disc
+from ctdem.specimen.loading import LOADING_BODIES, add_loading, jaw_geometry
+from pack_helpers import ellipse_map
+
+D = 18e-3  # disc of the 22 x 24 mm test field (tests/specimen/test_specimen.py)
+R = D / 2
+RS = 0.1e-3  # jaw sphere radius: 10 spheres or so over the 10 degree contact of an 18 mm disc
+CLOSED_FORM_M = 1e-12  # sums of a few terms of ~1e-2 m: far above round-off, far below r_s
+
+
+@pytest.fixture(scope="module")
+def assembly():
+    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
+    return pack_phase_map(phase, label, p, defaults()["pack"])
+
+
+@pytest.fixture(scope="module")
+def disc(assembly):
+    return cut_disc(assembly, D)
+
+
+def _round_disc(radius=R):
+    """A constructed disc: one sphere of ``radius`` at (0, 0), a perfectly round outline."""
+    return Assembly(np.zeros(1), np.zeros(1), np.array([radius]), np.ones(1, np.uint8),
+                    np.full(1, -1, np.int32), np.zeros(0), np.zeros(0), np.zeros(0),
+                    np.zeros(0), 2600.0, 1e-3, "yade_sum", {})
+
+
+def _jaws(asm, **options):
+    options = dict(dict(jaw_sphere_radius=RS), **options)
+    return add_loading(asm, D, "jaws", **options)
+
+
+@pytest.mark.parametrize("fraction, contact_deg", [(1.5, 10.0), (1.2, 20.0), (3.0, 6.0)])
+def test_jaw_sphere_centres_lie_on_the_arc_of_radius_jaw_plus_sphere(fraction, contact_deg):
+    asm, top, bottom = _jaws(_round_disc(), jaw_radius_fraction=fraction,
+                             jaw_contact_deg=contact_deg)
+    jaw_radius = fraction * R
+    assert jaw_geometry(D, fraction, contact_deg)[0] == jaw_radius
+    # the jaw's inner circle touches the round disc at its pole: centres at -+(R_j - R)
+    for ids, centre_y in ((top, R - jaw_radius), (bottom, jaw_radius - R)):
+        dist = np.hypot(asm.x[ids], asm.y[ids] - centre_y)
+        np.testing.assert_allclose(dist, jaw_radius + RS, rtol=0, atol=CLOSED_FORM_M)
+    assert top.size % 2 == 1 and np.any(asm.x[top] == 0.0)  # a sphere on the loaded diameter
+
+
+@pytest.mark.parametrize("contact_deg", [10.0, 25.0])
+def test_jaw_row_spans_the_contact_width(contact_deg):
+    asm, top, bottom = _jaws(_round_disc(), jaw_contact_deg=contact_deg)
+    width = 2 * R * np.sin(np.radians(contact_deg) / 2)
+    assert jaw_geometry(D, 1.5, contact_deg)[1] == pytest.approx(width, rel=1e-15)
+    for ids in (top, bottom):
+        span = asm.x[ids].max() + RS - (asm.x[ids].min() - RS)
+        assert span == pytest.approx(width, abs=CLOSED_FORM_M)
+        # neighbours at most touch: no hole in the row wider than nothing
+        order = np.argsort(asm.x[ids])
+        steps = np.hypot(np.diff(asm.x[ids][order]), np.diff(asm.y[ids][order]))
+        assert np.all(steps <= 2 * RS + CLOSED_FORM_M)
+    np.testing.assert_array_equal(asm.x[top], asm.x[bottom])
+    np.testing.assert_allclose(asm.y[top], -asm.y[bottom], rtol=0, atol=CLOSED_FORM_M)
+
+
+def test_jaws_just_touch_a_constructed_disc_and_wrap_it(disc):
+    # the round disc: the middle sphere touches the pole, the others lie off it by less than r_s
+    asm, top, bottom = _jaws(_round_disc())
+    for ids in (top, bottom):
+        gap = np.hypot(asm.x[ids], asm.y[ids]) - R - RS
+        assert gap.min() == pytest.approx(0.0, abs=CLOSED_FORM_M)
+        assert np.all(gap >= -CLOSED_FORM_M) and np.all(gap < RS)
+    # the cut disc: no overlap, the nearest jaw sphere touches a disc sphere
+    cut, top, bottom = _jaws(disc)
+    for ids in (top, bottom):
+        gaps = [np.min(np.hypot(disc.x - cut.x[k], disc.y - cut.y[k]) - disc.r - cut.r[k])
+                for k in ids]
+        assert min(gaps) == pytest.approx(0.0, abs=CLOSED_FORM_M)
+        assert min(gaps) >= -CLOSED_FORM_M
+        assert np.all(cut.phase[ids] == 3) and np.all(cut.cluster[ids] == -1)
+
+
+def test_a_jaw_wraps_the_disc_closer_than_a_flat_plate_at_its_edges():
+    width = 2 * R * np.sin(np.radians(10.0) / 2)
+    jaw, jtop, _ = _jaws(_round_disc())
+    plate, ptop, _ = add_loading(_round_disc(), D, "plates", plate_width=width,
+                                 plate_sphere_radius=RS)
+    # same outer edges; the jaw's middle sphere touches the pole, the plate's nearest ones
+    assert jaw.x[jtop].max() == pytest.approx(plate.x[ptop].max(), abs=CLOSED_FORM_M)
+    assert jaw.y[jtop].max() == pytest.approx(R + RS, abs=CLOSED_FORM_M)
+    plate_height = np.sqrt((R + RS) ** 2 - np.min(np.abs(plate.x[ptop])) ** 2)
+    np.testing.assert_allclose(plate.y[ptop], plate_height, rtol=0, atol=CLOSED_FORM_M)
+    edge_jaw = jtop[np.argmax(jaw.x[jtop])]
+    edge_plate = ptop[np.argmax(plate.x[ptop])]
+    # the jaw's edge sphere bends towards the disc by (R_j + r_s)(1 - cos theta) ...
+    arc = 1.5 * R + RS
+    sag = arc * (1 - np.cos(np.arcsin((width / 2 - RS) / arc)))
+    assert jaw.y[edge_jaw] == pytest.approx(R + RS - sag, abs=CLOSED_FORM_M)
+    assert jaw.y[edge_jaw] < plate.y[edge_plate]
+    # ... so its gap to the disc there is smaller than the plate's: it wraps the disc
+    gap_jaw = np.hypot(jaw.x[edge_jaw], jaw.y[edge_jaw]) - R - RS
+    gap_plate = np.hypot(plate.x[edge_plate], plate.y[edge_plate]) - R - RS
+    assert 0 <= gap_jaw < gap_plate
+
+
+def test_rod_and_plates_specimens_are_unchanged_by_the_y_offsets(disc):
+    """The flat rows, before the y offsets: a common height from the x offsets and radii."""
+    for kind, options in (("rod", {}), ("plates", dict(plate_width=3e-3,
+                                                       plate_sphere_radius=0.25e-3))):
+        xs, ys, rk = LOADING_BODIES[kind].spheres(D, **options)
+        assert np.all(ys == 0.0)
+        asm, top, bottom = add_loading(disc, D, kind, **options)
+        for ids, sign in ((top, 1.0), (bottom, -1.0)):
+            best = -np.inf
+            for xk, rkk in zip(xs, rk):  # the height as computed before the y offsets
+                reach = disc.r + rkk
+                dx = disc.x - xk
+                near = np.abs(dx) < reach
+                if near.any():
+                    h = sign * disc.y[near] + np.sqrt(reach[near] ** 2 - dx[near] ** 2)
+                    best = max(best, float(h.max()))
+            np.testing.assert_array_equal(asm.y[ids], np.full(xs.size, sign * best))
+            np.testing.assert_array_equal(asm.x[ids], xs)
+            np.testing.assert_array_equal(asm.r[ids], rk)
+        np.testing.assert_array_equal(asm.x[:disc.n], disc.x)
+        np.testing.assert_array_equal(asm.y[:disc.n], disc.y)
+
+
+def test_make_specimen_takes_the_jaw_options(disc):
+    cfg = dict(defaults()["specimen"], loading="jaws", jaw_contact_deg=20.0)
+    spec = make_specimen(disc, D, cfg)
+    rs = 0.5e-3 * cfg["plate_sphere_diameter_mm"]  # jaw_sphere_diameter_mm null: the plate's
+    assert np.all(spec.asm.r[spec.top] == rs)
+    span = spec.asm.x[spec.top].max() - spec.asm.x[spec.top].min() + 2 * rs
+    assert span == pytest.approx(2 * R * np.sin(np.radians(10.0)), abs=CLOSED_FORM_M)
+    cfg["jaw_sphere_diameter_mm"] = 0.2
+    spec = make_specimen(disc, D, cfg)
+    assert np.all(spec.asm.r[spec.top] == 0.1e-3)
+    assert spec.loading_kind == "jaws"
+
+
+@pytest.fixture(scope="module")
+def assembly_file(tmp_path_factory, assembly):
+    return write_assembly(tmp_path_factory.mktemp("asm") / "assembly.h5", assembly)
+
+
+def test_cut_with_jaws_writes_a_specimen_the_solver_loads(tmp_path, assembly_file):
+    config = tmp_path / "config.yaml"
+    config.write_text("specimen:\n  loading: jaws\n  jaw_sphere_diameter_mm: 0.25\n")
+    out = tmp_path / "jaws.h5"
+    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
+                 "--config", str(config)]) == 0
+    with h5py.File(out) as h5:
+        assert h5["loading"].attrs["kind"] == "jaws"
+        top, bottom = h5["loading/top"][()], h5["loading/bottom"][()]
+        assert h5["loading"].attrs["top_contacts"] >= 1
+        assert h5["loading"].attrs["bottom_contacts"] >= 1
+    assert top.size == bottom.size > 1 and top.size % 2 == 1
+    scene = load_specimen(out, defaults()["material"])
+    assert scene.loading_kind == "jaws"
+    np.testing.assert_array_equal(np.sort(scene.top), np.sort(top))
+    np.testing.assert_array_equal(np.sort(scene.bottom), np.sort(bottom))
+    assert np.all(scene.kind[top] == KIND_TOP) and np.all(scene.kind[bottom] == KIND_BOTTOM)
+
+
+def test_an_unknown_loading_exits_2_with_one_line(tmp_path, assembly_file, capsys):
+    config = tmp_path / "config.yaml"
+    config.write_text("specimen:\n  loading: anvils\n")
+    out = tmp_path / "anvils.h5"
+    capsys.readouterr()
+    code = main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
+                 "--config", str(config)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and "specimen.loading" in err
+    assert not out.exists()
