@@ -11,7 +11,9 @@ the rod sits on a firm sphere and bears on a few spheres after little travel.
 
 Loading bodies (phase 3, never overlapping the disc: each is placed just touching it):
 ``rod``, one large stiff sphere at the top and at the bottom (paper Sect. 4); ``plates``,
-a row of touching stiff spheres of width b = D/6 (Sect. 8).  The CMOD gauge is two groups of
+a row of touching stiff spheres of width b = D/6 (Sect. 8); ``jaws``, the ISRM suggested
+method's curved jaws, a row of touching stiff spheres on an arc whose inner envelope is a
+circle of radius 1.5 R touching the pole, over the chord of 10 degrees of the disc.  The CMOD gauge is two groups of
 particles: ``areas`` (two 5 x 15 mm areas 40 mm apart at mid-height) or ``spheres`` (two
 spheres 65 mm apart), scaled down where D is too small.
 
@@ -173,8 +175,9 @@ def run_import(packing, specimen, config, *, loading=None, figure=None,
         The specimen file to write.
     config : dict
         The validated configuration: its ``specimen`` and ``pack`` sections.
-    loading : {"rod", "plates"}, optional
-        The loading bodies to generate when the CSV has none (default
+    loading : str, optional
+        A key of :data:`ctdem.specimen.loading.LOADING_BODIES` (rod, plates, jaws): the
+        loading bodies to generate when the CSV has none (default
         ``specimen.loading``).
     figure : path-like, optional
         The specimen's figure (PNG).
