@@ -184,3 +184,21 @@ def test_an_unknown_loading_exits_2_with_one_line(tmp_path, assembly_file, capsy
     assert code == 2
     assert len(err.splitlines()) == 1 and "specimen.loading" in err
     assert not out.exists()
+
+
+def test_jaws_load_the_disc_in_a_few_hundred_steps(tmp_path, assembly_file):
+    from ctdem.config import validate_config
+    from ctdem.dem.driver import run_scene
+
+    config = tmp_path / "config.yaml"
+    config.write_text("specimen:\n  loading: jaws\n")
+    out = tmp_path / "jaws.h5"
+    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
+                 "--config", str(config)]) == 0
+    cfg = validate_config({"dem": {"control": "velocity", "velocity_m_s": 0.05,
+                                   "max_steps": 300, "output_every_steps": 50}})
+    run_scene(load_specimen(out, cfg["material"]), cfg, tmp_path / "sim.h5")
+    with h5py.File(tmp_path / "sim.h5") as h5:
+        v_top, force = h5["series/v_top"][()], h5["series/P"][()]
+    assert v_top[-1] > 0  # the top jaw moved into the disc ...
+    assert force[-1] > 0  # ... and the disc pushes back on it: the jaw bears on the disc
