@@ -207,7 +207,7 @@ CASES = [
     Case("import stray sphere", lambda w, t, o: ["import", str(_csv(
          t, GOOD_CSV + "1.0,1.0,0.001\n")), "-o", str(o)], "not connected"),
     Case("import unknown loading body", lambda w, t, o: ["import", str(_csv(t, GOOD_CSV)), "-o",
-         str(o), "--loading", "jaws"], "specimen.loading: unknown loading body 'jaws'"),
+         str(o), "--loading", "anvil"], "specimen.loading: unknown loading body 'anvil'"),
     Case("import output is the input", lambda w, t, o: ["import", str(_csv(t, GOOD_CSV)), "-o",
          str(t / "packing.csv")], "is the input", output=""),
     # --- simulate -------------------------------------------------------------------------
