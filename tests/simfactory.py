@@ -285,3 +285,21 @@ def loader_clusters(mx, my, R):
 def both(mx, my, R):
     """The loader clusters and the middle of the line up to the peak, the line's ends after."""
     return np.where(under_loaders(mx, my, R), 1, central_line(mx, my, R))
+
+
+def analysed_specimens(root, runs):
+    """One synthetic sim and its metrics.json per ``(D_mm, P_max, make_sim options)``.
+
+    Each goes in ``root/D<D>/``; returns the metrics.json paths in order.
+    """
+    import ctdem.analysis
+    from ctdem.config import defaults
+
+    metrics = []
+    for D, P, options in runs:
+        folder = root / f"D{D:g}"
+        folder.mkdir()
+        make_sim(folder / "sim.h5", D_mm=D, P_max=P, **options)
+        ctdem.analysis.run(folder / "sim.h5", folder / "metrics.json", defaults())
+        metrics.append(folder / "metrics.json")
+    return metrics

@@ -15,7 +15,7 @@ from ctdem.config import defaults  # noqa: E402
 from ctdem.formats.sim import load_sim  # noqa: E402
 from ctdem.report.figures import make_figures  # noqa: E402
 from ctdem.report.inputs import Specimen, load_inputs  # noqa: E402
-from simfactory import loader_clusters, make_sim  # noqa: E402
+from simfactory import analysed_specimens, loader_clusters, make_sim  # noqa: E402
 
 MARK = "D100 (pole_crushing)"
 ALL_SPECIMENS = ("fig05_sigma_vD", "fig09_broken_bonds", "fig11_coordination",
@@ -35,14 +35,9 @@ def three(tmp_path_factory):
     """D50 and D200 split in the centre (make_sim's crack band), D100 crushes under its
     loaders; all three complete; the report written with the default fit modes."""
     root = tmp_path_factory.mktemp("failure_mode")
-    metrics = []
-    for D, P, breaks in ((50.0, 400.0, None), (100.0, 650.0, loader_clusters),
-                         (200.0, 1000.0, None)):
-        folder = root / f"D{D:g}"
-        folder.mkdir()
-        make_sim(folder / "sim.h5", D_mm=D, P_max=P, breaks=breaks)
-        ctdem.analysis.run(folder / "sim.h5", folder / "metrics.json", defaults())
-        metrics.append(folder / "metrics.json")
+    metrics = analysed_specimens(root, ((50.0, 400.0, {"breaks": None}),
+                                        (100.0, 650.0, {"breaks": loader_clusters}),
+                                        (200.0, 1000.0, {"breaks": None})))
     result = ctdem.report.run(metrics, root / "out", _config())
     return root / "out", result, metrics
 

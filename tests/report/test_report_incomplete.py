@@ -15,7 +15,7 @@ import ctdem.report  # noqa: E402
 from ctdem.config import defaults  # noqa: E402
 from ctdem.report.figures import make_figures  # noqa: E402
 from ctdem.report.inputs import load_inputs  # noqa: E402
-from simfactory import make_sim  # noqa: E402
+from simfactory import analysed_specimens  # noqa: E402
 
 MARK = "D100 (incomplete: max_steps)"
 ALL_SPECIMENS = ("fig05_sigma_vD", "fig09_broken_bonds", "fig11_coordination",
@@ -23,15 +23,9 @@ ALL_SPECIMENS = ("fig05_sigma_vD", "fig09_broken_bonds", "fig11_coordination",
 
 
 def _specimens(root, runs):
-    metrics = []
-    for D, P, reason in runs:
-        folder = root / f"D{D:g}"
-        folder.mkdir()
-        make_sim(folder / "sim.h5", D_mm=D, P_max=P, **({} if reason is None else
-                                                        {"stop_reason": reason}))
-        ctdem.analysis.run(folder / "sim.h5", folder / "metrics.json", defaults())
-        metrics.append(folder / "metrics.json")
-    return metrics
+    """``(D_mm, P_max, stop_reason or None)`` runs, analysed (None: the stop criterion)."""
+    return analysed_specimens(root, [(D, P, {} if reason is None else {"stop_reason": reason})
+                                     for D, P, reason in runs])
 
 
 def _config():
