@@ -225,7 +225,7 @@ def _add_import(subparsers):
     parser.add_argument("-o", "--output", required=True, metavar="SPECIMEN.h5")
     parser.add_argument("--loading", default=None, metavar="KIND",
                         help="loading bodies to generate when the CSV has none, one of "
-                             "ctdem.specimen.loading.LOADING_BODIES (rod, plates, jaws; default "
+                             "ctdem.specimen.loading.LOADING_BODIES (rod, plates, jaws, strips; default "
                              "specimen.loading)")
     parser.add_argument("--figure", metavar="FILE.png", default=None)
     parser.add_argument("--allow-implausible", action="store_true",

@@ -343,10 +343,19 @@ properties:
         maxItems: 2
         default: null
       loading:
-        description: Loading bodies, rod = one stiff sphere top and bottom (Sect. 4), plates = rows of stiff spheres of width b (Sect. 8), jaws = the ISRM suggested method's curved jaws (radius 1.5 R, bearing on about 10 degrees of the disc), rows of stiff spheres on the jaw's arc.
+        description: >
+          Loading bodies (ctdem.specimen.loading.LOADING_BODIES): rod = one stiff sphere top and
+          bottom (the paper's CT series, Sect. 4); plates = rows of stiff spheres of width b
+          (Sect. 8); jaws = the ISRM suggested method's curved jaws (radius 1.5 R, bearing on
+          about 10 degrees of the disc), rows of stiff spheres on the jaw's arc; strips = bearing
+          strips (EN 12390-6, ASTM C496), a soft layer of width strip_width_fraction D and
+          thickness strip_thickness_fraction D bedded on the disc (each of its spheres lowered
+          onto the surface by at most the thickness), as stiff as the matrix by default. strips
+          is the default: it is the body that splits the sample's discs in the centre
+          (BENCHMARKS.md, loading).
         type: string
-        enum: [rod, plates, jaws]
-        default: rod
+        enum: [rod, plates, jaws, strips]
+        default: strips
       rod_radius_mm:
         description: Radius of the rod sphere; null = 5 D (as the YADE reference, 0.25 m for D = 50 mm).
         type: [number, "null"]
@@ -380,11 +389,29 @@ properties:
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
-      stiffness_factor:
-        description: E of the loading bodies over E of the matrix (stored for the solver).
+      strip_width_fraction:
+        description: >
+          Strips, the width b over D (0.25: the narrowest that split the sample's discs in the
+          centre; ASTM C496 uses 1/6, EN 12390-6 1/15); at most 1, a strip no wider than the disc.
         type: number
         exclusiveMinimum: 0
-        default: 10
+        maximum: 1
+        default: 0.25
+      strip_thickness_fraction:
+        description: >
+          Strips, the thickness t over D (EN 12390-6, 4 mm on 150 mm): the deepest hollow of the
+          disc's surface the strip fills as it beds in.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.25
+        default: 0.02666666666666667
+      stiffness_factor:
+        description: >
+          E of the loading bodies over E of the matrix (stored for the solver); null = the body's
+          own, 10 for rod, plates and jaws (steel-like), 1 for strips.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
       cmod_kind:
         description: CMOD gauge, areas = two 5 x 15 mm areas 40 mm apart (Sect. 4), spheres = two spheres 65 mm apart (Sect. 8); scaled down for small discs.
         type: string

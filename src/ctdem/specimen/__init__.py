@@ -10,12 +10,15 @@ connected to the main body; with rod loading :func:`seat_rods` trims each pole s
 the rod sits on a firm sphere and bears on a few spheres after little travel.
 
 Loading bodies (phase 3, never overlapping the disc: each is placed just touching it):
+``strips`` (the default), bearing strips as EN 12390-6 and ASTM C496 prescribe, a row of
+touching spheres of width b = D/4 as stiff as the matrix, each bedded onto the disc's surface
+by at most the strip's thickness (4/150 D), so that the load spreads over b from the start;
 ``rod``, one large stiff sphere at the top and at the bottom (paper Sect. 4); ``plates``,
 a row of touching stiff spheres of width b = D/6 (Sect. 8); ``jaws``, the ISRM suggested
 method's curved jaws, a row of touching stiff spheres on an arc whose inner envelope is a
-circle of radius 1.5 R touching the pole, over the chord of 10 degrees of the disc.  The CMOD gauge is two groups of
-particles: ``areas`` (two 5 x 15 mm areas 40 mm apart at mid-height) or ``spheres`` (two
-spheres 65 mm apart), scaled down where D is too small.
+circle of radius 1.5 R touching the pole, over the chord of 10 degrees of the disc.  The
+CMOD gauge is two groups of particles: ``areas`` (two 5 x 15 mm areas 40 mm apart at
+mid-height) or ``spheres`` (two spheres 65 mm apart), scaled down where D is too small.
 
 ``import``: the same specimen file from a CSV of ``x_m, y_m, r_m[, phase, cluster]``
 (:mod:`ctdem.formats.packing_csv`, :mod:`ctdem.specimen.imported`).
@@ -176,7 +179,7 @@ def run_import(packing, specimen, config, *, loading=None, figure=None,
     config : dict
         The validated configuration: its ``specimen`` and ``pack`` sections.
     loading : str, optional
-        A key of :data:`ctdem.specimen.loading.LOADING_BODIES` (rod, plates, jaws): the
+        A key of :data:`ctdem.specimen.loading.LOADING_BODIES` (rod, plates, jaws, strips): the
         loading bodies to generate when the CSV has none (default
         ``specimen.loading``).
     figure : path-like, optional

@@ -10,7 +10,7 @@ from ctdem.errors import InputError
 from ctdem.formats.assembly import Assembly
 from ctdem.formats.packing_csv import CSV_PHASES, read_packing_csv
 from ctdem.formats.specimen import Specimen
-from ctdem.specimen.build import make_specimen
+from ctdem.specimen.build import make_specimen, stiffness_factor
 from ctdem.specimen.checks import (
     CONNECT_FACTOR,
     check_connected,
@@ -86,7 +86,8 @@ def import_csv(path, config, loading=None, *, allow_implausible=False) -> Specim
                                          1e-3 * gauge if gauge else None,
                                          tuple(1e-3 * np.asarray(spec_cfg["cmod_area_mm"])),
                                          spec_cfg["cmod_max_fraction"])
-        return Specimen(asm, diameter, top, bottom, kind, spec_cfg["stiffness_factor"], left,
+        return Specimen(asm, diameter, top, bottom, kind,
+                        stiffness_factor(dict(spec_cfg, loading=kind)), left,
                         right, spec_cfg["cmod_kind"], length)
     asm = subset_assembly(asm, np.arange(asm.n))
     cfg = dict(spec_cfg, loading=loading or spec_cfg["loading"])

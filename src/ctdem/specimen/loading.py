@@ -1,11 +1,13 @@
 """The loading bodies of the disc and the rod seats.
 
 :data:`LOADING_BODIES` is the registry of loading bodies: each entry says which spheres make
-the body for a disc of diameter D (offsets along x and y, radii) and whether the poles are
-seated under it; adding a body is one entry (and, when its contact is not the sphere-sphere
-law of the solver, that contact's kernel).  :func:`add_loading` places the chosen body just
-touching the disc at the top and the bottom; :func:`seat_rods` trims the poles so that a rod
-sits on a firm sphere; :func:`rod_contacts` counts the spheres a loader touches.
+the body for a disc of diameter D (offsets along x and y, radii), whether the poles are
+seated under it, whether its spheres bed into the disc's surface (a bearing strip) and its
+default stiffness; adding a body is one entry (and, when its contact is not the
+sphere-sphere law of the solver, that contact's kernel).  :func:`add_loading` places the
+chosen body just touching the disc at the top and the bottom; :func:`seat_rods` trims the
+poles so that a rod sits on a firm sphere; :func:`rod_contacts` counts the spheres a loader
+touches.
 """
 
 from __future__ import annotations
@@ -20,12 +22,16 @@ from ctdem.errors import InputError
 from ctdem.formats.assembly import Assembly
 from ctdem.specimen.cut import body_graph, clean_disc, subset_assembly
 
-__all__ = ["JAW_CONTACT_DEG", "JAW_RADIUS_FRACTION", "LoadingBody", "LOADING_BODIES", "add_loading",
-           "jaw_geometry", "rod_contacts", "seat_rods"]
+__all__ = ["JAW_CONTACT_DEG", "JAW_RADIUS_FRACTION", "STRIP_THICKNESS_FRACTION",
+           "STRIP_WIDTH_FRACTION", "LoadingBody", "LOADING_BODIES", "add_loading",
+           "bed_strip", "jaw_geometry", "rod_contacts", "seat_rods"]
 
 
 JAW_RADIUS_FRACTION = 1.5  # ISRM suggested method (1978): jaw radius 1.5 R
 JAW_CONTACT_DEG = 10.0  # ISRM suggested method: the jaw bears on ~10 degrees of the disc
+STRIP_WIDTH_FRACTION = 0.25  # b / D of a bearing strip: the narrowest that split the sample's
+# discs in the centre (BENCHMARKS.md, loading); ASTM C496 has 1/6, EN 12390-6 1/15
+STRIP_THICKNESS_FRACTION = 4.0 / 150.0  # EN 12390-6: 4 mm thick strips on a 150 mm cylinder
 
 
 def _rod_spheres(diameter, *, rod_radius=None, **_):
@@ -40,6 +46,12 @@ def _plate_spheres(diameter, *, plate_width=None, plate_sphere_radius=0.5e-3, **
     count = max(int(np.ceil((b - 2 * rp) / (2 * rp))) + 1, 1)
     xs = np.linspace(-b / 2 + rp, b / 2 - rp, count) if count > 1 else np.zeros(1)
     return xs, np.zeros(xs.size), np.full(xs.size, rp)
+
+
+def _strip_spheres(diameter, *, strip_width=None, plate_sphere_radius=0.5e-3, **_):
+    """A row of touching spheres of radius ``plate_sphere_radius`` over the strip width b."""
+    return _plate_spheres(diameter, plate_width=strip_width if strip_width else
+                          STRIP_WIDTH_FRACTION * diameter, plate_sphere_radius=plate_sphere_radius)
 
 
 def jaw_geometry(diameter, jaw_radius_fraction=JAW_RADIUS_FRACTION,
@@ -95,21 +107,32 @@ class LoadingBody:
         ``spheres(diameter_m, **options) -> (x_offsets_m, y_offsets_m, radii_m)``: the top
         body's spheres, centred on the loaded diameter, y offsets from a common height that
         :func:`add_loading` sets (zero for a flat row; the bottom body is the mirror image);
-        options: ``rod_radius``, ``plate_width``, ``plate_sphere_radius``,
+        options: ``rod_radius``, ``plate_width``, ``strip_width``, ``plate_sphere_radius``,
         ``jaw_sphere_radius`` (m), ``jaw_radius_fraction`` (of R), ``jaw_contact_deg``.
     seated : bool
         Whether the poles are trimmed so the body bears on a firm sphere (:func:`seat_rods`).
+    bedded : bool
+        Whether each sphere of the body is lowered onto the disc on its own, by at most the
+        body's thickness (:func:`bed_strip`): a soft bearing strip that has taken the shape
+        of the disc's surface, so that the load spreads over its width from the first step.
+    stiffness_factor : float
+        Its E over the matrix E when ``specimen.stiffness_factor`` is not given.
     """
 
     name: str
     spheres: Callable
     seated: bool
+    bedded: bool = False
+    stiffness_factor: float = 10.0
 
 
 LOADING_BODIES = {body.name: body for body in (
     LoadingBody("rod", _rod_spheres, seated=True),  # the paper's stiff rod, Sect. 4
     LoadingBody("plates", _plate_spheres, seated=False),  # plates of width b, Sect. 8
     LoadingBody("jaws", _jaw_spheres, seated=False),  # ISRM curved jaws, radius 1.5 R
+    # bearing strips (EN 12390-6, ASTM C496): a soft layer bedded on the disc, as stiff as
+    # the matrix (hardboard and plywood are 3-10 GPa, the matrix bonds 15 GPa)
+    LoadingBody("strips", _strip_spheres, seated=False, bedded=True, stiffness_factor=1.0),
 )}
 
 
@@ -132,9 +155,48 @@ def _touching_height(x, y, r, xs, rs, top=True, ys=None):
     return sign * best
 
 
+def bed_strip(asm: Assembly, xs, rs, row_height, thickness, top=True):
+    """Heights of a bearing strip's spheres, each lowered onto the disc on its own.
+
+    A soft strip pressed on a curved, rough disc takes the shape of its surface: each sphere
+    of the row (centres ``xs``, radii ``rs``, the row first touching the disc at
+    ``row_height``) sinks until it touches the disc, by at most ``thickness`` (the strip
+    fills a hollow no deeper than it is thick; a sphere over a deeper hollow stays at that
+    depth, clear of the disc).  On a smooth disc of radius R the centres lie on the circle
+    of radius R + r about its centre: ``y = +-sqrt((R + r)^2 - x^2)``.
+
+    Parameters
+    ----------
+    asm : Assembly
+        The disc, centred at (0, 0).
+    xs, rs : (K,) ndarray
+        m.
+    row_height : float
+        m, the centre height of the flat row that just touches the disc
+        (:func:`_touching_height`).
+    thickness : float
+        m, the deepest a sphere sinks below ``row_height``.
+    top : bool
+        The top strip (spheres sink downwards) or the bottom one.
+
+    Returns
+    -------
+    (K,) ndarray
+        Centre heights, m.
+    """
+    sign = 1.0 if top else -1.0
+    heights = np.empty(len(xs))
+    for k, (xk, rk) in enumerate(zip(xs, rs)):
+        own = _touching_height(asm.x, asm.y, asm.r, np.array([xk]), np.array([rk]), top)
+        sink = sign * (row_height - own) if np.isfinite(own) else np.inf
+        heights[k] = row_height - sign * min(max(sink, 0.0), thickness)
+    return heights
+
+
 def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_width=None,
                 plate_sphere_radius=0.5e-3, jaw_radius_fraction=JAW_RADIUS_FRACTION,
-                jaw_contact_deg=JAW_CONTACT_DEG, jaw_sphere_radius=None):
+                jaw_contact_deg=JAW_CONTACT_DEG, jaw_sphere_radius=None, strip_width=None,
+                strip_thickness=None):
     """Append the loading bodies, each placed so that it just touches the disc.
 
     Parameters
@@ -151,6 +213,9 @@ def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_widt
         The jaw's radius over R and the arc of the disc it spans (degrees).
     jaw_sphere_radius : float, optional
         m; default ``plate_sphere_radius``.
+    strip_width, strip_thickness : float, optional
+        m, a bearing strip's width b and thickness t; default ``STRIP_WIDTH_FRACTION`` and
+        ``STRIP_THICKNESS_FRACTION`` of D.
 
     Returns
     -------
@@ -165,14 +230,20 @@ def add_loading(asm: Assembly, diameter, kind="rod", rod_radius=None, plate_widt
     xs, ys, rk = LOADING_BODIES[kind].spheres(
         diameter, rod_radius=rod_radius, plate_width=plate_width,
         plate_sphere_radius=plate_sphere_radius, jaw_radius_fraction=jaw_radius_fraction,
-        jaw_contact_deg=jaw_contact_deg,
+        jaw_contact_deg=jaw_contact_deg, strip_width=strip_width,
         jaw_sphere_radius=plate_sphere_radius if jaw_sphere_radius is None else jaw_sphere_radius)
     y_top = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=True, ys=ys)
     y_bot = _touching_height(asm.x, asm.y, asm.r, xs, rk, top=False, ys=ys)
+    if LOADING_BODIES[kind].bedded:
+        t = strip_thickness if strip_thickness else STRIP_THICKNESS_FRACTION * diameter
+        top_y = bed_strip(asm, xs, rk, y_top, t, top=True)
+        bottom_y = bed_strip(asm, xs, rk, y_bot, t, top=False)
+    else:
+        top_y, bottom_y = y_top + ys, y_bot - ys
     n = asm.n
     k = xs.size
     out = Assembly(np.concatenate([asm.x, xs, xs]),
-                   np.concatenate([asm.y, y_top + ys, y_bot - ys]),
+                   np.concatenate([asm.y, top_y, bottom_y]),
                    np.concatenate([asm.r, rk, rk]),
                    np.concatenate([asm.phase, np.full(2 * k, PHASE_LOAD, np.uint8)]),
                    np.concatenate([asm.cluster, np.full(2 * k, -1, np.int32)]),

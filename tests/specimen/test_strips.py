@@ -1,0 +1,132 @@
+"""Bearing strips (EN 12390-6, ASTM C496): a soft layer bedded on the disc's surface."""
+
+import h5py
+import numpy as np
+import pytest
+
+from ctdem.cli import main
+from ctdem.config import defaults
+from ctdem.dem.scene import load_specimen
+from ctdem.formats.assembly import Assembly, write_assembly
+from ctdem.pack.phasemap import pack_phase_map
+from ctdem.specimen.build import make_specimen, stiffness_factor
+from ctdem.specimen.cut import cut_disc
+from ctdem.specimen.loading import LOADING_BODIES, add_loading
+from pack_helpers import ellipse_map
+
+D = 18e-3  # disc of the 22 x 24 mm test field (tests/specimen/test_specimen.py)
+R = D / 2
+RS = 0.1e-3  # strip sphere radius
+CLOSED_FORM_M = 1e-12  # sums of a few terms of ~1e-2 m: far above round-off, far below r_s
+
+
+def _round_disc(radius=R):
+    """A constructed disc: one sphere of ``radius`` at (0, 0), a perfectly round outline."""
+    return Assembly(np.zeros(1), np.zeros(1), np.array([radius]), np.ones(1, np.uint8),
+                    np.full(1, -1, np.int32), np.zeros(0), np.zeros(0), np.zeros(0),
+                    np.zeros(0), 2600.0, 1e-3, "yade_sum", {})
+
+
+def _strips(asm, width=D / 4, thickness=1e-3):
+    return add_loading(asm, D, "strips", strip_width=width, strip_thickness=thickness,
+                       plate_sphere_radius=RS)
+
+
+@pytest.fixture(scope="module")
+def disc():
+    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
+    return cut_disc(pack_phase_map(phase, label, p, defaults()["pack"]), D)
+
+
+@pytest.mark.parametrize("width", [D / 6, D / 4, D / 2])
+def test_a_thick_strip_beds_onto_the_round_disc_every_sphere_touching(width):
+    # each sphere sinks onto the circle: its centre at sqrt((R + r)^2 - x^2), the sagitta of
+    # the strip's edge (R (1 - cos 30 deg) = 1.2 mm at b = D / 2) within the 2 mm
+    asm, top, bottom = _strips(_round_disc(), width=width, thickness=2e-3)
+    for ids, sign in ((top, 1.0), (bottom, -1.0)):
+        expected = sign * np.sqrt((R + RS) ** 2 - asm.x[ids] ** 2)
+        np.testing.assert_allclose(asm.y[ids], expected, rtol=0, atol=CLOSED_FORM_M)
+        span = asm.x[ids].max() - asm.x[ids].min() + 2 * RS
+        assert span == pytest.approx(width, abs=2 * RS)
+    np.testing.assert_array_equal(asm.x[top], asm.x[bottom])
+
+
+def test_a_thin_strip_fills_no_hollow_deeper_than_its_thickness():
+    width, thickness = D / 2, 0.1e-3
+    asm, top, _ = _strips(_round_disc(), width=width, thickness=thickness)
+    sag = (R + RS) - np.sqrt((R + RS) ** 2 - asm.x[top] ** 2)  # depth of the circle below the row
+    touching = sag <= thickness
+    assert touching.any() and (~touching).any()
+    np.testing.assert_allclose(asm.y[top][touching], R + RS - sag[touching], rtol=0,
+                               atol=CLOSED_FORM_M)
+    np.testing.assert_allclose(asm.y[top][~touching], R + RS - thickness, rtol=0,
+                               atol=CLOSED_FORM_M)
+    gap = np.hypot(asm.x[top], asm.y[top]) - R - RS
+    assert np.all(gap[~touching] > 0)
+
+
+def test_on_a_cut_disc_each_strip_sphere_touches_or_sank_its_thickness(disc):
+    thickness = 1e-3
+    asm, top, bottom = _strips(disc, thickness=thickness)
+    flat, ftop, fbottom = add_loading(disc, D, "plates", plate_width=D / 4,
+                                      plate_sphere_radius=RS)
+    for ids, flat_ids, sign in ((top, ftop, 1.0), (bottom, fbottom, -1.0)):
+        gaps = np.array([np.min(np.hypot(disc.x - asm.x[k], disc.y - asm.y[k]) - disc.r
+                                - asm.r[k]) for k in ids])
+        assert gaps.min() >= -CLOSED_FORM_M  # no overlap
+        depth = sign * (flat.y[flat_ids] - asm.y[ids])  # below the flat row touching first
+        assert np.all(depth >= -CLOSED_FORM_M) and np.all(depth <= thickness + CLOSED_FORM_M)
+        sank_fully = np.isclose(depth, thickness, rtol=0, atol=CLOSED_FORM_M)
+        np.testing.assert_allclose(gaps[~sank_fully], 0.0, rtol=0, atol=CLOSED_FORM_M)
+        # the flat plate of the same width bears on one or two spheres, the strip on many
+        flat_gaps = np.array([np.min(np.hypot(disc.x - flat.x[k], disc.y - flat.y[k])
+                                     - disc.r - flat.r[k]) for k in flat_ids])
+        assert np.sum(gaps <= CLOSED_FORM_M) > 3 * np.sum(flat_gaps <= CLOSED_FORM_M)
+
+
+def test_strips_are_as_stiff_as_the_matrix_unless_told(disc):
+    cfg = dict(defaults()["specimen"], loading="strips")
+    assert cfg["stiffness_factor"] is None
+    assert stiffness_factor(cfg) == LOADING_BODIES["strips"].stiffness_factor == 1.0
+    assert stiffness_factor(dict(cfg, loading="rod")) == 10.0
+    assert stiffness_factor(dict(cfg, stiffness_factor=0.2)) == 0.2
+    spec = make_specimen(disc, D, dict(cfg, strip_width_fraction=0.5))
+    rs = 0.5e-3 * cfg["plate_sphere_diameter_mm"]
+    span = spec.asm.x[spec.top].max() - spec.asm.x[spec.top].min() + 2 * rs
+    assert span == pytest.approx(0.5 * D, abs=2 * rs)
+    assert spec.loading_kind == "strips" and spec.stiffness_factor == 1.0
+
+
+@pytest.fixture(scope="module")
+def assembly_file(tmp_path_factory):
+    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
+    asm = pack_phase_map(phase, label, p, defaults()["pack"])
+    return write_assembly(tmp_path_factory.mktemp("asm") / "assembly.h5", asm)
+
+
+def test_cut_with_strips_writes_a_specimen_the_solver_loads(tmp_path, assembly_file):
+    config = tmp_path / "config.yaml"
+    config.write_text("specimen:\n  loading: strips\n")
+    out = tmp_path / "strips.h5"
+    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
+                 "--config", str(config)]) == 0
+    with h5py.File(out) as h5:
+        assert h5["loading"].attrs["kind"] == "strips"
+        assert h5["loading"].attrs["stiffness_factor"] == 1.0
+        assert h5["loading"].attrs["top_contacts"] >= 3  # a flat plate: one or two
+        assert h5["loading"].attrs["bottom_contacts"] >= 3
+    scene = load_specimen(out, defaults()["material"])
+    assert scene.loading_kind == "strips"
+
+
+def test_a_strip_wider_than_the_disc_exits_2_with_one_line(tmp_path, assembly_file, capsys):
+    config = tmp_path / "config.yaml"
+    config.write_text("specimen:\n  loading: strips\n  strip_width_fraction: 1.2\n")
+    out = tmp_path / "wide.h5"
+    capsys.readouterr()
+    code = main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
+                 "--config", str(config)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and "strip_width_fraction" in err
+    assert not out.exists()
