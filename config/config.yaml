@@ -11,7 +11,8 @@ segment:
   min_aggregate_diameter_mm: 2.0
   min_void_diameter_mm: 1.0
 
-# Stage 2 and 3 (ctdem.pack, ctdem.specimen): the sample's 50 x 60 mm field gives three discs.
+# Stage 2 and 3 (ctdem.pack, ctdem.specimen): the sample's 50 x 60 mm field gives discs up to
+# 45 mm; three replicates of each diameter, loaded along the slice's axes at 0, 60 and 120 deg.
 pack:
   seed: 0
   matrix_grading:                 # share of the solid area; linear in d inside each class
@@ -21,8 +22,9 @@ pack:
   cluster_sphere_diameter_mm: 1.0
   mass_rule: union
 specimen:
-  diameters_mm: [25, 35, 45]
-  loading: rod
+  diameters_mm: [30, 38, 45]      # D = 25 mm (2.5 x the longest grain) did not split centrally
+  replicates: 3
+  loading: strips                 # bearing strips of width D/4: the discs split in the centre
   cmod_kind: areas
 
 # Stages 5 and 6 (ctdem.analysis, ctdem.report): fit windows and thresholds fixed so that
@@ -61,5 +63,5 @@ dem:
   damping: 0.08
   dt_s: null                      # 0.8 x the global-stiffness critical step
   dt_safety: 0.8
-  stop_fraction: 0.3
+  stop_fraction: 0.5               # past 0.6 P_max (alpha), or CMOD grown by 1e-3 D since the peak
   yade_compat: false

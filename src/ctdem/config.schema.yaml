@@ -678,6 +678,17 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.3
+      stop_cmod_over_d:
+        description: >
+          Stop past the peak once CMOD has grown by this fraction of D since the peak, the
+          crack open through (3 times the CMOD/D of the sample's early peaks, 0.3 per mille; the
+          softening to 0.6 P_max lies within it on the sample's discs): the halves of a disc split
+          under wide strips bear on them again and would be squeezed on and on; a stop
+          criterion, the run is complete (null - off).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.001
       max_cmod_mm:
         description: Stop when CMOD reaches this (null - no limit).
         type: [number, "null"]

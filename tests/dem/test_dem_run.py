@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from ctdem.analysis.completeness import completeness
 from ctdem.cli import main
 from ctdem.config import validate_config
 from ctdem.dem.driver import STOP_HOLD_ROWS, checkpoint_path, run_scene, stop_reason
@@ -176,12 +177,13 @@ def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
     assert np.min(np.diff(v[k:])) <= 0.0
 
 
-def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS):
-    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm."""
-    state = SimpleNamespace(step=1000, scene=SimpleNamespace(cmod_left=np.array([0])))
+def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS, stop_cmod_over_d=None):
+    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm (D 40 mm)."""
+    state = SimpleNamespace(step=1000, scene=SimpleNamespace(cmod_left=np.array([0]),
+                                                             diameter_m=0.04))
     rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0)
     dem = {"max_steps": 10 ** 9, "max_displacement_mm": None, "max_cmod_mm": None,
-           "stop_fraction": 0.8}
+           "stop_fraction": 0.8, "stop_cmod_over_d": stop_cmod_over_d}
     row = {"v_top": 1e-3 * v_top_mm, "cmod": 1e-3 * cmod_mm, "P": P, "broken_bonds": 900}
     return [stop_reason(state, rec, row, dem) for _ in range(rows)]
 
@@ -197,6 +199,18 @@ def test_stop_rule_needs_the_crack_open_or_the_top_moved_on():
     # top has moved on by its peak displacement with P still below the fraction
     assert _stop_rows(0.4, 0.008)[-1].startswith("P below 0.80 P_max")
     assert _stop_rows(0.4, 0.008, P=90.0) == [None] * STOP_HOLD_ROWS
+
+
+def test_stop_rule_ends_a_test_whose_crack_is_open_through():
+    # CMOD grown by 0.06 mm = 1.5 per mille of D = 40 mm since the peak (5 um), past the
+    # peak: stop at once, whatever P (the halves of a split disc bearing on wide strips again)
+    assert _stop_rows(0.25, 0.065, P=90.0, stop_cmod_over_d=0.0015)[0] == (
+        "CMOD past 1.5 per mille of D after the peak")
+    assert _stop_rows(0.25, 0.064, P=90.0, stop_cmod_over_d=0.0015) == [None] * STOP_HOLD_ROWS
+    # not before the peak (P at P_max), nor with the criterion off
+    assert _stop_rows(0.25, 0.06, P=100.0, stop_cmod_over_d=0.0015) == [None] * STOP_HOLD_ROWS
+    assert _stop_rows(0.25, 0.06, P=90.0) == [None] * STOP_HOLD_ROWS
+    assert completeness("CMOD past 1.5 per mille of D after the peak", [0.0, 1.0])["complete"]
 
 
 def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):

@@ -1,10 +1,12 @@
 """Whether a run is complete: it passed its peak and ended by the stop criterion.
 
-A run is *complete* only when the solver ended it by its stop criterion: bonds broke, the
-crack opened and P stayed below ``dem.stop_fraction`` of P_max after the peak (the root
-attribute ``stop_reason`` of ``sim.h5`` then reads ``"P below 0.30 P_max after the peak"``,
-see :func:`ctdem.dem.driver.stop_reason`).  A run ended by ``dem.max_steps``,
-``dem.max_displacement_mm`` or ``dem.max_cmod_mm`` is incomplete even if P fell a little:
+A run is *complete* only when the solver ended it by one of its stop criteria past the
+peak: bonds broke, the crack opened and P stayed below ``dem.stop_fraction`` of P_max (the
+root attribute ``stop_reason`` of ``sim.h5`` then reads ``"P below 0.30 P_max after the
+peak"``), or the crack is open through, CMOD past ``dem.stop_cmod_over_d`` D (``"CMOD past
+1.5 per mille of D after the peak"``); see :func:`ctdem.dem.driver.stop_reason`.  A run
+ended by ``dem.max_steps``, ``dem.max_displacement_mm`` or ``dem.max_cmod_mm`` is
+incomplete even if P fell a little:
 its peak may not have been reached, so its sigma_max is a lower bound.  A file without the
 attribute (older or hand-made) is judged from its series: complete when P fell below
 :data:`SERIES_FALL_FRACTION` of P_max after the peak.
@@ -14,11 +16,15 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STOP_CRITERION_PREFIX", "SERIES_FALL_FRACTION", "UNKNOWN", "completeness",
-           "incomplete_message"]
+__all__ = ["STOP_CRITERION_PREFIX", "STOP_CRACK_OPEN_PREFIX", "SERIES_FALL_FRACTION",
+           "UNKNOWN", "completeness", "incomplete_message"]
 
 #: How the stop criterion's ``stop_reason`` begins (the rest names ``dem.stop_fraction``).
 STOP_CRITERION_PREFIX = "P below"
+
+#: How the crack-open criterion's ``stop_reason`` begins (the rest names
+#: ``dem.stop_cmod_over_d``).
+STOP_CRACK_OPEN_PREFIX = "CMOD past"
 
 #: Without a ``stop_reason``: the share of P_max that P must fall below after the peak.
 SERIES_FALL_FRACTION = 0.5
@@ -57,7 +63,8 @@ def completeness(stop_reason, P) -> dict:
     """
     if stop_reason:
         return {"stop_reason": str(stop_reason),
-                "complete": str(stop_reason).startswith(STOP_CRITERION_PREFIX),
+                "complete": str(stop_reason).startswith((STOP_CRITERION_PREFIX,
+                                                         STOP_CRACK_OPEN_PREFIX)),
                 "complete_from": "stop_reason"}
     force = np.asarray(P, dtype=float)
     peak = int(np.argmax(force)) if force.size else 0

@@ -191,10 +191,13 @@ def stop_reason(state, rec, row, dem):
     """The reason to end the test cleanly after an output row, or None to go on.
 
     The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
-    ``dem.max_cmod_mm`` of CMOD, or past the peak: once bonds broke, the crack opened (CMOD
-    at least twice its value at the peak, or the top moved on by its displacement at the
-    peak) and P stayed below ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS`
-    rows in a row.
+    ``dem.max_cmod_mm`` of CMOD, or past the peak (bonds broke and P is below P_max): when
+    the crack is open through, CMOD grown by at least ``dem.stop_cmod_over_d`` D since the
+    peak (a disc whose halves bear on wide loaders again after the split would otherwise be
+    squeezed on and on), or
+    once the crack opened (CMOD at least twice its value at the peak, or the top moved on by
+    its displacement at the peak) and P stayed below ``dem.stop_fraction`` of P_max for
+    :data:`STOP_HOLD_ROWS` rows in a row.
 
     Parameters
     ----------
@@ -212,8 +215,9 @@ def stop_reason(state, rec, row, dem):
     Returns
     -------
     str or None
-        The reason (``"max_steps"``, ``"displacement limit"``, ``"CMOD limit"`` or
-        ``"P below ... P_max after the peak"``), or None.
+        The reason (``"max_steps"``, ``"displacement limit"``, ``"CMOD limit"``,
+        ``"CMOD past ... per mille of D after the peak"`` or ``"P below ... P_max after the
+        peak"``), or None.
     """
     if state.step >= dem["max_steps"]:
         return "max_steps"
@@ -228,6 +232,10 @@ def stop_reason(state, rec, row, dem):
     opened = row["v_top"] >= 2.0 * rec.peak_v
     if state.scene.cmod_left.size:
         opened |= row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
+    past_peak = rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < rec.p_max
+    if (past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size
+            and row["cmod"] - rec.peak_cmod >= dem["stop_cmod_over_d"] * state.scene.diameter_m):
+        return f"CMOD past {1e3 * dem['stop_cmod_over_d']:g} per mille of D after the peak"
     if (rec.p_max > 0 and row["broken_bonds"] > 0 and opened
             and row["P"] < dem["stop_fraction"] * rec.p_max):
         rec.below += 1
