@@ -25,7 +25,7 @@ import yaml
 from h5_helpers import datasets
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = {"sample": "data/sample/sample.yaml", "specimen": {"diameters_mm": [20]},
+TINY = {"sample": "data/sample/sample.yaml", "specimen": {"diameters_mm": [20], "replicates": 1},
         "dem": {"checkpoint_every_s": 1.0}}
 #: metrics that are wall-clock times or paths, not results
 VOLATILE = {"wall_s", "sim_file", "sim_sha256"}

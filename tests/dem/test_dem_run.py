@@ -122,7 +122,8 @@ def test_same_bits_for_one_and_two_threads(tmp_path):
 
 @pytest.mark.slow
 def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
-    cfg = _config(tmp_path, max_steps=300000, checkpoint_every_steps=20000, stop_fraction=0.0)
+    cfg = _config(tmp_path, max_steps=300000, checkpoint_every_steps=20000, stop_fraction=0.0,
+                  stop_cmod_over_d=None)
     ref = tmp_path / "ref" / "sim.h5"
     cmd = [sys.executable, "-m", "ctdem.cli", "simulate", str(specimen), "--config", str(cfg),
            "--threads", "1"]
@@ -168,7 +169,7 @@ def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
         cmod = h5["series/cmod"][()]
         v = h5["series/v_top"][()]
         P = h5["series/P"][()]
-    assert res["reason"].startswith("P below")
+    assert completeness(res["reason"], [])["complete"]
     k = int(np.argmax(P))
     # before the peak CMOD tracks rate x t (lag = rate / gain per unit dCMOD/dv, small)
     sel = (t > 0.3 * t[k]) & (t < t[k])

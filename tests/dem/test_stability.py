@@ -13,6 +13,7 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem.analysis.completeness import completeness
 from ctdem.config import validate_config
 from ctdem.dem import guard
 from ctdem.dem.driver import checkpoint_path, prepare, run_scene
@@ -149,7 +150,7 @@ def test_damping_0_conserves_energy_of_a_loaded_elastic_disc_to_1e_6():
 def test_damping_09_gives_the_quasi_static_peak_within_1_percent(tmp_path):
     ref = run_scene(_disc(_cfg()), _cfg(velocity_m_s=0.02, damping=0.08), tmp_path / "a.h5")
     heavy = run_scene(_disc(_cfg()), _cfg(velocity_m_s=0.01, damping=0.9), tmp_path / "b.h5")
-    assert heavy["reason"].startswith("P below")
+    assert completeness(heavy["reason"], [])["complete"]
     assert heavy["steps"] > ref["steps"]  # run longer
     assert heavy["p_max"] == pytest.approx(ref["p_max"], rel=0.01)
 
@@ -302,7 +303,7 @@ def test_001x_rate_finishes_within_budget_thanks_to_the_rate_guard(tmp_path, cap
                                             guard={"rate_guard": True}), tmp_path / "g.h5")
     assert any("rate guard" in r.getMessage() for r in caplog.records)
     attrs, series = _attrs(tmp_path / "g.h5")
-    assert res["reason"].startswith("P below")  # the test ended, not the budget
+    assert completeness(res["reason"], [])["complete"]  # the test ended, not the budget
     assert res["steps"] <= budget
     assert 1 < attrs["rate_guard_factor"] < 100
     assert attrs["quasi_static"]
@@ -365,7 +366,7 @@ def test_smallest_accepted_disc_runs_and_a_smaller_one_is_refused(tmp_path):
     d_mean = 2 * R * 1.01
     ok = _disc(cfg, D=(minimum + 0.6) * d_mean)
     res = run_scene(ok, cfg, tmp_path / "ok.h5")
-    assert res["reason"].startswith("P below") and res["p_max"] > 0
+    assert completeness(res["reason"], [])["complete"] and res["p_max"] > 0
     small = _disc(cfg, D=(minimum - 1.0) * d_mean)
     with pytest.raises(InputError, match="specimen too small") as err:
         run_scene(small, cfg, tmp_path / "small.h5")
@@ -380,7 +381,7 @@ def test_single_cluster_specimen_stays_rigid_and_breaks_around_it(tmp_path):
     members = np.flatnonzero(scene.cluster == 0)
     assert members.size >= 7
     res = run_scene(scene, cfg, tmp_path / "sim.h5")
-    assert res["reason"].startswith("P below")
+    assert completeness(res["reason"], [])["complete"]
     with h5py.File(tmp_path / "sim.h5") as h5:
         x, y = h5["snapshots/end/x"][()], h5["snapshots/end/y"][()]
         kind = h5["bonds/kind"][()]
@@ -410,7 +411,7 @@ def test_all_aggregate_specimen_has_only_itz_bonds_and_finishes(tmp_path):
                         thickness_m=s.thickness_m, source="all aggregate")
     assert scene.n_clusters > 5 and np.all(scene.phase[spec] == 2)
     res = run_scene(scene, cfg, tmp_path / "sim.h5")
-    assert res["reason"].startswith("P below") and res["p_max"] > 0
+    assert completeness(res["reason"], [])["complete"] and res["p_max"] > 0
     with h5py.File(tmp_path / "sim.h5") as h5:
         kind = h5["bonds/kind"][()]
         brk = h5["bonds/break_step"][()]

@@ -19,6 +19,13 @@ from shared_data import shared_file
 REFERENCE_CSV = "reference/yade-d07-seed2/specimen.csv"  # in ../shared
 
 
+def _rod():
+    """The defaults with the paper's rod (the default loading is the bearing strips)."""
+    cfg = defaults()
+    cfg["specimen"]["loading"] = "rod"
+    return cfg
+
+
 @pytest.fixture(scope="session")
 def assembly():
     phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
@@ -89,7 +96,7 @@ def test_cmod_gauge_is_scaled_for_small_discs(disc):
 def test_specimen_file_follows_the_contract(tmp_path, assembly):
     src = write_assembly(tmp_path / "assembly.h5", assembly)
     out = tmp_path / "specimen_D18.h5"
-    specimen.run(src, out, defaults(), diameter_m=18e-3, figure=tmp_path / "s.png")
+    specimen.run(src, out, _rod(), diameter_m=18e-3, figure=tmp_path / "s.png")
     with h5py.File(out) as h5:
         assert h5.attrs["diameter_m"] == pytest.approx(18e-3)
         assert h5["loading/top"].dtype == np.int64
@@ -247,7 +254,7 @@ def test_rod_seat_removes_a_small_sphere_sticking_out(disc):
 def test_cut_run_cleans_and_records_the_rod_seats(tmp_path, assembly):
     write_assembly(tmp_path / "asm.h5", assembly)
     out = tmp_path / "spec.h5"
-    spec = specimen.run(tmp_path / "asm.h5", out, defaults(), diameter_m=18e-3)
+    spec = specimen.run(tmp_path / "asm.h5", out, _rod(), diameter_m=18e-3)
     body = spec.asm.phase != 3
     assert np.all(np.bincount(spec.asm.cluster[spec.asm.cluster >= 0]) >= 5)
     with h5py.File(out) as h5:
