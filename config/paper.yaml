@@ -63,3 +63,4 @@ dem:
   damping: 0.08
   dt_s: 1.0e-8
   stop_fraction: 0.3
+  stop_cmod_over_d: null          # the paper's rod runs end by P alone

@@ -61,7 +61,8 @@ CONFIG = {
     "dem": {"control": "velocity", "velocity_m_s": 0.0125, "damping": 0.08,
             "dt_s": 7.317035786507623e-08,
             "dt_include_kr": False, "yade_compat": True, "max_displacement_mm": 0.332,
-            "stop_fraction": 0.0, "output_every_steps": 100, "progress_every_steps": 50000,
+            "stop_fraction": 0.0, "stop_cmod_over_d": None, "output_every_steps": 100,
+            "progress_every_steps": 50000,
             "checkpoint_every_steps": 10 ** 9},
 }
 

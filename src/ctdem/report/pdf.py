@@ -298,9 +298,22 @@ analysis.strong_force_fraction of the largest compressive (tensile) one, as the 
 text defines them; the share above the mean force (its Fig. 12 caption) is given beside
 them. Contacts with the loading bodies are left out.
 
-Complete runs. A run is complete when it passed its peak and the solver ended it by the stop
+Loading. specimen.loading (metrics' loading_kind): strips, the default, are bearing strips as
+EN 12390-6 and ASTM C496 use them, a row of spheres of width specimen.strip_width_fraction D
+(1/4) as stiff as the matrix, each sphere bedded onto the disc's surface by at most the strip's
+thickness (4/150 D), so the load spreads over the strip's width from the first step; rod is the
+paper's one stiff sphere (radius 5 D), plates a flat row of stiff spheres of width D/6, jaws the
+ISRM curved jaws. The rod and D/6 plates crushed the sample's discs under the loaders; the
+strips split them from the centre (BENCHMARKS.md, loading). sigma = 2 P / (pi D L) is the
+point-load formula for every body: for a load spread over b = D/4 the centre's tension differs
+from it by a factor of b/D only (Hondros' elastic solution), the same for every diameter.
+
+Complete runs. A run is complete when it passed its peak and the solver ended it by a stop
 criterion: bonds broke, the crack opened and P stayed below dem.stop_fraction P_max after the
-peak (sim.h5's stop_reason "P below ... P_max after the peak"). A run ended by dem.max_steps,
+peak (sim.h5's stop_reason "P below ... P_max after the peak"), or CMOD grew by
+dem.stop_cmod_over_d D since the peak ("CMOD past ... per mille of D after the peak": the
+crack is open through; the halves of a disc split under wide strips bear on them again and
+would be squeezed on). A run ended by dem.max_steps,
 dem.max_displacement_mm or dem.max_cmod_mm is incomplete even if P fell a little: its peak may
 not have been reached, so its sigma_max is a lower bound. A sim.h5 without stop_reason is
 complete when P fell below {SERIES_FALL_FRACTION:g} P_max after the peak (complete_from =
