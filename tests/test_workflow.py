@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import h5py
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,17 +24,24 @@ def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     done = subprocess.run(command, capture_output=True, text=True, timeout=1500)
     assert done.returncode == 0, done.stderr[-3000:]
     sample = results / "mortar"
-    # D20 has two replicates (.test/config: loading axes 0 and 90 degrees), D30 one
-    for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "specimen_D20_a000_s0.h5",
-                 "specimen_D20_a090_s0.h5", "D20_a000_s0/sim.h5", "D20_a090_s0/metrics.json",
+    # D20 has two replicates (.test/config: loading axes 0 and 90 degrees, pack seeds 0 and
+    # 1: the second is cut from another matrix packed around the same grains), D30 one
+    for name in ("phases.h5", "segment/overlay.png", "assembly.h5", "assembly_s1.h5",
+                 "pack/s1/pack_report.json", "specimen_D20_a000_s0.h5",
+                 "specimen_D20_a090_s1.h5", "D20_a000_s0/sim.h5", "D20_a090_s1/metrics.json",
                  "D30/metrics.json"):
         assert (sample / name).is_file(), name
     assert not (sample / "specimen_D20.h5").exists()
-    with h5py.File(sample / "specimen_D20_a090_s0.h5") as h5:
-        assert (h5.attrs["replicate"], h5.attrs["angle_deg"]) == (1, 90.0)
-    replicates = [json.loads((sample / f"D20_a{a}_s0/metrics.json").read_text())
-                  for a in ("000", "090")]
+    with h5py.File(sample / "specimen_D20_a090_s1.h5") as h5:
+        assert (h5.attrs["replicate"], h5.attrs["angle_deg"], h5.attrs["seed"]) == (1, 90.0, 1)
+    with h5py.File(sample / "assembly.h5") as a, h5py.File(sample / "assembly_s1.h5") as b:
+        # the same grains (cluster centroids), another matrix around them
+        np.testing.assert_array_equal(a["clusters/x"][()], b["clusters/x"][()])
+        assert not np.array_equal(a["particles/x"][()], b["particles/x"][()])
+    replicates = [json.loads((sample / f"D20_{n}/metrics.json").read_text())
+                  for n in ("a000_s0", "a090_s1")]
     assert replicates[0]["sigma_max_MPa"] != replicates[1]["sigma_max_MPa"]
+    assert (replicates[0]["seed"], replicates[1]["seed"]) == (0, 1)
     metrics = replicates[0]
     assert metrics["D_mm"] == pytest.approx(20.0)
     assert metrics["particles"] > 100

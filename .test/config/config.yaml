@@ -4,4 +4,6 @@ sample: data/sample/sample.yaml
 results_dir: results
 specimen:
   diameters_mm: [20, 30]
-  replicates: [2, 1]              # two loading axes (0 and 90 degrees) of D20: the replicates' jobs
+  replicates: [2, 1]              # D20: two replicates, the replicates' jobs
+  replicate_angles_deg: [0, 90]   # their loading axes
+  replicate_seeds: [0, 1]         # and pack seeds: the second from another matrix (assembly_s1.h5)

@@ -314,6 +314,14 @@ properties:
         type: [array, "null"]
         items: {type: number, minimum: 0, exclusiveMaximum: 180}
         default: null
+      replicate_seeds:
+        description: >
+          Pack seed of the assembly each replicate is cut from: another seed packs another
+          matrix around the same grains (the workflow packs assembly_s<seed>.h5 for each seed
+          other than pack.seed); null = pack.seed for every replicate.
+        type: [array, "null"]
+        items: {type: integer, minimum: 0}
+        default: null
       replicate_centers_mm:
         description: >
           Disc centre of each replicate, [x, y] in the assembly's coordinates, or auto: a

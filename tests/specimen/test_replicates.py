@@ -7,12 +7,15 @@ import pytest
 from ctdem import specimen
 from ctdem.cli import main
 from ctdem.config import defaults, validate_config
+from ctdem.errors import InputError
 from ctdem.formats.assembly import Assembly, write_assembly
 from ctdem.pack.phasemap import pack_phase_map
 from ctdem.specimen.cut import cut_disc, rotate_assembly
 from ctdem.specimen.replicates import (
     Replicate,
     auto_centers,
+    find_replicate,
+    pack_seeds,
     parse_name,
     specimen_name,
     specimen_names,
@@ -128,6 +131,21 @@ def test_one_replicate_keeps_todays_names_and_n_give_angles_k_180_over_n():
     names = specimen_names(_config(diameters_mm=[20, 30], replicates=[3, 1]))
     assert names == ["D20_a000_s0", "D20_a060_s0", "D20_a120_s0", "D30"]
     assert [parse_name(n).angle_deg for n in names[:3]] == [0.0, 60.0, 120.0]
+
+
+def test_seeds_name_other_matrices_around_the_same_grains():
+    config = _config(diameters_mm=[20, 30], replicates=[3, 1], replicate_seeds=[0, 4, 2])
+    # a seed list alone keeps the angle 0; the pack seed's replicate of D30 keeps its name
+    assert specimen_names(config) == ["D20_a000_s0", "D20_a000_s4", "D20_a000_s2", "D30"]
+    assert pack_seeds(config) == [4, 2]
+    assert find_replicate(config, "D20_a000_s4").seed == 4
+    both = _config(diameters_mm=[20], replicates=2, replicate_angles_deg=[0, 90],
+                   replicate_seeds=[3, 3])
+    assert specimen_names(both) == ["D20_a000_s3", "D20_a090_s3"]
+    assert pack_seeds(both) == [3]
+    assert pack_seeds(_config(replicates=3)) == []
+    with pytest.raises(InputError, match="replicate_seeds"):
+        specimen_names(_config(diameters_mm=[20], replicates=3, replicate_seeds=[1, 2]))
 
 
 def test_auto_centres_lie_inside_the_field_centre_first():

@@ -1,6 +1,7 @@
 # Configuration checks and helpers shared by every rule file; no heavy imports here, since
 # this runs while Snakemake parses the DAG.
 import ctdem.config
+from ctdem.specimen.replicates import find_replicate
 
 
 config.update(ctdem.config.validate_config(config, source="config (workflow/schemas/config.schema.yaml)"))
@@ -15,3 +16,12 @@ FINAL_TARGETS = {}
 def final_targets():
     """Every target the stages registered, in stage order."""
     return [path for paths in FINAL_TARGETS.values() for path in paths]
+
+
+def assembly_of(wildcards):
+    """The assembly the specimen ``wildcards.name`` is cut from: assembly.h5 for pack.seed,
+    assembly_s<seed>.h5 for another seed of specimen.replicate_seeds (rule pack_seed)."""
+    seed = find_replicate(config, wildcards.name).seed
+    if seed is None or seed == config["pack"]["seed"]:
+        return f"{RESULTS}/assembly.h5"
+    return f"{RESULTS}/assembly_s{seed}.h5"

@@ -1,5 +1,6 @@
-# Stage 3: the disc specimens, cut from one assembly: specimen.replicates of each diameter in
-# specimen.diameters_mm, one job each, named by what made them (ctdem.specimen.replicates).
+# Stage 3: the disc specimens: specimen.replicates of each diameter in specimen.diameters_mm,
+# one job each, named by what made them (ctdem.specimen.replicates), each cut from the
+# assembly of its pack seed (assembly.h5 for pack.seed, assembly_s<seed>.h5 for the others).
 from ctdem.specimen.replicates import NAME_PATTERN, specimen_names
 
 SPECIMENS = specimen_names(config)
@@ -7,7 +8,7 @@ SPECIMENS = specimen_names(config)
 
 rule cut:
     input:
-        assembly=f"{RESULTS}/assembly.h5",
+        assembly=assembly_of,
     output:
         specimen=f"{RESULTS}/specimen_{{name}}.h5",
         figure=f"{RESULTS}/specimen/specimen_{{name}}.png",

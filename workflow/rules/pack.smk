@@ -17,3 +17,25 @@ rule pack:
         "../envs/ctdem.yaml"
     script:
         "../scripts/pack.py"
+
+
+rule pack_seed:
+    """Another matrix packed around the same grains (pack seed ``seed``), for replicates that
+    specimen.replicate_seeds cuts from it."""
+    input:
+        phases=f"{RESULTS}/phases.h5",
+    output:
+        assembly=f"{RESULTS}/assembly_s{{seed}}.h5",
+        figure=f"{RESULTS}/pack/s{{seed}}/assembly.png",
+        grading=f"{RESULTS}/pack/s{{seed}}/grading.png",
+        report=f"{RESULTS}/pack/s{{seed}}/pack_report.json",
+    log:
+        f"logs/pack/{SAMPLE['name']}_s{{seed}}.log",
+    params:
+        config=lambda wildcards: {"pack": dict(config["pack"], seed=int(wildcards.seed))},
+    wildcard_constraints:
+        seed=r"\d+",
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/pack.py"

@@ -3,10 +3,12 @@
 ``specimen.replicates`` gives n specimens per diameter.  Each is made by a loading axis
 (``angle_deg``, the axis turned through the slice), a disc centre (``center_index`` into
 ``specimen.replicate_centers_mm``, or None for the one centre of ``ctdem cut``) and the pack
-seed of the assembly it is cut from (``pack.seed``: one assembly for now).  Angles and
-centres come from ``specimen.replicate_angles_deg`` and ``specimen.replicate_centers_mm``
-where the configuration gives them (one entry per replicate; a centre list alone keeps the
-angle 0), else from the rule: angles 0, 180/n, 2 180/n, ... degrees at the one centre.
+seed of the assembly it is cut from (``specimen.replicate_seeds``, default ``pack.seed``:
+another seed packs another matrix around the same grains).  Angles, centres and seeds come
+from ``specimen.replicate_angles_deg``, ``specimen.replicate_centers_mm`` and
+``specimen.replicate_seeds`` where the configuration gives them (one entry per replicate; a
+centre or seed list alone keeps the angle 0), else from the rule: angles 0, 180/n,
+2 180/n, ... degrees at the one centre and seed.
 
 A specimen is named by what made it, ``D45_a060_s0`` (D in mm, angle in degrees, seed),
 with ``_c1`` before the seed when the centres vary; one replicate at angle 0 of the
@@ -26,7 +28,7 @@ from typing import NamedTuple
 from ctdem.errors import InputError
 
 __all__ = ["Replicate", "NAME_PATTERN", "specimen_name", "parse_name", "replicates_of",
-           "specimen_names", "find_replicate", "auto_centers", "replicate_center"]
+           "specimen_names", "pack_seeds", "find_replicate", "auto_centers", "replicate_center"]
 
 HALF_TURN_DEG = 180.0
 """A disc loaded along a diameter is the same test after half a turn: angles lie in [0, 180)."""
@@ -127,7 +129,8 @@ def replicates_of(spec_cfg, pack_seed, position) -> list[Replicate]:
     spec_cfg : dict
         The validated ``specimen`` section.
     pack_seed : int
-        ``pack.seed``, the seed of the assembly every replicate is cut from.
+        ``pack.seed``, the seed of the assembly a replicate is cut from when
+        ``specimen.replicate_seeds`` does not name one.
     position : int
 
     Raises
@@ -140,9 +143,12 @@ def replicates_of(spec_cfg, pack_seed, position) -> list[Replicate]:
     n = _count(spec_cfg, position)
     angles = _listed(spec_cfg, "replicate_angles_deg", n)
     centres = _listed(spec_cfg, "replicate_centers_mm", n)
-    if angles is None and centres is None:
+    seeds = _listed(spec_cfg, "replicate_seeds", n)
+    if angles is None and centres is None and seeds is None:
         angles = [round(k * HALF_TURN_DEG / n, ANGLE_DECIMALS) for k in range(n)]
-    if n == 1 and centres is None and not angles[0]:
+    seeds = [int(pack_seed)] * n if seeds is None else [int(seed) for seed in seeds]
+    if (n == 1 and centres is None and not (angles[0] if angles is not None else 0.0)
+            and seeds[0] == int(pack_seed)):
         return [Replicate(diameter)]
     reps = []
     for k in range(n):
@@ -150,8 +156,7 @@ def replicates_of(spec_cfg, pack_seed, position) -> list[Replicate]:
         if not 0.0 <= angle < HALF_TURN_DEG or round(angle, ANGLE_DECIMALS) != angle:
             raise InputError(None, "specimen.replicate_angles_deg", f"{angle:g} degrees",
                              "give angles in [0, 180) to 0.01 degree")
-        reps.append(Replicate(diameter, angle, None if centres is None else k, int(pack_seed),
-                              k))
+        reps.append(Replicate(diameter, angle, None if centres is None else k, seeds[k], k))
     return reps
 
 
@@ -160,6 +165,17 @@ def specimen_names(config) -> list[str]:
     spec_cfg = config["specimen"]
     return [specimen_name(rep) for position in range(len(spec_cfg["diameters_mm"]))
             for rep in replicates_of(spec_cfg, config["pack"]["seed"], position)]
+
+
+def pack_seeds(config) -> list[int]:
+    """The pack seeds other than ``pack.seed`` that some replicate is cut from, in order."""
+    own = config["pack"]["seed"]
+    seeds = []
+    for position in range(len(config["specimen"]["diameters_mm"])):
+        for rep in replicates_of(config["specimen"], own, position):
+            if rep.seed is not None and rep.seed != own and rep.seed not in seeds:
+                seeds.append(rep.seed)
+    return seeds
 
 
 def find_replicate(config, name) -> Replicate:
