@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ctdem.cli import main
-from ctdem.config import defaults
+from ctdem.config import defaults, validate_config
 from ctdem.dem.scene import load_specimen
 from ctdem.formats.assembly import Assembly, write_assembly
 from ctdem.pack.phasemap import pack_phase_map
@@ -130,3 +130,44 @@ def test_a_strip_wider_than_the_disc_exits_2_with_one_line(tmp_path, assembly_fi
     assert code == 2
     assert len(err.splitlines()) == 1 and "strip_width_fraction" in err
     assert not out.exists()
+
+
+def test_under_load_a_bedded_strip_spreads_the_load_over_its_width_as_a_rigid_disc_dictates():
+    """The load spread of a strip on a rigid disc: fn_k = kn delta cos(theta_k).
+
+    The disc is one sphere of radius R (rigid), the strips bedded on it, every strip sphere
+    touching at the start; the top strip moves down by a small delta relative to the disc, so
+    each contact's overlap is delta projected on its normal, delta cos(theta_k), with
+    sin(theta_k) = x_k / (R + r) and the same kn for every pair: the normal forces fall off
+    as cos(theta_k) across the strip.  A flat plate of the same width on the same disc
+    bears on the few middle spheres its travel reaches past the disc's curvature.
+    """
+    from ctdem.dem.driver import prepare
+    from ctdem.dem.scene import build_scene, materials_from_config
+
+    cfg = validate_config({"dem": {"control": "velocity", "velocity_m_s": 0.01}})
+    spread = {}
+    for kind, options in (("strips", dict(strip_width=D / 4, strip_thickness=2e-3)),
+                          ("plates", dict(plate_width=D / 4))):
+        asm, top, bottom = add_loading(_round_disc(), D, kind, plate_sphere_radius=RS,
+                                       **options)
+        scene = build_scene(asm.x, asm.y, asm.r, asm.phase, asm.cluster,
+                            materials=materials_from_config(cfg["material"], 1.0),
+                            top=top, bottom=bottom, diameter_m=D, thickness_m=1e-3,
+                            loading_kind=kind)
+        state = prepare(scene, cfg)
+        state.run(200)
+        it = state.inter
+        live = it["state"] != 0  # interactions in contact
+        i, j, fn = it["i"][live], it["j"][live], it["fn"][live]
+        on_top = np.isin(i, top) | np.isin(j, top)
+        loader = np.where(np.isin(i, top), i, j)[on_top]
+        force = np.abs(fn[on_top])
+        spread[kind] = (asm.x[loader], force, top.size)
+    x, force, spheres = spread["strips"]
+    assert x.size == spheres and np.all(force > 0)  # every strip sphere bears
+    cos_theta = np.sqrt(1.0 - (x / (R + RS)) ** 2)
+    middle = force[np.argmin(np.abs(x))]
+    np.testing.assert_allclose(force / middle, cos_theta, rtol=1e-3)
+    _, force_plate, plate_spheres = spread["plates"]
+    assert np.count_nonzero(force_plate > 0) < plate_spheres / 3
