@@ -1,0 +1,13 @@
+# The Snakemake workflow catalogue's description of this workflow
+# (https://snakemake.github.io/snakemake-workflow-catalog/): how it is run.
+usage:
+  mandatory-flags:
+    desc: >
+      None: `snakemake -j2` runs the bundled sample with config/config.yaml (every key in
+      config/README.md); `--configfile config/paper.yaml` runs the paper's study.
+    flags: ""
+  software-stack-deployment:
+    conda: true
+    singularity: false
+    singularity+conda: false
+  report: false
