@@ -4,39 +4,17 @@ import h5py
 import numpy as np
 import pytest
 
-from ctdem.cli import main
 from ctdem.codes import KIND_BOTTOM, KIND_TOP
 from ctdem.config import defaults
 from ctdem.dem.scene import load_specimen
-from ctdem.formats.assembly import Assembly, write_assembly
-from ctdem.pack.phasemap import pack_phase_map
 from ctdem.specimen.build import make_specimen
-from ctdem.specimen.cut import cut_disc
 from ctdem.specimen.loading import LOADING_BODIES, add_loading, jaw_geometry
-from pack_helpers import ellipse_map
+from loading_helpers import cut_with, round_disc
 
-D = 18e-3  # disc of the 22 x 24 mm test field (tests/specimen/test_specimen.py)
+D = 18e-3  # the disc fixture of tests/specimen/conftest.py
 R = D / 2
 RS = 0.1e-3  # jaw sphere radius: 10 spheres or so over the 10 degree contact of an 18 mm disc
 CLOSED_FORM_M = 1e-12  # sums of a few terms of ~1e-2 m: far above round-off, far below r_s
-
-
-@pytest.fixture(scope="module")
-def assembly():
-    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
-    return pack_phase_map(phase, label, p, defaults()["pack"])
-
-
-@pytest.fixture(scope="module")
-def disc(assembly):
-    return cut_disc(assembly, D)
-
-
-def _round_disc(radius=R):
-    """A constructed disc: one sphere of ``radius`` at (0, 0), a perfectly round outline."""
-    return Assembly(np.zeros(1), np.zeros(1), np.array([radius]), np.ones(1, np.uint8),
-                    np.full(1, -1, np.int32), np.zeros(0), np.zeros(0), np.zeros(0),
-                    np.zeros(0), 2600.0, 1e-3, "yade_sum", {})
 
 
 def _jaws(asm, **options):
@@ -46,7 +24,7 @@ def _jaws(asm, **options):
 
 @pytest.mark.parametrize("fraction, contact_deg", [(1.5, 10.0), (1.2, 20.0), (3.0, 6.0)])
 def test_jaw_sphere_centres_lie_on_the_arc_of_radius_jaw_plus_sphere(fraction, contact_deg):
-    asm, top, bottom = _jaws(_round_disc(), jaw_radius_fraction=fraction,
+    asm, top, bottom = _jaws(round_disc(R), jaw_radius_fraction=fraction,
                              jaw_contact_deg=contact_deg)
     jaw_radius = fraction * R
     assert jaw_geometry(D, fraction, contact_deg)[0] == jaw_radius
@@ -59,7 +37,7 @@ def test_jaw_sphere_centres_lie_on_the_arc_of_radius_jaw_plus_sphere(fraction, c
 
 @pytest.mark.parametrize("contact_deg", [10.0, 25.0])
 def test_jaw_row_spans_the_contact_width(contact_deg):
-    asm, top, bottom = _jaws(_round_disc(), jaw_contact_deg=contact_deg)
+    asm, top, bottom = _jaws(round_disc(R), jaw_contact_deg=contact_deg)
     width = 2 * R * np.sin(np.radians(contact_deg) / 2)
     assert jaw_geometry(D, 1.5, contact_deg)[1] == pytest.approx(width, rel=1e-15)
     for ids in (top, bottom):
@@ -75,7 +53,7 @@ def test_jaw_row_spans_the_contact_width(contact_deg):
 
 def test_jaws_just_touch_a_constructed_disc_and_wrap_it(disc):
     # the round disc: the middle sphere touches the pole, the others lie off it by less than r_s
-    asm, top, bottom = _jaws(_round_disc())
+    asm, top, bottom = _jaws(round_disc(R))
     for ids in (top, bottom):
         gap = np.hypot(asm.x[ids], asm.y[ids]) - R - RS
         assert gap.min() == pytest.approx(0.0, abs=CLOSED_FORM_M)
@@ -92,8 +70,8 @@ def test_jaws_just_touch_a_constructed_disc_and_wrap_it(disc):
 
 def test_a_jaw_wraps_the_disc_closer_than_a_flat_plate_at_its_edges():
     width = 2 * R * np.sin(np.radians(10.0) / 2)
-    jaw, jtop, _ = _jaws(_round_disc())
-    plate, ptop, _ = add_loading(_round_disc(), D, "plates", plate_width=width,
+    jaw, jtop, _ = _jaws(round_disc(R))
+    plate, ptop, _ = add_loading(round_disc(R), D, "plates", plate_width=width,
                                  plate_sphere_radius=RS)
     # same outer edges; the jaw's middle sphere touches the pole, the plate's nearest ones
     assert jaw.x[jtop].max() == pytest.approx(plate.x[ptop].max(), abs=CLOSED_FORM_M)
@@ -149,17 +127,10 @@ def test_make_specimen_takes_the_jaw_options(disc):
     assert spec.loading_kind == "jaws"
 
 
-@pytest.fixture(scope="module")
-def assembly_file(tmp_path_factory, assembly):
-    return write_assembly(tmp_path_factory.mktemp("asm") / "assembly.h5", assembly)
-
-
 def test_cut_with_jaws_writes_a_specimen_the_solver_loads(tmp_path, assembly_file):
-    config = tmp_path / "config.yaml"
-    config.write_text("specimen:\n  loading: jaws\n  jaw_sphere_diameter_mm: 0.25\n")
-    out = tmp_path / "jaws.h5"
-    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
-                 "--config", str(config)]) == 0
+    code, out = cut_with(assembly_file, tmp_path,
+                         "specimen:\n  loading: jaws\n  jaw_sphere_diameter_mm: 0.25\n", "jaws")
+    assert code == 0
     with h5py.File(out) as h5:
         assert h5["loading"].attrs["kind"] == "jaws"
         top, bottom = h5["loading/top"][()], h5["loading/bottom"][()]
@@ -174,12 +145,8 @@ def test_cut_with_jaws_writes_a_specimen_the_solver_loads(tmp_path, assembly_fil
 
 
 def test_an_unknown_loading_exits_2_with_one_line(tmp_path, assembly_file, capsys):
-    config = tmp_path / "config.yaml"
-    config.write_text("specimen:\n  loading: anvils\n")
-    out = tmp_path / "anvils.h5"
     capsys.readouterr()
-    code = main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
-                 "--config", str(config)])
+    code, out = cut_with(assembly_file, tmp_path, "specimen:\n  loading: anvils\n", "anvils")
     err = capsys.readouterr().err.strip()
     assert code == 2
     assert len(err.splitlines()) == 1 and "specimen.loading" in err
@@ -190,11 +157,8 @@ def test_jaws_load_the_disc_in_a_few_hundred_steps(tmp_path, assembly_file):
     from ctdem.config import validate_config
     from ctdem.dem.driver import run_scene
 
-    config = tmp_path / "config.yaml"
-    config.write_text("specimen:\n  loading: jaws\n")
-    out = tmp_path / "jaws.h5"
-    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
-                 "--config", str(config)]) == 0
+    code, out = cut_with(assembly_file, tmp_path, "specimen:\n  loading: jaws\n", "jaws")
+    assert code == 0
     cfg = validate_config({"dem": {"control": "velocity", "velocity_m_s": 0.05,
                                    "max_steps": 300, "output_every_steps": 50}})
     run_scene(load_specimen(out, cfg["material"]), cfg, tmp_path / "sim.h5")

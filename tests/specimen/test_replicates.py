@@ -8,8 +8,7 @@ from ctdem import specimen
 from ctdem.cli import main
 from ctdem.config import defaults, validate_config
 from ctdem.errors import InputError
-from ctdem.formats.assembly import Assembly, write_assembly
-from ctdem.pack.phasemap import pack_phase_map
+from ctdem.formats.assembly import Assembly
 from ctdem.specimen.cut import cut_disc, rotate_assembly
 from ctdem.specimen.replicates import (
     Replicate,
@@ -20,22 +19,10 @@ from ctdem.specimen.replicates import (
     specimen_name,
     specimen_names,
 )
-from pack_helpers import ellipse_map
 
-D = 18e-3  # disc of the 22 x 24 mm test field (tests/specimen/test_specimen.py)
+D = 18e-3  # the disc fixture of tests/specimen/conftest.py
 ROUND_OFF_M = 1e-15  # a turn of coordinates of ~1e-2 m: a few ulps (2e-18 m each)
 GRID_RTOL = 0.05**2  # (h / r)^2 of the union rule's grid h = 0.05 min r (ctdem.pack.clusters)
-
-
-@pytest.fixture(scope="module")
-def assembly():
-    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
-    return pack_phase_map(phase, label, p, defaults()["pack"])
-
-
-@pytest.fixture(scope="module")
-def assembly_file(tmp_path_factory, assembly):
-    return write_assembly(tmp_path_factory.mktemp("asm") / "assembly.h5", assembly)
 
 
 def _config(**spec):

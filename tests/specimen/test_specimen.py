@@ -8,12 +8,9 @@ from ctdem import specimen
 from ctdem.config import defaults
 from ctdem.formats.assembly import read_assembly, write_assembly
 from ctdem.pack.clusters import cluster_properties
-from ctdem.pack.phasemap import pack_phase_map
-from ctdem.specimen.cut import cut_disc
 from ctdem.specimen.gauge import cmod_gauge
 from ctdem.specimen.imported import import_csv
 from ctdem.specimen.loading import add_loading
-from pack_helpers import ellipse_map
 from shared_data import shared_file
 
 REFERENCE_CSV = "reference/yade-d07-seed2/specimen.csv"  # in ../shared
@@ -24,17 +21,6 @@ def _rod():
     cfg = defaults()
     cfg["specimen"]["loading"] = "rod"
     return cfg
-
-
-@pytest.fixture(scope="session")
-def assembly():
-    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
-    return pack_phase_map(phase, label, p, defaults()["pack"])
-
-
-@pytest.fixture(scope="session")
-def disc(assembly):
-    return cut_disc(assembly, 18e-3)
 
 
 def test_cut_keeps_whole_spheres_inside_the_disc(assembly, disc):

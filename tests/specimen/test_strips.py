@@ -4,27 +4,16 @@ import h5py
 import numpy as np
 import pytest
 
-from ctdem.cli import main
 from ctdem.config import defaults, validate_config
 from ctdem.dem.scene import load_specimen
-from ctdem.formats.assembly import Assembly, write_assembly
-from ctdem.pack.phasemap import pack_phase_map
 from ctdem.specimen.build import make_specimen, stiffness_factor
-from ctdem.specimen.cut import cut_disc
 from ctdem.specimen.loading import LOADING_BODIES, add_loading
-from pack_helpers import ellipse_map
+from loading_helpers import cut_with, round_disc
 
-D = 18e-3  # disc of the 22 x 24 mm test field (tests/specimen/test_specimen.py)
+D = 18e-3  # the disc fixture of tests/specimen/conftest.py
 R = D / 2
 RS = 0.1e-3  # strip sphere radius
 CLOSED_FORM_M = 1e-12  # sums of a few terms of ~1e-2 m: far above round-off, far below r_s
-
-
-def _round_disc(radius=R):
-    """A constructed disc: one sphere of ``radius`` at (0, 0), a perfectly round outline."""
-    return Assembly(np.zeros(1), np.zeros(1), np.array([radius]), np.ones(1, np.uint8),
-                    np.full(1, -1, np.int32), np.zeros(0), np.zeros(0), np.zeros(0),
-                    np.zeros(0), 2600.0, 1e-3, "yade_sum", {})
 
 
 def _strips(asm, width=D / 4, thickness=1e-3):
@@ -32,17 +21,11 @@ def _strips(asm, width=D / 4, thickness=1e-3):
                        plate_sphere_radius=RS)
 
 
-@pytest.fixture(scope="module")
-def disc():
-    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
-    return cut_disc(pack_phase_map(phase, label, p, defaults()["pack"]), D)
-
-
 @pytest.mark.parametrize("width", [D / 6, D / 4, D / 2])
 def test_a_thick_strip_beds_onto_the_round_disc_every_sphere_touching(width):
     # each sphere sinks onto the circle: its centre at sqrt((R + r)^2 - x^2), the sagitta of
     # the strip's edge (R (1 - cos 30 deg) = 1.2 mm at b = D / 2) within the 2 mm
-    asm, top, bottom = _strips(_round_disc(), width=width, thickness=2e-3)
+    asm, top, bottom = _strips(round_disc(R), width=width, thickness=2e-3)
     for ids, sign in ((top, 1.0), (bottom, -1.0)):
         expected = sign * np.sqrt((R + RS) ** 2 - asm.x[ids] ** 2)
         np.testing.assert_allclose(asm.y[ids], expected, rtol=0, atol=CLOSED_FORM_M)
@@ -53,7 +36,7 @@ def test_a_thick_strip_beds_onto_the_round_disc_every_sphere_touching(width):
 
 def test_a_thin_strip_fills_no_hollow_deeper_than_its_thickness():
     width, thickness = D / 2, 0.1e-3
-    asm, top, _ = _strips(_round_disc(), width=width, thickness=thickness)
+    asm, top, _ = _strips(round_disc(R), width=width, thickness=thickness)
     sag = (R + RS) - np.sqrt((R + RS) ** 2 - asm.x[top] ** 2)  # depth of the circle below the row
     touching = sag <= thickness
     assert touching.any() and (~touching).any()
@@ -97,19 +80,9 @@ def test_strips_are_as_stiff_as_the_matrix_unless_told(disc):
     assert spec.loading_kind == "strips" and spec.stiffness_factor == 1.0
 
 
-@pytest.fixture(scope="module")
-def assembly_file(tmp_path_factory):
-    phase, label, p = ellipse_map(rows=120, cols=110, n_grains=7, n_voids=1, seed=5)
-    asm = pack_phase_map(phase, label, p, defaults()["pack"])
-    return write_assembly(tmp_path_factory.mktemp("asm") / "assembly.h5", asm)
-
-
 def test_cut_with_strips_writes_a_specimen_the_solver_loads(tmp_path, assembly_file):
-    config = tmp_path / "config.yaml"
-    config.write_text("specimen:\n  loading: strips\n")
-    out = tmp_path / "strips.h5"
-    assert main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
-                 "--config", str(config)]) == 0
+    code, out = cut_with(assembly_file, tmp_path, "specimen:\n  loading: strips\n", "strips")
+    assert code == 0
     with h5py.File(out) as h5:
         assert h5["loading"].attrs["kind"] == "strips"
         assert h5["loading"].attrs["stiffness_factor"] == 1.0
@@ -120,12 +93,9 @@ def test_cut_with_strips_writes_a_specimen_the_solver_loads(tmp_path, assembly_f
 
 
 def test_a_strip_wider_than_the_disc_exits_2_with_one_line(tmp_path, assembly_file, capsys):
-    config = tmp_path / "config.yaml"
-    config.write_text("specimen:\n  loading: strips\n  strip_width_fraction: 1.2\n")
-    out = tmp_path / "wide.h5"
     capsys.readouterr()
-    code = main(["cut", str(assembly_file), "--diameter-mm", "18", "-o", str(out),
-                 "--config", str(config)])
+    code, out = cut_with(assembly_file, tmp_path,
+                         "specimen:\n  loading: strips\n  strip_width_fraction: 1.2\n", "wide")
     err = capsys.readouterr().err.strip()
     assert code == 2
     assert len(err.splitlines()) == 1 and "strip_width_fraction" in err
@@ -149,7 +119,7 @@ def test_under_load_a_bedded_strip_spreads_the_load_over_its_width_as_a_rigid_di
     spread = {}
     for kind, options in (("strips", dict(strip_width=D / 4, strip_thickness=2e-3)),
                           ("plates", dict(plate_width=D / 4))):
-        asm, top, bottom = add_loading(_round_disc(), D, kind, plate_sphere_radius=RS,
+        asm, top, bottom = add_loading(round_disc(R), D, kind, plate_sphere_radius=RS,
                                        **options)
         scene = build_scene(asm.x, asm.y, asm.r, asm.phase, asm.cluster,
                             materials=materials_from_config(cfg["material"], 1.0),

@@ -3,10 +3,10 @@
 A run is *complete* only when the solver ended it by one of its stop criteria past the
 peak: bonds broke, the crack opened and P stayed below ``dem.stop_fraction`` of P_max (the
 root attribute ``stop_reason`` of ``sim.h5`` then reads ``"P below 0.30 P_max after the
-peak"``), or the crack is open through, CMOD past ``dem.stop_cmod_over_d`` D (``"CMOD past
-1.5 per mille of D after the peak"``); see :func:`ctdem.dem.driver.stop_reason`.  A run
-ended by ``dem.max_steps``, ``dem.max_displacement_mm`` or ``dem.max_cmod_mm`` is
-incomplete even if P fell a little:
+peak"``), or the crack is open through, CMOD grown by ``dem.stop_cmod_over_d`` D since the
+peak (``"CMOD past 1 per mille of D after the peak"``); see
+:func:`ctdem.dem.driver.stop_reason`.  A run ended by ``dem.max_steps``,
+``dem.max_displacement_mm`` or ``dem.max_cmod_mm`` is incomplete even if P fell a little:
 its peak may not have been reached, so its sigma_max is a lower bound.  A file without the
 attribute (older or hand-made) is judged from its series: complete when P fell below
 :data:`SERIES_FALL_FRACTION` of P_max after the peak.

@@ -194,10 +194,9 @@ def stop_reason(state, rec, row, dem):
     ``dem.max_cmod_mm`` of CMOD, or past the peak (bonds broke and P is below P_max): when
     the crack is open through, CMOD grown by at least ``dem.stop_cmod_over_d`` D since the
     peak (a disc whose halves bear on wide loaders again after the split would otherwise be
-    squeezed on and on), or
-    once the crack opened (CMOD at least twice its value at the peak, or the top moved on by
-    its displacement at the peak) and P stayed below ``dem.stop_fraction`` of P_max for
-    :data:`STOP_HOLD_ROWS` rows in a row.
+    squeezed on and on), or once the crack opened (CMOD at least twice its value at the
+    peak, or the top moved on by its displacement at the peak) and P stayed below
+    ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS` rows in a row.
 
     Parameters
     ----------
@@ -236,8 +235,7 @@ def stop_reason(state, rec, row, dem):
     if (past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size
             and row["cmod"] - rec.peak_cmod >= dem["stop_cmod_over_d"] * state.scene.diameter_m):
         return f"CMOD past {1e3 * dem['stop_cmod_over_d']:g} per mille of D after the peak"
-    if (rec.p_max > 0 and row["broken_bonds"] > 0 and opened
-            and row["P"] < dem["stop_fraction"] * rec.p_max):
+    if past_peak and opened and row["P"] < dem["stop_fraction"] * rec.p_max:
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
             return f"P below {dem['stop_fraction']:.2f} P_max after the peak"
