@@ -871,9 +871,10 @@ properties:
         default: 0.5
       fpz_threshold:
         description: >
-          The FPZ is the ramp of a least-squares fit ux = a + b x + c y + J ramp((x - xc) / w)
-          over the mid-height strip; the jump counts only if it explains at least this share
-          of the variance the uniform part leaves (else the width is NaN: no localized zone).
+          The FPZ is the ramp of a least-squares fit
+          ux = a + b x + c y + (J + K y) ramp((x - xc) / w) over the mid-height strip, loose
+          particles left out; the jump counts only if it explains at least this share of the
+          variance the uniform part leaves (else the width is NaN: no localized zone).
         type: number
         minimum: 0
         exclusiveMaximum: 1

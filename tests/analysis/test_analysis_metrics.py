@@ -109,6 +109,24 @@ def test_fpz_width_of_a_jump_of_known_width(width_mm, centre_mm):
     assert res["jump_m"] == pytest.approx(J, rel=0.05)
 
 
+def test_fpz_width_holds_with_loose_particles_and_turning_halves():
+    """A split disc's halves turn apart (the jump grows with y) and a few fragments fly off:
+    the width is the one built in, and the fragments are counted as loose."""
+    rng = np.random.default_rng(4)
+    D = 0.05
+    x, y = _strip_particles(rng, D)
+    J, K = 5e-6, 2e-3                       # jump at mid-height (m), its gradient in y (-)
+    ux = 2e-4 * x + (J + K * y) * fpz.ramp_basis(x, 0.002, 0.003)
+    ux += rng.normal(0, 0.03 * J, x.size)
+    inside = np.flatnonzero((np.abs(y) < 0.005) & (np.abs(x) < 0.02))
+    flying = rng.choice(inside, 6, replace=False)
+    ux[flying] += rng.choice([-1.0, 1.0], 6) * 40 * J
+    res = fpz.fpz_from_jump(x, y, ux, D, strip_m=0.01, bin_m=5e-4)
+    assert res["width_m"] * 1e3 == pytest.approx(3.0, abs=0.25)
+    assert res["jump_m"] == pytest.approx(J, rel=0.05)
+    assert res["loose"] == 6
+
+
 def test_fpz_is_nan_without_a_jump():
     rng = np.random.default_rng(2)
     D = 0.05

@@ -6,20 +6,25 @@ Method (the same words are in the report and in the config schema):
    ``|y0| < strip/2`` at mid-height and inside the central ``1 - 2 edge`` part of the
    chord (the circumference is left out).
 2. Fit their horizontal displacement by least squares with a uniform deformation plus a
-   smeared jump: ``ux = a + b x + c y + J/2 * clip(2 (x - xc) / w, -1, 1)``.  The ramp
-   centre ``xc`` and width ``w`` are searched coarse to fine (centres every D/100 and 24
-   geometric widths from one bin to D/4, then ``bin`` steps around the best, then a
-   tenth of a bin); ``a, b, c, J`` are linear.  ``w`` is the FPZ width, ``J`` the crack
-   opening across it.
-3. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
+   smeared jump that may vary linearly along the strip's height (the two halves of a split
+   disc turn apart): ``ux = a + b x + c y + (J + K y) ramp(x)``, with
+   ``ramp(x) = clip(2 (x - xc) / w, -1, 1) / 2``.  The ramp centre ``xc`` and width ``w``
+   are searched coarse to fine (centres every D/100 and 24 geometric widths from one bin
+   to D/4, then ``bin`` steps around the best, then a tenth of a bin); ``a, b, c, J, K``
+   are linear.  ``w`` is the FPZ width, ``J`` the crack opening across it at mid-height.
+3. Loose particles (fragments whose bonds all broke) move by more than the crack opens and
+   would drag a least-squares fit: a particle whose residual exceeds both ``loose`` robust
+   standard deviations (1.4826 x the median absolute deviation) and the jump ``|J|`` itself
+   is left out, and the fit repeated until no more are (at most four passes).
+4. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
    variance left by the uniform part alone, and ``w`` stays below D/4 (the search bound);
    otherwise the width is NaN (no localized zone).
 
 The crack opening (normal, omega) and sliding (tangential, delta) at any state are the
-jumps ``J`` of ux and of uy fitted with the same basis and the zone (``xc``, ``w``) found
-at the FPZ state.  The broken-bond band is the width between the ``q`` and ``1 - q``
-quantiles of the x of the broken bonds' midpoints in the same strip, divided by
-``1 - 2 q`` (exact for a uniform band).
+jumps ``J`` of ux and of uy at mid-height, fitted with the same basis and the zone
+(``xc``, ``w``) found at the FPZ state.  The broken-bond band is the width between the
+``q`` and ``1 - q`` quantiles of the x of the broken bonds' midpoints in the same strip,
+divided by ``1 - 2 q`` (exact for a uniform band).
 """
 
 from __future__ import annotations
@@ -37,44 +42,79 @@ def ramp_basis(x, xc, w):
     return 0.5 * np.clip(2.0 * (np.asarray(x) - xc) / w, -1.0, 1.0)
 
 
+def _design(x, y, xc, w):
+    """Columns ``1, x, y, ramp, y ramp`` of the fit."""
+    ramp = ramp_basis(x, xc, w)
+    return np.column_stack([np.ones_like(x), x, y, ramp, y * ramp])
+
+
 def fit_jump(x, y, u, xc, w):
-    """Least-squares ``u = a + b x + c y + J ramp(x; xc, w)``.
+    """Least-squares ``u = a + b x + c y + (J + K y) ramp(x; xc, w)``.
 
     Returns
     -------
     jump : float
-        J (same unit as u).
-    sse : float
-        Sum of squared residuals.
+        J, the jump at y = 0 (same unit as u).
+    coef : ndarray
+        ``a, b, c, J, K``.
     """
-    A = np.column_stack([np.ones_like(x), x, y, ramp_basis(x, xc, w)])
-    coef, *_ = np.linalg.lstsq(A, u, rcond=None)
-    resid = u - A @ coef
-    return float(coef[3]), float(resid @ resid)
+    coef, *_ = np.linalg.lstsq(_design(x, y, xc, w), u, rcond=None)
+    return float(coef[3]), coef
 
 
 def _grid_search(x, y, u, centres, widths):
     """Best (sse, xc, w, J) over a grid, vectorised over the centres."""
     base = np.column_stack([np.ones_like(x), x, y])
-    # Project u and every ramp column on the orthogonal complement of the uniform part.
+    # Project u and both ramp columns on the orthogonal complement of the uniform part and
+    # solve the 2 x 2 normal equations of (J, K) for every centre at once.
     q, _ = np.linalg.qr(base)
     u_perp = u - q @ (q.T @ u)
+    uu = float(u_perp @ u_perp)
     best = (np.inf, math.nan, math.nan, math.nan)
     for w in widths:
         R = ramp_basis(x[:, None], centres[None, :], w)          # (n, m)
-        R_perp = R - q @ (q.T @ R)
-        rr = np.einsum("ij,ij->j", R_perp, R_perp)
-        ur = u_perp @ R_perp
-        ok = rr > 1e-30 * max(float(rr.max()), 1e-300)
-        jump = np.where(ok, ur / np.where(ok, rr, 1.0), 0.0)
-        sse = float(u_perp @ u_perp) - np.where(ok, ur * jump, 0.0)
+        S = y[:, None] * R
+        R = R - q @ (q.T @ R)
+        S = S - q @ (q.T @ S)
+        rr, rs, ss = (np.einsum("ij,ij->j", a, b) for a, b in ((R, R), (R, S), (S, S)))
+        ur, us = u_perp @ R, u_perp @ S
+        det = rr * ss - rs * rs
+        ok = det > 1e-12 * np.maximum(rr * ss, 1e-300)
+        safe = np.where(ok, det, 1.0)
+        jump = np.where(ok, (ss * ur - rs * us) / safe, 0.0)
+        turn = np.where(ok, (rr * us - rs * ur) / safe, 0.0)
+        sse = uu - np.where(ok, jump * ur + turn * us, 0.0)
         k = int(np.argmin(sse))
         if sse[k] < best[0]:
             best = (float(sse[k]), float(centres[k]), float(w), float(jump[k]))
-    return best, float(u_perp @ u_perp)
+    return best, uu
 
 
-def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge=0.05):
+def _search(x, y, u, diameter_m, half_m, bin_m):
+    """Coarse-to-fine search of the ramp; returns (sse, xc, w, J), the uniform part's
+    sse, and whether the coarse width hit the D/4 bound."""
+    # Coarse to fine: centres every D/100 and 24 geometric widths, then the bin grid around
+    # the best, then a tenth of a bin.
+    coarse = max(bin_m, diameter_m / 100.0)
+    w_max = 0.25 * diameter_m
+    widths = np.unique(np.r_[np.geomspace(bin_m, w_max, 24), w_max])
+    (sse, xc, w, jump), total = _grid_search(
+        x, y, u, np.arange(-half_m, half_m + 0.5 * coarse, coarse), widths)
+    at_bound = w >= w_max
+    k = int(np.searchsorted(widths, w))
+    hi_w = widths[min(k + 1, widths.size - 1)]
+    (sse, xc, w, jump), _ = _grid_search(
+        x, y, u, np.arange(xc - 2 * coarse, xc + 2 * coarse + 0.5 * bin_m, bin_m),
+        np.arange(bin_m, hi_w + 0.5 * bin_m, bin_m))
+    fine = bin_m / 10.0
+    best, _ = _grid_search(
+        x, y, u, np.arange(xc - bin_m, xc + bin_m + 0.5 * fine, fine),
+        np.arange(max(w - bin_m, fine), w + bin_m + 0.5 * fine, fine))
+    return best, total, at_bound
+
+
+def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge=0.05,
+                  loose=6.0):
     """Width of the localized zone from the jump of ux across mid-height.
 
     Parameters
@@ -91,41 +131,39 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
         Least share of the non-uniform variance the jump must explain.
     edge : float
         Fraction of the chord left out at each end.
+    loose : float
+        A particle is loose, and left out, when its residual exceeds this many robust
+        standard deviations and the jump itself.
 
     Returns
     -------
     dict
         ``width_m``, ``centre_m``, ``left_m``, ``right_m``, ``jump_m``, ``explained``
-        (share of the variance), ``particles`` (in the strip); NaN width when no jump
-        is found.
+        (share of the variance), ``particles`` (in the strip), ``loose`` (left out);
+        NaN width when no jump is found.
     """
     x0, y0, ux = (np.asarray(a, dtype=float) for a in (x0, y0, ux))
     half = 0.5 * diameter_m * (1.0 - 2.0 * edge)
     sel = (np.abs(y0) < 0.5 * strip_m) & (np.abs(x0) <= half)
     out = {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan, "right_m": math.nan,
-           "jump_m": math.nan, "explained": math.nan, "particles": int(sel.sum())}
+           "jump_m": math.nan, "explained": math.nan, "particles": int(sel.sum()), "loose": 0}
     if sel.sum() < 8:
         return out
     x, y, u = x0[sel], y0[sel], ux[sel]
-    # Coarse to fine: centres every D/100 and 24 geometric widths, then the bin grid around
-    # the best, then a tenth of a bin.
-    coarse = max(bin_m, diameter_m / 100.0)
-    w_max = 0.25 * diameter_m
-    widths = np.unique(np.r_[np.geomspace(bin_m, w_max, 24), w_max])
-    (sse, xc, w, jump), total = _grid_search(x, y, u, np.arange(-half, half + 0.5 * coarse,
-                                                                coarse), widths)
-    at_bound = w >= w_max
-    k = int(np.searchsorted(widths, w))
-    hi_w = widths[min(k + 1, widths.size - 1)]
-    (sse, xc, w, jump), _ = _grid_search(
-        x, y, u, np.arange(xc - 2 * coarse, xc + 2 * coarse + 0.5 * bin_m, bin_m),
-        np.arange(bin_m, hi_w + 0.5 * bin_m, bin_m))
-    fine = bin_m / 10.0
-    (sse, xc, w, jump), _ = _grid_search(
-        x, y, u, np.arange(xc - bin_m, xc + bin_m + 0.5 * fine, fine),
-        np.arange(max(w - bin_m, fine), w + bin_m + 0.5 * fine, fine))
+    kept = np.ones(x.size, dtype=bool)
+    for _ in range(4):
+        (sse, xc, w, jump), total, at_bound = _search(x[kept], y[kept], u[kept], diameter_m,
+                                                      half, bin_m)
+        _, coef = fit_jump(x[kept], y[kept], u[kept], xc, w)
+        resid = u - _design(x, y, xc, w) @ coef
+        spread = 1.4826 * float(np.median(np.abs(resid[kept] - np.median(resid[kept]))))
+        now = np.abs(resid) <= max(loose * spread, abs(jump))
+        if np.array_equal(now, kept) or now.sum() < 8:
+            break
+        kept = now
     explained = 1.0 - sse / total if total > 0 else 0.0
-    out.update({"explained": float(explained), "jump_m": jump, "centre_m": xc})
+    out.update({"explained": float(explained), "jump_m": jump, "centre_m": xc,
+                "loose": int((~kept).sum())})
     # A ramp as wide as the search allows is a smooth non-uniform field, not a localized zone.
     if jump > 0 and explained >= threshold and not at_bound:
         out.update({"width_m": w, "left_m": xc - 0.5 * w, "right_m": xc + 0.5 * w})

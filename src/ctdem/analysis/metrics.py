@@ -250,7 +250,8 @@ def process_zone(c: Context) -> dict:
             for k, val in jump.items()}
     zone["method"] = ("least-squares ramp fit of ux over the mid-height strip "
                       f"(height {opts['fpz_strip_mm']} mm, grid {opts['fpz_bin_mm']} mm, "
-                      f"explained share >= {opts['fpz_threshold']}) at {opts['fpz_state']}")
+                      f"explained share >= {opts['fpz_threshold']}; loose particles, off the "
+                      f"fit by more than 6 robust sd and the jump, left out) at {opts['fpz_state']}")
     band_w = {"width_m": math.nan, "bonds": 0}
     if shot is not None and "bond_state" in shot.data and "i" in b:
         x0, y0 = c.sim.particles["x0"], c.sim.particles["y0"]
