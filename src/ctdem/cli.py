@@ -299,6 +299,32 @@ def _run_analyze(args):
 
 
 @verb
+def _add_export(subparsers):
+    parser = subparsers.add_parser(
+        "export", help="VTK files for ParaView: sim.h5 -> DIR/ (.vtu per state, .pvd series)",
+        description="Write every snapshot of SIM.h5 (pre80, peak, post80, end) as VTK XML "
+                    "files: particles, bonds, the crack (broken bonds) and the force chains "
+                    "(strong compressive contacts), one .vtu per set and state and one .pvd "
+                    "time series per set, plus export.json. DIR is replaced whole.")
+    parser.add_argument("sim", metavar="SIM.h5", help="simulation file (ctdem simulate)")
+    parser.add_argument("-o", "--output", metavar="DIR", required=True,
+                        help="output folder: new, empty, or an earlier export")
+    parser.add_argument("--force-chain-fraction", type=float, default=None, metavar="F",
+                        help="a force chain is a contact above F times the largest compressive "
+                             "force (default: analysis.strong_force_fraction, 0.5)")
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_export)
+
+
+def _run_export(args):
+    import ctdem.export
+    from ctdem.config import load_config
+
+    ctdem.export.run(args.sim, args.output, load_config(args.config),
+                     force_chain_fraction=args.force_chain_fraction)
+
+
+@verb
 def _add_report(subparsers):
     parser = subparsers.add_parser(
         "report", help="size-effect report: metrics.json... -> report.pdf, tables/, figures/",

@@ -17,7 +17,8 @@ import math
 
 import numpy as np
 
-__all__ = ["KINDS", "MODES", "broken_counts", "strong_forces", "series_at"]
+__all__ = ["KINDS", "MODES", "broken_counts", "strong_forces", "strong_compressive",
+           "series_at"]
 
 KINDS = {0: "matrix", 1: "itz"}
 MODES = {1: "tension", 2: "shear"}
@@ -85,6 +86,32 @@ def strong_forces(fn, i, j, phase, *, fraction=0.5) -> dict:
             out[f"strong_{name}_share"] = out[f"above_mean_{name}_share"] = math.nan
             out[f"max_{name}_N"] = out[f"mean_{name}_N"] = 0.0
     return out
+
+
+def strong_compressive(fn, i, j, phase, *, fraction=0.5) -> tuple[np.ndarray, float]:
+    """The strong compressive contacts of :func:`strong_forces`: the force chains.
+
+    Parameters
+    ----------
+    fn, i, j, phase, fraction
+        As for :func:`strong_forces`.
+
+    Returns
+    -------
+    strong : (C,) ndarray of bool
+        Contacts of the specimen (no loading body) with ``fn > fraction`` times the largest
+        compressive force among them; ``strong.sum()`` divided by the number of those in
+        compression is ``strong_compressive_share``.
+    threshold_N : float
+        That force (NaN when no specimen contact is in compression).
+    """
+    fn = np.asarray(fn, dtype=float)
+    phase = np.asarray(phase)
+    compressive = (fn > 0) & (phase[np.asarray(i)] != 3) & (phase[np.asarray(j)] != 3)
+    if not compressive.any():
+        return np.zeros(fn.size, dtype=bool), math.nan
+    threshold = fraction * float(fn[compressive].max())
+    return compressive & (fn > threshold), threshold
 
 
 def series_at(values, index) -> float:
