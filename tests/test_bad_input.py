@@ -234,6 +234,27 @@ CASES = [
          str(w.sim)], "is the input", output=""),
     Case("analyze output is a folder", lambda w, t, o: ["analyze", str(w.sim), "-o", str(t)],
          "is an existing folder", output=""),
+    # --- export ---------------------------------------------------------------------------
+    Case("export missing sim", lambda w, t, o: ["export", str(t / "none.h5"), "-o", str(o)],
+         "none.h5: file not found", output="out"),
+    Case("export a text file", lambda w, t, o: ["export", str(_write(t / "notes.h5", "P 12 N\n")),
+         "-o", str(o)], "notes.h5: not an HDF5 file; give a sim.h5", output="out"),
+    Case("export an assembly, not a sim", lambda w, t, o: ["export", str(w.assembly), "-o",
+         str(o)], "assembly.h5: diameter_m: root attribute missing", output="out"),
+    Case("export a specimen, not a sim", lambda w, t, o: ["export", str(w.specimen), "-o",
+         str(o)], "specimen.h5: /series/step: dataset missing", output="out"),
+    Case("export a sim without snapshots", lambda w, t, o: ["export", str(_h5_without(
+         w.sim, t, "snapshots")), "-o", str(o)], "/snapshots: no snapshots", output="out"),
+    Case("export a snapshot without positions", lambda w, t, o: ["export", str(_h5_without(
+         w.sim, t, "snapshots/end/x")), "-o", str(o)], "/snapshots/end/x: dataset missing",
+         output="out"),
+    Case("export force-chain fraction above 1", lambda w, t, o: ["export", str(w.sim), "-o",
+         str(o), "--force-chain-fraction", "50"], "--force-chain-fraction: must be in (0, 1)",
+         output="out"),
+    Case("export into a folder of other files", lambda w, t, o: ["export", str(w.sim), "-o",
+         str(w.root)], "which is not part of an export", output=""),
+    Case("export output is the sim", lambda w, t, o: ["export", str(w.sim), "-o", str(w.sim)],
+         "is a file, not a folder", output=""),
     # --- report ---------------------------------------------------------------------------
     Case("report missing metrics", lambda w, t, o: ["report", str(t / "none.json"), "-o",
          str(o)], "file not found", output="out"),

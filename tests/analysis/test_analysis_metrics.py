@@ -195,3 +195,17 @@ def test_strong_force_shares_and_maxima_leave_out_the_loaders():
     assert res["above_mean_compressive_share"] == pytest.approx(1 / 3)
     assert res["above_mean_tensile_share"] == pytest.approx(1 / 3)
     assert res["mean_tensile_N"] == pytest.approx(3.4 / 3)
+
+
+def test_the_force_chains_are_the_strong_compressive_contacts_the_shares_count():
+    phase = np.array([1, 1, 1, 1, 1, 3])
+    i = np.array([0, 0, 1, 2, 3, 5, 1])
+    j = np.array([1, 2, 3, 4, 4, 0, 2])
+    fn = np.array([10.0, 6.0, 4.0, -2.0, -0.5, 1000.0, -0.9])
+    strong, threshold = contacts.strong_compressive(fn, i, j, phase, fraction=0.5)
+    assert threshold == 5.0  # half the largest specimen contact, the loader's 1000 N left out
+    assert strong.tolist() == [True, True, False, False, False, False, False]
+    share = contacts.strong_forces(fn, i, j, phase, fraction=0.5)["strong_compressive_share"]
+    assert strong.sum() / 3 == pytest.approx(share)
+    none, no_threshold = contacts.strong_compressive(-np.abs(fn), i, j, phase)
+    assert not none.any() and np.isnan(no_threshold)
