@@ -26,8 +26,7 @@ BAND_FRACTIONS = {"elastic_normal": 0.3, "elastic_shear": 0.3, "friction": 0.5,
                   "removed_shear": 1.0}
 
 
-def _disc(D, rng):
-    r = D / 50.0
+def _disc(D, rng, r):
     pts = []
     rows = int(D / (math.sqrt(3) * r)) + 2
     for k in range(-rows, rows + 1):
@@ -45,7 +44,7 @@ def _disc(D, rng):
 def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_mm=0.02,
              snap_back=False, fpz_width_mm=3.9, crack_x_mm=0.0, samples=300, seed=0,
              pre_peak_fraction=0.4, residual_share=0.002, stop_reason=STOP_CRITERION,
-             breaks=None):
+             breaks=None, r_mm=None):
     """Write a synthetic ``sim.h5`` and return the known answers.
 
     Parameters
@@ -77,6 +76,9 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
         radius gives each bond's break: 0 intact, 1 broken up to the peak, 2 broken after it
         (break steps spread evenly over the second half of the loading, or over the softening);
         by default the crack band's bonds break from the centre outwards.
+    r_mm : float, optional
+        Lattice radius of the particles (default D / 50: about 500 particles; the count grows
+        as (D / r)^2).
 
     Returns
     -------
@@ -88,7 +90,7 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
     """
     rng = np.random.default_rng(seed)
     D, L = D_mm / 1e3, L_mm / 1e3
-    x0, y0, r, r_nom = _disc(D, rng)
+    x0, y0, r, r_nom = _disc(D, rng, D / 50.0 if r_mm is None else r_mm / 1e3)
     n = x0.size
     phase = np.ones(n, dtype=np.uint8)
     cluster = np.full(n, -1, dtype=np.int32)

@@ -57,3 +57,22 @@ def test_the_workflow_passes_snakemakes_lint():
                            "--directory", str(ROOT)], capture_output=True, text=True,
                           timeout=300, cwd=ROOT)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+
+
+
+def _dry_run_jobs(results, *targets) -> dict:
+    """``{rule: jobs}`` of a dry run of ``targets`` (the default target when none)."""
+    done = subprocess.run([sys.executable, "-m", "snakemake", *targets, "-n", "--quiet",
+                           "rules", "--directory", str(ROOT), "--config",
+                           f"results_dir={results}"], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    rows = [line.split() for line in done.stdout.splitlines()]
+    return {row[0]: int(row[1]) for row in rows if len(row) == 2 and row[1].isdigit()}
+
+
+def test_export_all_is_a_named_target_with_one_export_job_per_specimen(tmp_path):
+    exports = _dry_run_jobs(tmp_path, "export_all")
+    default = _dry_run_jobs(tmp_path)
+    assert exports["export"] == default["simulate"] > 0  # one per specimen
+    assert "export" not in default

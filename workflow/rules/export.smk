@@ -1,0 +1,24 @@
+# VTK files for ParaView of every simulated specimen (ctdem export), one job per specimen.
+# Not in the default target: `snakemake -j2 export_all` (or one RESULTS/<name>/vtk).
+
+
+rule export:
+    input:
+        sim=f"{RESULTS}/{{name}}/sim.h5",
+    output:
+        vtk=directory(f"{RESULTS}/{{name}}/vtk"),
+    log:
+        f"logs/export/{SAMPLE['name']}_{{name}}.log",
+    params:
+        config={"analysis": config["analysis"]},
+    wildcard_constraints:
+        name=NAME_PATTERN,
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/export.py"
+
+
+rule export_all:
+    input:
+        expand(f"{RESULTS}/{{name}}/vtk", name=SPECIMENS),
