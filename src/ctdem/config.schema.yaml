@@ -887,7 +887,9 @@ properties:
         exclusiveMaximum: 0.5
         default: 0.05
       strong_force_fraction:
-        description: A normal force is strong above this fraction of the largest of its sign.
+        description: >
+          A normal force is strong above this fraction of the largest of its sign; also the
+          default force-chain threshold of `ctdem export` (--force-chain-fraction).
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
