@@ -1,14 +1,16 @@
 """The README's ParaView screenshot: a run's crack over its particles, from `ctdem export`.
 
-Run with ParaView's batch interpreter (Debian: apt-get install paraview python3-paraview):
+Run with ParaView's batch interpreter (Debian: apt-get install paraview python3-paraview
+xvfb; Debian's build needs an X display, which xvfb-run gives it; a build with EGL or OSMesa
+takes `pvbatch --force-offscreen-rendering` instead):
 
     ctdem export results/mortar/D30_a000_s0/sim.h5 -o results/mortar/D30_a000_s0/vtk
-    pvbatch --force-offscreen-rendering docs/paraview/crack_screenshot.py \
+    xvfb-run -a pvbatch docs/paraview/crack_screenshot.py \
         results/mortar/D30_a000_s0/vtk docs/paraview/d30_crack.png
 
 The particles are Point Gaussian splats of their own radius coloured by their horizontal
-displacement (the two halves of the split move apart), the crack (broken bonds) red lines on top, the force chains black, at the last
-state of the series.
+displacement (the two halves of the split move apart), the crack (broken bonds) red lines on
+top, the force chains black, at the last state of the series.
 """
 
 import sys

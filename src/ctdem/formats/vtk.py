@@ -1,4 +1,4 @@
-"""VTK files for ParaView (docs/file-formats.md, ``ctdem export``): a folder of ``.vtu`` and ``.pvd``.
+"""VTK files for ParaView (docs/file-formats.md, ``ctdem export``): ``.vtu`` and ``.pvd`` files.
 
 A simulation's snapshots become four sets, each one ``<set>_<state>.vtu`` per state and one
 ``<set>.pvd`` time series over the states (``timestep`` = the state's time in s): ``particles``
@@ -193,6 +193,7 @@ def _json_number(value):
 @contextlib.contextmanager
 def _atomic_folder(folder: Path) -> Iterator[Path]:
     """Yield an empty temporary folder beside ``folder``; on success it replaces ``folder``."""
+    folder = folder.absolute()  # "." has no name to put beside
     folder.parent.mkdir(parents=True, exist_ok=True)
     tmp = folder.with_name(f".{folder.name}.{os.getpid()}.tmp")
     old = folder.with_name(f".{folder.name}.{os.getpid()}.old")
@@ -283,7 +284,7 @@ def write_vtk(folder, frames, *, inputs=(), parameters=None) -> Path:
                 counts[set_] = {"points": len(piece.points), "cells": len(piece.cells)}
             info["states"].append({
                 "state": frame.state, "step": int(frame.attrs["step"]),
-                **{f"{k}_{u}": _json_number(frame.attrs[k]) for k, u in
+                **{f"{k}_{u}": _json_number(frame.attrs.get(k, math.nan)) for k, u in
                    (("t", "s"), ("P", "N"), ("v_top", "m"), ("cmod", "m"))},
                 "force_chain_threshold_N": _json_number(frame.force_chain_threshold_N),
                 "counts": counts})
