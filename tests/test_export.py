@@ -2,8 +2,10 @@
 the sim.h5 it came from (counts, arrays, units, the .pvd listing)."""
 
 import json
+import shutil
 import xml.etree.ElementTree as ET
 
+import h5py
 import meshio
 import numpy as np
 import pytest
@@ -141,3 +143,18 @@ def test_the_force_chain_fraction_is_an_option(exported, tmp_path):
     assert loose > strict
     info = json.loads((tmp_path / "vtk" / "export.json").read_text())
     assert info["parameters"] == {"force_chain_fraction": 0.2}
+
+
+def test_a_snapshot_whose_arrays_disagree_is_refused_in_one_line(exported, tmp_path, capsys):
+    sim, _ = exported
+    bad = tmp_path / "sim.h5"
+    shutil.copy(sim.path, bad)
+    with h5py.File(bad, "a") as h5:
+        fs_x = h5["snapshots/peak/fs_x"][()]
+        del h5["snapshots/peak/fs_x"]
+        h5["snapshots/peak/fs_x"] = fs_x[:-1]
+    assert main(["export", str(bad), "-o", str(tmp_path / "vtk")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"ctdem export: error: {bad}: /snapshots/peak/fs_x: {fs_x.size - 1} values "
+                   f"for {fs_x.size} contacts; regenerate sim.h5 with `ctdem simulate`"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sim.h5"]

@@ -36,6 +36,11 @@ __all__ = ["run", "frames"]
 
 log = logging.getLogger(__name__)
 
+#: The arrays a snapshot must hold for contacts; the optional ones that go with them.
+_CONTACTS = {"contact_i", "contact_j", "fn"}
+_CONTACT_EXTRAS = ("fs_x", "fs_y", "contact_bonded")
+
+
 
 def _lines(xyz, i, j, cell_data) -> Piece:
     """A line set between spheres ``i`` and ``j``, keeping only the spheres it touches."""
@@ -54,9 +59,10 @@ def _pair_key(i, j, n):
     return np.minimum(i, j) * n + np.maximum(i, j)
 
 
-def _bond_forces(sim: Sim, data: dict, n: int) -> dict:
-    """Normal and shear force of each bond from the bonded contact on its pair (0 where none)."""
-    if not {"contact_i", "contact_j", "fn"} <= set(data):
+def _bond_forces(sim: Sim, data: dict, intact: np.ndarray, n: int) -> dict:
+    """Normal and shear force of each intact bond from the bonded contact on its pair (0 for a
+    broken bond, and where no contact holds it)."""
+    if not _CONTACTS <= set(data):
         return {}
     bonded = np.asarray(data.get("contact_bonded", np.ones(len(data["fn"]), bool)), bool)
     keys = _pair_key(data["contact_i"], data["contact_j"], n)[bonded]
@@ -67,7 +73,7 @@ def _bond_forces(sim: Sim, data: dict, n: int) -> dict:
     source = np.zeros(bond_keys.size, dtype=np.int64)
     if keys.size:
         at = np.minimum(np.searchsorted(keys, bond_keys), keys.size - 1)
-        found = keys[at] == bond_keys
+        found = (keys[at] == bond_keys) & intact
         source = np.flatnonzero(bonded)[order][at]
 
     def gather(values):
@@ -107,6 +113,10 @@ def _frame(sim: Sim, state: str, fraction: float) -> Frame:
         _require(sim, state, data, ("theta",), n, "particles")
         point_data["rotation_rad"] = data["theta"]
     pieces = {"particles": Piece(xyz, np.arange(n).reshape(-1, 1), point_data, {})}
+    if _CONTACTS <= set(data):
+        _require(sim, state, data, ["contact_i", "contact_j",
+                                    *(k for k in _CONTACT_EXTRAS if k in data)],
+                 len(data["fn"]), "contacts")
     if sim.bonds and "bond_state" in data:
         nb = len(sim.bonds["i"])
         _require(sim, state, data, ("bond_state",), nb, "bonds")
@@ -115,14 +125,12 @@ def _frame(sim: Sim, state: str, fraction: float) -> Frame:
         break_step = np.where(broken, sim.bonds["break_step"], -1)
         pieces["bonds"] = _lines(xyz, sim.bonds["i"], sim.bonds["j"], {
             "state": bond_state, "kind": sim.bonds["kind"], "break_step": break_step,
-            **_bond_forces(sim, data, n)})
+            **_bond_forces(sim, data, ~broken, n)})
         pieces["crack"] = _lines(xyz, sim.bonds["i"][broken], sim.bonds["j"][broken], {
             "mode": bond_state[broken], "kind": sim.bonds["kind"][broken],
             "break_step": break_step[broken]})
     threshold = np.nan
-    if {"contact_i", "contact_j", "fn"} <= set(data):
-        nc = len(data["fn"])
-        _require(sim, state, data, ("contact_i", "contact_j"), nc, "contacts")
+    if _CONTACTS <= set(data):
         strong, threshold = strong_compressive(data["fn"], data["contact_i"], data["contact_j"],
                                                sim.particles["phase"], fraction=fraction)
         chains = {"normal_force_N": np.asarray(data["fn"])[strong]}
