@@ -124,6 +124,103 @@ properties:
         exclusiveMinimum: 0
         maximum: 1000
         default: 1.0
+      method:
+        description: >
+          How pixels are classified. threshold - the grey-level thresholds above (aggregates
+          brighter than the paste); trained - a random forest on multi-scale intensity, edge
+          and texture features, trained from a sparse strokes image (strokes) or read from a
+          saved model (model), for aggregates that differ from the paste in texture only
+          (ctdem.segment.trained). A label image (labels) replaces both. ctdem's cleaning
+          (opening, minimum sizes, grain split) follows every method.
+        type: string
+        enum: [threshold, trained]
+        default: threshold
+      phases:
+        description: >
+          void_matrix_aggregate - three phases; void_matrix - voids and solid, the solid all
+          matrix and no aggregates (a mortar model, or a scan whose grains cannot be told apart).
+        type: string
+        enum: [void_matrix_aggregate, void_matrix]
+        default: void_matrix_aggregate
+      labels:
+        description: >
+          A label image made elsewhere (ilastik, Fiji's Weka, Dragonfly, a neural network):
+          integer TIFF/PNG (8/16-bit; a stack is read at the image's slice) of the slice's size,
+          its values mapped to phases by label_map; null segments the image itself.
+        type: [string, "null"]
+        default: null
+      label_map:
+        description: >
+          Values of the label image and the phase each stands for, as value:phase pairs
+          (phases void, matrix, aggregate, outside); every value present must be mapped.
+        type: string
+        pattern: "^ *[0-9]+ *: *(void|matrix|aggregate|outside) *( *, *[0-9]+ *: *(void|matrix|aggregate|outside) *)*$"
+        default: "0:void,1:matrix,2:aggregate,255:outside"
+      strokes:
+        description: >
+          Sparse strokes image for method trained (integer TIFF/PNG of the slice's size, 0
+          where nothing is drawn, the stroke values mapped by stroke_map); at least two phases
+          must be drawn.
+        type: [string, "null"]
+        default: null
+      stroke_map:
+        description: Values of the strokes image and the phase each stands for (0 is never a stroke).
+        type: string
+        pattern: "^ *[0-9]+ *: *(void|matrix|aggregate|outside) *( *, *[0-9]+ *: *(void|matrix|aggregate|outside) *)*$"
+        default: "1:void,2:matrix,3:aggregate,4:outside"
+      model:
+        description: >
+          A model saved by an earlier trained segmentation (segment/model.joblib), used
+          instead of strokes to segment another slice of the same scan (same pixel size).
+        type: [string, "null"]
+        default: null
+      trained:
+        description: The features and the random forest of method trained (ctdem.segment.trained).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          sigma_min_px:
+            description: Smallest Gaussian scale of the features, in pixels.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 1.0
+          sigma_max_px:
+            description: Largest Gaussian scale of the features, in pixels (scales double up to it).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 200
+            default: 16.0
+          n_estimators:
+            description: Trees of the random forest.
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 50
+          max_depth:
+            description: Depth limit of each tree.
+            type: integer
+            minimum: 1
+            maximum: 100
+            default: 12
+          max_samples:
+            description: Stroke pixels drawn per tree (bootstrap sample), at most; fewer strokes use them all.
+            type: integer
+            minimum: 100
+            maximum: 10000000
+            default: 20000
+          smoothing_px:
+            description: Gaussian sigma, in pixels, of the smoothing of the class probabilities before each pixel takes the likeliest class; 0 skips.
+            type: number
+            minimum: 0
+            maximum: 50
+            default: 2.0
+          seed:
+            description: Seed of the random forest (the same seed and strokes give the same model and phase map).
+            type: integer
+            minimum: 0
+            default: 0
 
   pack:
     description: Stage 2, phase map (or a random grading) to a packing of spheres (ctdem.pack).

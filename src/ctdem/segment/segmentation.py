@@ -9,28 +9,24 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import ndimage
 
-from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.errors import InputError
-from ctdem.segment.classify import (
-    EIGHT_CONNECTED,
-    NoAggregatePeak,
-    clean_mask,
-    dark_threshold,
-    size_filter,
-    thresholds,
-)
+from ctdem.segment.classify import NoAggregatePeak, dark_threshold, thresholds
+from ctdem.segment.cleanup import assemble_phases, phase_fractions_of
 from ctdem.segment.filters import denoise, fit_bias
 from ctdem.segment.roi import specimen_region
-from ctdem.segment.split import split_grains
 
-__all__ = ["Segmentation", "default_parameters", "segment_image"]
+__all__ = ["Segmentation", "Stopwatch", "default_parameters", "segment_image", "check_image",
+           "log_result", "ONE_PEAK_FIX"]
 
 
 logger = logging.getLogger(__name__)
 
-
+ONE_PEAK_FIX = ("if the aggregates differ from the paste in texture only, give --labels FILE "
+                "(a label image made elsewhere) or --method trained --strokes FILE (a few "
+                "strokes per phase); or give thresholds in the config, or segment.phases: "
+                "void_matrix for a mortar")
+"""What an error says when the solid's histogram has one peak: the three ways on."""
 
 
 @dataclass
@@ -56,6 +52,10 @@ class Segmentation:
         The segment configuration used.
     timings_s : dict
         Wall time of each step.
+    method : str
+        ``"threshold"``, ``"labels"`` (imported) or ``"trained"``.
+    model : object or None
+        The trained classifier (:class:`ctdem.segment.trained.TrainedModel`), ``"trained"`` only.
     """
 
     phase: np.ndarray
@@ -67,6 +67,8 @@ class Segmentation:
     bias: np.ndarray
     parameters: dict
     timings_s: dict = field(default_factory=dict)
+    method: str = "threshold"
+    model: object = None
 
     @property
     def n_aggregates(self) -> int:
@@ -121,8 +123,8 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     """
     p = {**default_parameters(), **(params or {})}
     image = np.asarray(image)
-    _check_image(image, pixel_size_mm, p, source)
-    watch = _Stopwatch()
+    check_image(image, pixel_size_mm, p, source)
+    watch = Stopwatch()
     den = denoise(image, p["denoise"], p["denoise_size_px"])
     watch.lap("denoise")
     roi = _region(den, pixel_size_mm, p, source)
@@ -132,22 +134,26 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     (t1, t2), counts, edges = _final_thresholds(corrected[roi], p, source)
     watch.lap("thresholds")
     logger.info("thresholds: void | matrix %.4g, matrix | aggregate %.4g", t1, t2)
-    sizes = _SizesPx.of(p, pixel_size_mm)
-    void, agg = _clean(corrected, roi, t1, t2, sizes)
-    watch.lap("clean")
-    labels = _split(agg, sizes, p, pixel_size_mm)
-    watch.lap("split")
-    phase, labels = _assemble(corrected, roi, t1, void, labels, p, source)
-    watch.lap("assemble")
-    logger.info("%d aggregates; fractions of the specimen: void %.3f, matrix %.3f, "
-                "aggregate %.3f", int(labels.max()), *_fractions(phase))
-    return Segmentation(phase=phase, aggregate_label=labels.astype(np.int32),
+    dark = roi & (corrected < t1)
+    if p["phases"] == "void_matrix":
+        bright, t2 = np.zeros_like(roi), np.nan
+    else:
+        bright = roi & (corrected >= t2)
+    phase, labels = assemble_phases(dark, bright, roi, pixel_size_mm, p, source, watch.lap)
+    log_result(phase, labels)
+    return Segmentation(phase=phase, aggregate_label=labels,
                         image=corrected.astype(np.float32), thresholds=(float(t1), float(t2)),
                         pixel_size_mm=float(pixel_size_mm), histogram=(counts, edges),
                         bias=bias, parameters=p, timings_s=watch.timings)
 
 
-class _Stopwatch:
+def log_result(phase, labels):
+    """One log line: the number of grains and the phase fractions."""
+    logger.info("%d aggregates; fractions of the specimen: void %.3f, matrix %.3f, "
+                "aggregate %.3f", int(labels.max()), *phase_fractions_of(phase))
+
+
+class Stopwatch:
     """Wall time of consecutive steps: :meth:`lap` books the time since the last lap."""
 
     def __init__(self):
@@ -158,23 +164,6 @@ class _Stopwatch:
         now = time.perf_counter()
         self.timings[name] = now - self._clock
         self._clock = now
-
-
-@dataclass(frozen=True)
-class _SizesPx:
-    """The segment's size limits in pixels: areas of the smallest void and aggregate, the
-    opening radius."""
-
-    min_void_px: float
-    min_agg_px: float
-    open_px: int
-
-    @classmethod
-    def of(cls, p, pixel_size_mm):
-        area_px = np.pi / 4.0 / pixel_size_mm ** 2
-        return cls(area_px * p["min_void_diameter_mm"] ** 2,
-                   area_px * p["min_aggregate_diameter_mm"] ** 2,
-                   int(round(p["opening_radius_mm"] / pixel_size_mm)))
 
 
 def _region(den, pixel_size_mm, p, source):
@@ -216,51 +205,7 @@ def _final_thresholds(values, p, source):
                              "increasing", "give [void|matrix, matrix|aggregate] with t1 < t2")
         _, counts, edges = _thresholds(values, p, source)
         return (t1, t2), counts, edges
-    return _thresholds(values, p, source, final=True)
-
-
-def _clean(corrected, roi, t1, t2, sizes):
-    """Step 5a: the cleaned void mask (closed voids of the minimum size) and aggregate mask."""
-    void = clean_mask(roi & (corrected < t1), sizes.open_px, sizes.min_void_px)
-    void = _voids(void & roi, roi, sizes.min_void_px)
-    agg = clean_mask(roi & ~void & (corrected >= t2), sizes.open_px,
-                     sizes.min_agg_px) & roi & ~void
-    return void, agg
-
-
-def _split(agg, sizes, p, pixel_size_mm):
-    """Step 5b: touching aggregates split, grains below the minimum size dropped: labels."""
-    depth_px = p["split_depth_mm"] / pixel_size_mm if p["split_touching"] else 0.0
-    labels = split_grains(agg, depth_px, sizes.min_agg_px)
-    return size_filter(labels, sizes.min_agg_px)
-
-
-def _assemble(corrected, roi, t1, void, labels, p, source):
-    """The phase map and the grain labels 1..N, the outside (and voids open to it) excluded.
-
-    Raises
-    ------
-    InputError
-        When no aggregate is left.
-    """
-    outside = ~roi | _open_voids(roi & (corrected < t1), roi)
-    phase = np.full(corrected.shape, PHASE_MATRIX, np.uint8)
-    phase[void] = PHASE_VOID
-    phase[labels > 0] = PHASE_AGGREGATE
-    phase[outside] = PHASE_OUTSIDE
-    labels[outside] = 0
-    labels = size_filter(labels, 1)  # renumber 1..N should a grain have gone outside
-    if int(labels.max()) == 0:
-        raise InputError(source, None, "no aggregate found (no bright grain of equivalent "
-                         f"diameter >= {p['min_aggregate_diameter_mm']} mm)",
-                         "check the pixel size, or give thresholds in the config")
-    return phase, labels
-
-
-def _fractions(phase):
-    inside = phase != PHASE_OUTSIDE
-    total = max(int(inside.sum()), 1)
-    return [float((phase == k).sum()) / total for k in (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE)]
+    return _thresholds(values, p, source, final=p["phases"] == "void_matrix_aggregate")
 
 
 def _thresholds(values, p, source, final=False):
@@ -268,8 +213,8 @@ def _thresholds(values, p, source, final=False):
         return thresholds(values, p["histogram_bins"], p["threshold_method"],
                           require_peaks=final)
     except NoAggregatePeak as exc:
-        raise InputError(source, None, f"no aggregate found ({exc})",
-                         "check the image, or give thresholds in the config") from None
+        raise InputError(source, None, f"no aggregate found ({exc}: the solid's histogram "
+                         "has one peak)", ONE_PEAK_FIX) from None
     except ValueError as exc:
         raise InputError(source, None, f"cannot classify: {exc}",
                          "give an image with void, matrix and aggregate grey levels") from None
@@ -282,32 +227,9 @@ def _centre_px(centre_mm, shape, pixel_size_mm):
     return (shape[0] - y_mm / pixel_size_mm - 0.5, x_mm / pixel_size_mm - 0.5)
 
 
-def _voids(void, roi, min_area_px):
-    """Voids of at least ``min_area_px`` that are closed inside the specimen."""
-    labels, n = ndimage.label(void, structure=EIGHT_CONNECTED)
-    if n == 0:
-        return void
-    area = np.bincount(labels.ravel())
-    keep = area >= min_area_px
-    keep[0] = False
-    if not roi.all():
-        rim = ndimage.binary_dilation(~roi, structure=EIGHT_CONNECTED)
-        keep[np.unique(labels[rim])] = False
-    return keep[labels]
-
-
-def _open_voids(dark, roi):
-    """Dark pixels connected to the outside region (surface pits belong to the outside)."""
-    if roi.all():
-        return np.zeros(roi.shape, bool)
-    labels, _ = ndimage.label(dark, structure=EIGHT_CONNECTED)
-    rim = ndimage.binary_dilation(~roi, structure=EIGHT_CONNECTED)
-    touching = np.unique(labels[rim & dark])
-    touching = touching[touching > 0]
-    return np.isin(labels, touching)
-
-
-def _check_image(image, pixel_size_mm, p, source):
+def check_image(image, pixel_size_mm, p, source):
+    """Refuse what no method can segment: not 2-D, empty, non-finite, constant, a bad pixel
+    size, smaller than one aggregate (:class:`~ctdem.errors.InputError`)."""
     if image.ndim != 2:
         raise InputError(source, None, f"expected a 2-D slice, got shape {image.shape}",
                          "give one slice (--slice K for a stack)")
