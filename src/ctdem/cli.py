@@ -86,16 +86,47 @@ def _add_segment(subparsers):
                         help="phase fractions (default: <output folder>/segment/phase_fractions.csv)")
     parser.add_argument("--aggregates", metavar="CSV", default=None,
                         help="aggregate sizes and shapes (default: <output folder>/segment/aggregates.csv)")
+    parser.add_argument("--labels", metavar="FILE", default=None,
+                        help="a label image made elsewhere (integer TIFF/PNG of the slice's "
+                             "size) instead of ctdem's classification; sets segment.labels")
+    parser.add_argument("--label-map", metavar="MAP", default=None,
+                        help="its values' phases, e.g. 0:outside,1:void,2:matrix,3:aggregate "
+                             "(segment.label_map)")
+    parser.add_argument("--method", choices=("threshold", "trained"), default=None,
+                        help="segment.method: grey-level thresholds, or a random forest "
+                             "trained from --strokes (or a saved --model)")
+    parser.add_argument("--strokes", metavar="FILE", default=None,
+                        help="sparse strokes image for --method trained, 0 = not drawn "
+                             "(segment.strokes)")
+    parser.add_argument("--stroke-map", metavar="MAP", default=None,
+                        help="the strokes' values' phases (segment.stroke_map, default "
+                             "1:void,2:matrix,3:aggregate,4:outside)")
+    parser.add_argument("--model", metavar="FILE", default=None,
+                        help="a model saved by an earlier --method trained run, for another "
+                             "slice of the same scan (segment.model)")
+    parser.add_argument("--model-output", metavar="FILE", default=None,
+                        help="where a model trained from strokes is saved (default: <output "
+                             "folder>/segment/model.joblib)")
+    parser.add_argument("--phases", choices=("void_matrix_aggregate", "void_matrix"),
+                        default=None, help="segment.phases: void_matrix gives voids and matrix "
+                                           "only (a mortar model)")
     parser.set_defaults(run=_run_segment)
+
+
+_SEGMENT_OPTIONS = ("labels", "label_map", "method", "strokes", "stroke_map", "model", "phases")
+"""The ``ctdem segment`` options that set a ``segment`` key of the same name."""
 
 
 def _run_segment(args):
     from ctdem import segment
     from ctdem.config import load_config
 
-    segment.run(args.image, args.output, load_config(args.config),
+    given = {key: getattr(args, key) for key in _SEGMENT_OPTIONS if getattr(args, key) is not None}
+    config = load_config(args.config, {"segment": given} if given else None)
+    segment.run(args.image, args.output, config,
                 pixel_size_mm=args.pixel_size_mm, slice_index=args.slice, overlay=args.overlay,
                 fractions=args.fractions, aggregates=args.aggregates,
+                model_output=args.model_output,
                 pixel_size_is_assumption=args.pixel_size_assumed)
 
 
@@ -121,6 +152,12 @@ def _add_phantom(subparsers):
     parser.add_argument("--bias-kind", choices=("radial", "planar"), default="radial")
     parser.add_argument("--rings", type=float, default=0.03, help="ring artefact amplitude")
     parser.add_argument("--blur-px", type=float, default=0.8, help="point-spread sigma (px)")
+    parser.add_argument("--aggregates", choices=("bright", "textured"), default="bright",
+                        help="textured: aggregates of the paste's mean grey level, told apart "
+                             "by a fine texture and dark rims (ctdem.segment.phantom)")
+    parser.add_argument("--strokes", metavar="PNG", default=None,
+                        help="also write strokes drawn from the truth (1 void, 2 matrix, "
+                             "3 aggregate, 4 outside, 0 not drawn) for segment --method trained")
     parser.set_defaults(run=_run_phantom)
 
 
@@ -128,11 +165,16 @@ def _run_phantom(args):
     from ctdem.formats.outputs import claim_outputs
     from ctdem.segment.phantom import make_phantom, write_phantom
 
-    claim_outputs([], {"-o": args.output, "--truth": args.truth})
+    claim_outputs([], {"-o": args.output, "--truth": args.truth, "--strokes": args.strokes})
     phantom = make_phantom(size_mm=tuple(args.size_mm), pixel_size_mm=args.pixel_size_mm,
                            seed=args.seed, disc=args.disc, noise=args.noise, bias=args.bias,
-                           bias_kind=args.bias_kind, rings=args.rings, blur_px=args.blur_px)
+                           bias_kind=args.bias_kind, rings=args.rings, blur_px=args.blur_px,
+                           aggregates=args.aggregates)
     write_phantom(phantom, args.output, args.truth, dtype=args.dtype)
+    if args.strokes:
+        from ctdem.segment.phantom_strokes import write_strokes
+
+        write_strokes(phantom.phase, args.strokes, seed=args.seed)
 
 
 @verb

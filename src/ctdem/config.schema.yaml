@@ -191,7 +191,13 @@ properties:
             type: number
             exclusiveMinimum: 0
             maximum: 200
-            default: 16.0
+            default: 8.0
+          energy_px:
+            description: Gaussian sigma, in pixels, over which the magnitudes of the edge and texture features are averaged (local texture energy); 0 leaves them out.
+            type: number
+            minimum: 0
+            maximum: 50
+            default: 2.0
           n_estimators:
             description: Trees of the random forest.
             type: integer

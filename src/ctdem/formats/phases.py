@@ -27,8 +27,9 @@ PHASES_DATASETS = (
 
 PHASES_ATTRS = ("pixel_size_m", "pixel_size_is_assumption", "pixel_size_origin",
                 "source_image", "slice", "threshold_void_matrix",
-                "threshold_matrix_aggregate", "n_aggregates")
-"""The root attributes :func:`write_phases` writes (``pixel_size_m`` in m, the rest plain)."""
+                "threshold_matrix_aggregate", "n_aggregates", "segment_method")
+"""The root attributes :func:`write_phases` writes (``pixel_size_m`` in m, the rest plain;
+the thresholds are NaN for an imported or trained segmentation)."""
 
 _PHASE_CODES = (PHASE_VOID, PHASE_MATRIX, PHASE_AGGREGATE, PHASE_OUTSIDE)
 

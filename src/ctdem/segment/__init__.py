@@ -61,7 +61,8 @@ def resolve_pixel_size(given_mm, metadata_mm, path) -> tuple[float, str]:
 
 
 def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=None,
-        fractions=None, aggregates=None, pixel_size_is_assumption=False) -> Segmentation:
+        fractions=None, aggregates=None, model_output=None,
+        pixel_size_is_assumption=False) -> Segmentation:
     """Stage 1: read an image, segment it, write ``phases.h5`` and the side outputs.
 
     What both ``ctdem segment`` and the Snakemake rule ``segment`` call.
@@ -82,6 +83,9 @@ def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=
     overlay, fractions, aggregates : path-like, optional
         Side outputs; by default ``<output folder>/segment/{overlay.png,
         phase_fractions.csv, aggregates.csv}``.
+    model_output : path-like, optional
+        Where a model trained from strokes is saved (:mod:`ctdem.formats.segmenter`); by
+        default ``<output folder>/segment/model.joblib``.
     pixel_size_is_assumption : bool
         Stored in the file: the pixel size is not measured.
 
@@ -98,17 +102,27 @@ def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=
     overlay = Path(overlay) if overlay else side / "overlay.png"
     fractions = Path(fractions) if fractions else side / "phase_fractions.csv"
     aggregates = Path(aggregates) if aggregates else side / "aggregates.csv"
-    params = (config or {}).get("segment") or default_parameters()
-    claim_outputs([image], {"-o": output, "--overlay": overlay, "--fractions": fractions,
-                            "--aggregates": aggregates})
+    params = {**default_parameters(), **((config or {}).get("segment") or {})}
+    method = _method(params)
+    trains = method == "trained" and params["model"] is None
+    model_output = (Path(model_output) if model_output else side / "model.joblib") if trains \
+        else None
+    inputs = [image] + [params[key] for key in ("labels", "strokes", "model") if params[key]
+                        and (key != "strokes" or trains)]
+    claim_outputs(inputs, {"-o": output, "--overlay": overlay, "--fractions": fractions,
+                           "--aggregates": aggregates, "--model-output": model_output})
 
     grey, info = read_image(image, slice_index)
     size_mm, origin = resolve_pixel_size(pixel_size_mm, info.pixel_size_mm, image)
-    seg = segment_image(grey, size_mm, params, source=str(image))
+    seg = _METHODS[method](grey, size_mm, params, str(image), slice_index)
 
     from ctdem.segment.figures import write_overlay
 
     start = time.perf_counter()
+    if model_output is not None:
+        from ctdem.formats.segmenter import write_segmenter
+
+        write_segmenter(model_output, seg.model)
     write_tables(seg, fractions, aggregates)
     write_overlay(seg, overlay, raw=grey, title=Path(image).name)
     seg.timings_s["side_outputs"] = time.perf_counter() - start
@@ -122,9 +136,73 @@ def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=
          "slice": info.slice,
          "threshold_void_matrix": seg.thresholds[0],
          "threshold_matrix_aggregate": seg.thresholds[1],
-         "n_aggregates": seg.n_aggregates},
-        inputs=[image], parameters={"segment": seg.parameters, "pixel_size_mm": size_mm,
+         "n_aggregates": seg.n_aggregates,
+         "segment_method": seg.method},
+        inputs=inputs, parameters={"segment": seg.parameters, "pixel_size_mm": size_mm,
                                          "slice": info.slice})
-    logger.info("wrote %s (%d aggregates), %s, %s, %s", output, seg.n_aggregates, overlay,
-                fractions, aggregates)
+    logger.info("wrote %s (%d aggregates, %s), %s, %s, %s%s", output, seg.n_aggregates,
+                seg.method, overlay, fractions, aggregates,
+                f", {model_output}" if model_output else "")
     return seg
+
+
+def _method(params) -> str:
+    """``"labels"`` when a label image is given, else ``segment.method``."""
+    if params["labels"] is None:
+        return params["method"]
+    if params["method"] != "threshold":
+        raise InputError("config", "segment.labels", f"given with method {params['method']}",
+                         "give either a label image or method trained, not both")
+    return "labels"
+
+
+def _by_threshold(grey, size_mm, params, source, slice_index):
+    return segment_image(grey, size_mm, params, source=source)
+
+
+def _by_labels(grey, size_mm, params, source, slice_index):
+    from ctdem.formats.labels import parse_label_map, read_label_image
+    from ctdem.segment.classmap import segment_class_map
+    from ctdem.segment.segmentation import check_image
+
+    check_image(grey, size_mm, params, source)
+    mapping = parse_label_map(params["label_map"], field="segment.label_map")
+    classes = read_label_image(params["labels"], mapping, grey.shape, slice_index,
+                               field="segment.labels", map_field="segment.label_map")
+    return segment_class_map(grey, classes, size_mm, params, source=params["labels"],
+                             method="labels")
+
+
+def _by_training(grey, size_mm, params, source, slice_index):
+    from ctdem.formats.labels import parse_label_map, read_label_image
+    from ctdem.segment.classmap import segment_class_map
+    from ctdem.segment.segmentation import Stopwatch, check_image
+    from ctdem.segment.trained import predict, train
+
+    check_image(grey, size_mm, params, source)
+    watch = Stopwatch()
+    if params["model"] is not None:
+        from ctdem.formats.segmenter import read_segmenter
+
+        model = read_segmenter(params["model"])
+    elif params["strokes"] is not None:
+        mapping = parse_label_map(params["stroke_map"], field="segment.stroke_map")
+        strokes = read_label_image(params["strokes"], mapping, grey.shape, slice_index,
+                                   strokes=True, field="segment.strokes",
+                                   map_field="segment.stroke_map")
+        model = train(grey, strokes, size_mm, params["trained"], source=params["strokes"])
+    else:
+        raise InputError("config", "segment.strokes", "method trained needs strokes or a model",
+                         "give --strokes FILE (a few strokes per phase) or --model FILE")
+    watch.lap("train")
+    classes = predict(model, grey, size_mm, source=source)
+    watch.lap("predict")
+    seg = segment_class_map(grey, classes, size_mm, params, source=source, method="trained",
+                            watch=watch)
+    seg.model = model
+    return seg
+
+
+_METHODS = {"threshold": _by_threshold, "labels": _by_labels, "trained": _by_training}
+"""Each way of classifying a slice: ``(grey, pixel_size_mm, params, source, slice) ->
+Segmentation``; ctdem's cleaning follows in every one."""

@@ -95,13 +95,17 @@ def write_overlay(seg, path, raw=None, title="") -> None:
     counts, edges_h = seg.histogram
     centres_h = 0.5 * (edges_h[1:] + edges_h[:-1])
     axes[2].fill_between(centres_h, counts, step="mid", color="0.6")
+    drawn = 0
     for t, name, colour in zip(seg.thresholds, ("void | matrix", "matrix | aggregate"),
                                ("tab:blue", "tab:orange")):
-        axes[2].axvline(t, color=colour, lw=1.5, label=f"{name}: {t:.4g}")
-    axes[2].set_xlabel("corrected grey value")
+        if np.isfinite(t):
+            axes[2].axvline(t, color=colour, lw=1.5, label=f"{name}: {t:.4g}")
+            drawn += 1
+    axes[2].set_xlabel("corrected grey value" if seg.method == "threshold" else "grey value")
     axes[2].set_ylabel("pixels in the specimen")
-    axes[2].set_title("histogram and thresholds")
-    axes[2].legend(fontsize=8)
+    axes[2].set_title("histogram and thresholds" if drawn else f"histogram ({seg.method})")
+    if drawn:
+        axes[2].legend(fontsize=8)
     axes[2].set_position([0.72, 0.16, 0.26, 0.74])
     fig.suptitle(f"{title}  -  pixel {seg.pixel_size_mm:g} mm", fontsize=10)
     with atomic_path(path) as tmp:

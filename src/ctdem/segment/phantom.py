@@ -13,6 +13,19 @@ so phase boundaries have true partial-volume grey values.  It holds:
   noise.
 
 ``disc=True`` makes a cylinder's slice: a disc of material with air around it (truth 255).
+
+``aggregates="textured"`` makes the slice that defeats grey-level thresholds, as many real
+scans do: the aggregates have the paste's mean grey level and differ from it in texture
+only, with a thin dark rim around each grain.  The paste keeps its smooth +-0.02 field; each
+grain gets a fine-grained field instead (white noise blurred with a sigma of ``texture_px``
+pixels, scaled so that its pixel averages have a standard deviation of
+``texture_amplitude``, 0.15 by default, before the scanner's blur), and the paste within
+``rim_mm`` (0.2 mm) of a grain is set to the rim's grey level 0.30 (the porous interfacial
+zone, or a debonding gap; truth: matrix).  Sand grains (truth: matrix) take the paste's grey
+level and texture: at this contrast they are part of the mortar.  The histogram of the solid
+then has one peak.  The scanner's blur, bias, rings and noise follow as for the bright
+variant.
+
 The truth is stored like ``phases.h5`` (``/phase``, ``/aggregate_label``) so that the same
 reader and IoU code serve both.
 """
@@ -29,11 +42,14 @@ import numpy as np
 from ctdem.codes import PHASE_AGGREGATE, PHASE_MATRIX, PHASE_OUTSIDE, PHASE_VOID
 from ctdem.errors import InputError
 
-__all__ = ["Phantom", "make_phantom", "write_phantom", "GREY"]
+__all__ = ["Phantom", "make_phantom", "write_phantom", "GREY", "AGGREGATE_KINDS"]
 
 logger = logging.getLogger(__name__)
 
-GREY = {"air": 0.08, "matrix": 0.50, "aggregate": 0.80, "sand": 0.80}
+GREY = {"air": 0.08, "matrix": 0.50, "aggregate": 0.80, "sand": 0.80, "rim": 0.30}
+
+AGGREGATE_KINDS = ("bright", "textured")
+"""The phantom's aggregates: brighter than the paste, or of its grey level with a texture."""
 
 # material codes of the fine drawing grid (the truth maps them to the PHASE_* codes: sand and
 # micro-pores are matrix)
@@ -98,7 +114,8 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
                  sand_fraction=0.08, void_fraction=0.03, pore_fraction=0.01,
                  blur_px=0.8, noise=0.035, bias=0.12, bias_kind="radial", rings=0.03,
                  disc=False, supersample=3, dmin_mm=2.0, dmax_mm=14.0,
-                 grading_exponent=2.5) -> Phantom:
+                 grading_exponent=2.5, aggregates="bright", texture_amplitude=0.15,
+                 texture_px=1.0, rim_mm=0.2) -> Phantom:
     """Draw a phantom slice.
 
     Parameters
@@ -127,11 +144,23 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
     grading_exponent : float
         Number density of aggregate diameters ~ d^-grading_exponent (2.5: many fine grains,
         most of the area in the coarse ones, as a Fuller grading gives).
+    aggregates : {"bright", "textured"}
+        Aggregates brighter than the paste, or of its mean grey level with a fine texture and
+        dark rims (the module notes say how it is built).
+    texture_amplitude : float
+        Standard deviation of the grains' texture on the pixel grid (``textured``).
+    texture_px : float
+        Correlation length (Gaussian sigma) of the grains' texture in pixels (``textured``).
+    rim_mm : float
+        Width of the dark rim around each grain (``textured``).
 
     Returns
     -------
     Phantom
     """
+    if aggregates not in AGGREGATE_KINDS:
+        raise InputError(None, "aggregates", f"unknown kind {aggregates!r}",
+                         f"use one of {', '.join(AGGREGATE_KINDS)}")
     if not pixel_size_mm > 0:
         raise InputError(None, "pixel_size_mm", f"must be positive, got {pixel_size_mm}",
                          "give --pixel-size-mm P")
@@ -146,6 +175,9 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
                               grading_exponent)
     _place_inclusions(canvas, rng, void_fraction, sand_fraction, pore_fraction)
     grey = _grey_values(canvas, rng, n_agg, s)
+    if aggregates == "textured":
+        grey = _textured(canvas, grey, rng, s, texture_amplitude, texture_px,
+                         rim_mm * canvas.fine)
     image = _scan(grey.reshape(rows, s, cols, s).mean(axis=(1, 3)), rng, blur_px, bias,
                   bias_kind, rings, noise)
     phase, truth_label = _truth(canvas, s, n_agg)
@@ -154,7 +186,9 @@ def make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.1, seed=0, aggregate_frac
                   void_fraction=void_fraction, pore_fraction=pore_fraction, blur_px=blur_px,
                   noise=noise, bias=bias, bias_kind=bias_kind, rings=rings, disc=disc,
                   supersample=s, dmin_mm=dmin_mm, dmax_mm=dmax_mm,
-                  grading_exponent=grading_exponent)
+                  grading_exponent=grading_exponent, aggregates=aggregates)
+    if aggregates == "textured":
+        params.update(texture_amplitude=texture_amplitude, texture_px=texture_px, rim_mm=rim_mm)
     n_truth = int(truth_label.max())
     inside = max(int((phase != PHASE_OUTSIDE).sum()), 1)
     logger.info("phantom %d x %d px: %d aggregates; fractions of the specimen: void %.3f, "
@@ -306,6 +340,26 @@ def _grey_values(canvas, rng, n_agg, s):
     scatter = rng.normal(0, 0.02, n_agg + 1).astype(np.float32)
     scatter[0] = 0
     grey += scatter[label]
+    return grey
+
+
+def _textured(canvas, grey, rng, s, amplitude, texture_px, rim_fine):
+    """The textured variant: grains at the paste's mean with a fine texture, dark rims; sand
+    like the paste."""
+    code = canvas.code
+    grain = code == _CODE_AGGREGATE
+    sand = code == _CODE_SAND
+    paste = cv2.GaussianBlur(rng.normal(0, 1, code.shape).astype(np.float32), (0, 0), 2.0 * s)
+    grey[sand] = GREY["matrix"] + paste[sand] * (0.02 / max(float(paste.std()), 1e-9))
+    texture = cv2.GaussianBlur(rng.normal(0, 1, code.shape).astype(np.float32), (0, 0),
+                               max(texture_px * s, 0.5))
+    rows, cols = code.shape[0] // s, code.shape[1] // s
+    on_pixels = texture.reshape(rows, s, cols, s).mean(axis=(1, 3))  # what the pixels see
+    texture *= amplitude / max(float(on_pixels.std()), 1e-9)
+    grey[grain] = GREY["matrix"] + texture[grain]
+    rim_px = max(int(round(rim_fine)), 1)
+    near = cv2.dilate(grain.astype(np.uint8), _disc(rim_px)) > 0
+    grey[near & (code == _CODE_MATRIX)] = GREY["rim"]
     return grey
 
 

@@ -21,7 +21,7 @@ from scipy import ndimage
 from ctdem.errors import InputError
 from ctdem.segment.classify import EIGHT_CONNECTED
 
-__all__ = ["specimen_region"]
+__all__ = ["specimen_region", "region_of_classes"]
 
 logger = logging.getLogger(__name__)
 
@@ -80,14 +80,10 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
         return mask != 0
     if mode != "auto":
         raise ValueError(f"unknown roi mode {mode!r}")
-    dark = image < dark_threshold
-    labels, n = ndimage.label(dark, structure=EIGHT_CONNECTED)
-    if n == 0:
+    labels, outside = _large_regions(image < dark_threshold, pixel_size_mm,
+                                     outside_min_diameter_mm)
+    if outside is None:
         return np.ones(image.shape, bool)
-    area = np.bincount(labels.ravel())
-    min_area = np.pi / 4.0 * (outside_min_diameter_mm / pixel_size_mm) ** 2
-    outside = area >= min_area
-    outside[0] = False
     # Air is the darkest thing in the slice: a large region whose median is not in the lower
     # half between the slice's darkest level and the threshold is dark matrix, not air.
     candidates = np.flatnonzero(outside)
@@ -101,3 +97,37 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
         logger.info("specimen region: %d dark region(s) of %.1f %% of the image are outside",
                     n_out, 100.0 * (~region).mean())
     return region
+
+
+def region_of_classes(void, pixel_size_mm, outside_min_diameter_mm) -> np.ndarray:
+    """The specimen region of a classified slice (``auto``): void regions of at least
+    ``outside_min_diameter_mm`` are air around the specimen or a hole, not voids.
+
+    Parameters
+    ----------
+    void : (M, N) ndarray of bool
+        The pixels classified void.
+    pixel_size_mm, outside_min_diameter_mm : float
+
+    Returns
+    -------
+    (M, N) ndarray of bool
+        True inside the specimen.
+    """
+    labels, outside = _large_regions(void, pixel_size_mm, outside_min_diameter_mm)
+    if outside is None:
+        return np.ones(void.shape, bool)
+    return ~outside[labels]
+
+
+def _large_regions(dark, pixel_size_mm, min_diameter_mm):
+    """The 8-connected regions of ``dark`` and which are at least ``min_diameter_mm`` across
+    (equivalent diameter; label 0 never): ``(labels, is_large)``, ``is_large`` None when
+    there is no region."""
+    labels, n = ndimage.label(dark, structure=EIGHT_CONNECTED)
+    if n == 0:
+        return labels, None
+    area = np.bincount(labels.ravel())
+    large = area >= np.pi / 4.0 * (min_diameter_mm / pixel_size_mm) ** 2
+    large[0] = False
+    return labels, large
