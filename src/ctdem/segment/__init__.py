@@ -13,6 +13,11 @@ The steps, each in its own module:
    the outside, split touching aggregates by a distance-transform watershed and drop
    aggregates below ``min_aggregate_diameter_mm`` (:mod:`ctdem.segment.classify`).
 
+Instead of steps 1-4, a label image made elsewhere (``segment.labels``,
+:mod:`ctdem.segment.classmap`) or a random forest trained from strokes (``segment.method:
+trained``, :mod:`ctdem.segment.trained`) may classify the pixels; step 5, ctdem's cleaning
+(:mod:`ctdem.segment.cleanup`), follows every method.
+
 The stage's entry point is :func:`run` (what both the CLI verb ``ctdem segment`` and the
 Snakemake rule call): it reads the image (:mod:`ctdem.formats.image`), resolves the pixel
 size (:func:`resolve_pixel_size`), segments it (:func:`~ctdem.segment.segmentation.segment_image`,

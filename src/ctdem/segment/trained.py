@@ -129,8 +129,8 @@ def train(image, strokes, pixel_size_mm, params, source="strokes") -> TrainedMod
     InputError
         When fewer than two phases are drawn, or a phase has fewer than 10 stroke pixels.
     """
-    from sklearn.ensemble import RandomForestClassifier
     from skimage.future import fit_segmenter
+    from sklearn.ensemble import RandomForestClassifier
 
     if params["sigma_max_px"] < params["sigma_min_px"]:
         raise InputError("config", "segment.trained.sigma_max_px", "is below sigma_min_px",
