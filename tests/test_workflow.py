@@ -59,7 +59,6 @@ def test_the_workflow_passes_snakemakes_lint():
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
 
 
-
 def _dry_run_jobs(results, *targets) -> dict:
     """``{rule: jobs}`` of a dry run of ``targets`` (the default target when none)."""
     done = subprocess.run([sys.executable, "-m", "snakemake", *targets, "-n", "--quiet",
@@ -76,3 +75,18 @@ def test_export_all_is_a_named_target_with_one_export_job_per_specimen(tmp_path)
     default = _dry_run_jobs(tmp_path)
     assert exports["export"] == default["simulate"] > 0  # one per specimen
     assert "export" not in default
+
+
+def test_a_trained_segmentation_has_its_strokes_as_input_and_its_model_as_output(tmp_path):
+    strokes = tmp_path / "strokes.png"
+    strokes.write_bytes(b"")  # a dry run only checks that the file exists
+    config = tmp_path / "trained.yaml"
+    config.write_text(f"sample: data/sample/sample.yaml\nresults_dir: {tmp_path / 'results'}\n"
+                      f"segment:\n  method: trained\n  strokes: {strokes}\n")
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--directory", str(ROOT),
+                           "--configfile", str(config), "--forcerun", "segment"],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    job = done.stdout.split("rule segment:")[1].split("rule ")[0]
+    assert str(strokes) in job.split("output:")[0]
+    assert "segment/model.joblib" in job.split("output:")[1]

@@ -1,14 +1,21 @@
-# Stage 1: the sample's CT slice -> phase map (phases.h5) and its overlay and tables.
+# Stage 1: the sample's CT slice -> phase map (phases.h5) and its overlay and tables; with
+# segment.labels, .strokes or .model, those files are inputs too, and a model trained from
+# strokes is an output (segment/model.joblib).
+SEGMENT = config["segment"]
+SEGMENT_TRAINS = SEGMENT.get("method") == "trained" and not SEGMENT.get("model")
 
 
 rule segment:
     input:
         image=SAMPLE["image"],
+        **{key: SEGMENT[key] for key in ("labels", "model") if SEGMENT.get(key)},
+        **({"strokes": SEGMENT["strokes"]} if SEGMENT_TRAINS and SEGMENT.get("strokes") else {}),
     output:
         phases=f"{RESULTS}/phases.h5",
         overlay=f"{RESULTS}/segment/overlay.png",
         fractions=f"{RESULTS}/segment/phase_fractions.csv",
         aggregates=f"{RESULTS}/segment/aggregates.csv",
+        **({"model": f"{RESULTS}/segment/model.joblib"} if SEGMENT_TRAINS else {}),
     log:
         f"logs/segment/{SAMPLE['name']}.log",
     params:

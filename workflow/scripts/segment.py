@@ -13,4 +13,5 @@ params = snakemake.params  # noqa: F821
 segment.run(snakemake.input.image, out.phases, params.config,  # noqa: F821
             pixel_size_mm=params.pixel_size_mm, slice_index=params.slice, overlay=out.overlay,
             fractions=out.fractions, aggregates=out.aggregates,
+            model_output=out.get("model"),
             pixel_size_is_assumption=params.pixel_size_is_assumption)
