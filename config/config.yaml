@@ -42,8 +42,9 @@ report:
   speed_accuracy_csv: benchmarks/trade/speed_accuracy.csv  # the knobs' trade (benchmarks/trade)
 
 # Stage 4 (ctdem.dem): the paper's CT-series contact law (DIGEST.md) and the numerics of the
-# Brazilian test. CMOD control at 1 mm/s: the three sample discs take under a minute together
-# on 2 cores, and halving the rate moves P_max of the 25 mm disc by 0.03 % (BENCHMARKS.md solver).
+# Brazilian test. CMOD control at 2 mm/s: against 1 mm/s it moves sigma_max of the nine sample
+# discs no more than a 1 % change of dt does (chaos, not rate), at 0.58 of the particle-steps;
+# 4 mm/s turned 4 of 9 discs from central splits to mixed (BENCHMARKS.md, loading rate).
 material:
   stiffness_rule: pair            # kn = E_pair 2RaRb/(Ra+Rb): matrix 15 GPa, ITZ 12 GPa
   matrix_E_GPa: 15.0
@@ -58,7 +59,7 @@ material:
   bond_tolerance: null            # 1 + the packing's pack.bond_tolerance hint in the specimen
 dem:
   control: cmod
-  cmod_rate_m_s: 0.001
+  cmod_rate_m_s: 0.002
   servo_max_velocity_m_s: 0.01
   damping: 0.08
   dt_s: null                      # 0.8 x the global-stiffness critical step

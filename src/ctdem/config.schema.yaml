@@ -713,11 +713,11 @@ properties:
         maximum: 100
         default: 0.02
       cmod_rate_m_s:
-        description: Rate of CMOD growth under CMOD control (quasi-static on the sample discs, BENCHMARKS.md solver).
+        description: Rate of CMOD growth under CMOD control, m/s (quasi-static on the sample discs, BENCHMARKS.md loading rate).
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.001
+        default: 0.002
       cmod_gain_per_s:
         description: Gain of the CMOD servo, top speed = gain x (target CMOD - CMOD).
         type: number

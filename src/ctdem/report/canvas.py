@@ -34,9 +34,10 @@ def new_figure(width=8.0, height=5.5, caption_lines=3):
 
 
 def add_caption(fig, caption: str):
-    """Write ``caption`` wrapped at the bottom of ``fig``."""
+    """Write ``caption``, wrapped at CAPTION_WIDTH characters (the line of the narrowest
+    figure, 8 in), at the bottom of ``fig``."""
     fig.text(0.05, 0.015, textwrap.fill(caption, CAPTION_WIDTH), ha="left", va="bottom",
-             fontsize=8.5, wrap=True)
+             fontsize=8.5)
 
 
 def colours(n):
