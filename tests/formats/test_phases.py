@@ -19,7 +19,7 @@ def _phase_map():
     attrs = {"pixel_size_m": 1e-4, "pixel_size_is_assumption": False,
              "pixel_size_origin": "given", "source_image": "slice.tif", "slice": -1,
              "threshold_void_matrix": 0.3, "threshold_matrix_aggregate": 0.66,
-             "n_aggregates": 8}
+             "n_aggregates": 8, "segment_method": "threshold"}
     return arrays, attrs
 
 
