@@ -24,9 +24,11 @@ properties:
     properties:
       roi:
         description: >
-          Specimen region. auto - dark regions (below the void|matrix threshold) of at least
-          outside_min_diameter_mm are outside (air around a cylinder, rebar holes); circle -
-          roi_circle_mm; mask - roi_mask image; none - the whole image. Outside is labelled 255.
+          Specimen region. auto - dark regions (below the void|matrix threshold: the given
+          one of thresholds, else the histogram's) and regions of grey exactly 0 (when 0 is
+          the slice's darkest level) of at least outside_min_diameter_mm are outside (air
+          around a cylinder, rebar holes); circle - roi_circle_mm; mask - roi_mask image;
+          none - the whole image. Outside is labelled 255.
         type: string
         enum: [auto, circle, mask, none]
         default: auto
@@ -42,7 +44,7 @@ properties:
         type: [string, "null"]
         default: null
       outside_min_diameter_mm:
-        description: Dark regions of at least this equivalent diameter are outside the specimen, not voids (roi = auto).
+        description: Dark regions (and regions of grey exactly 0) of at least this equivalent diameter are outside the specimen, not voids (roi = auto); lower it for a smaller rebar hole.
         type: number
         exclusiveMinimum: 0
         maximum: 10000
@@ -84,7 +86,7 @@ properties:
         enum: [otsu_midpoint, otsu]
         default: otsu_midpoint
       thresholds:
-        description: Given thresholds [void|matrix, matrix|aggregate] in grey values of the bias-corrected image (the input's scale); null computes them.
+        description: Given thresholds [void|matrix, matrix|aggregate] in grey values of the bias-corrected image (the input's scale); null computes them. With roi auto, the outside is what is darker than the void|matrix one (or exactly 0) over at least outside_min_diameter_mm, as with computed thresholds.
         type: [array, "null"]
         items: {type: number}
         minItems: 2

@@ -100,6 +100,20 @@ def test_given_thresholds_are_used():
     assert seg.n_aggregates > 0
 
 
+@pytest.mark.parametrize("given", [[0.3, 0.65], None])
+def test_air_at_exactly_0_around_a_disc_and_in_a_central_hole_is_outside(given):
+    # a cylinder's slice normalised so that the air is exactly 0, with a 20 mm central hole
+    # (a rebar's): outside with given thresholds as with computed ones (issue 15)
+    ph = make_phantom(size_mm=(60.0, 60.0), pixel_size_mm=0.2, seed=4, disc=True)
+    rr, cc = np.mgrid[0:300, 0:300]
+    hole = (rr - 149.5) ** 2 + (cc - 149.5) ** 2 <= (10.0 / 0.2) ** 2
+    air = (ph.phase == 255) | hole
+    image = np.where(air, 0.0, np.clip(ph.image, 0.0, None))
+    seg = segment_image(image, 0.2, {"thresholds": given})
+    assert iou(seg.phase == 255, air) >= 0.99
+    assert (seg.aggregate_label[seg.phase == 255] == 0).all()
+
+
 def test_sample_segmentation_sees_aggregate_void_and_no_outside():
     from ctdem.formats.image import read_image
 

@@ -9,6 +9,20 @@ the detector never eats material; nor does a large dark patch of matrix (a stron
 a slice without voids): a region counts as air only if its median lies in the lower half
 between the slice's darkest level (0.5th percentile) and the threshold.  ``circle`` and
 ``mask`` take the region from the configuration; ``none`` keeps the whole image.
+
+Air of grey exactly 0
+---------------------
+Many reconstructions and normalisations set the air (around the cylinder, in a rebar hole)
+to exactly 0.  A histogram whose darkest class is one spike at 0 has no void peak, and the
+threshold that Otsu and the midpoints find sits at the spike itself, so ``image < threshold``
+misses it (after the median filter the spike lies a rounding error above or below 0).
+``auto`` therefore also takes, on the image as read, every 8-connected region of grey
+exactly 0 of at least ``outside_min_diameter_mm`` as outside, when 0 is the slice's darkest
+level (its 0.5th percentile is not below 0: a scale such as Hounsfield units, where 0 is a
+mid grey, is left alone).  With thresholds given (``segment.thresholds``) the dark regions
+are those below the given void | matrix threshold, taken on the denoised image before the
+bias correction (the air is far below it); without, below
+:func:`~ctdem.segment.classify.dark_threshold`.  Both paths then apply the same rule.
 """
 
 from __future__ import annotations
@@ -29,7 +43,7 @@ logger = logging.getLogger(__name__)
 
 def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_threshold: float,
                     outside_min_diameter_mm: float, circle_mm=None, mask_path=None,
-                    source="config") -> np.ndarray:
+                    source="config", raw=None) -> np.ndarray:
     """Boolean mask of the specimen.
 
     Parameters
@@ -49,6 +63,9 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
         An image of the same shape, non-zero inside the specimen (``mask``).
     source : str
         Where the settings came from, for error messages.
+    raw : (M, N) ndarray, optional
+        The image as read, before denoising: its large regions of grey exactly 0 are
+        outside (``auto``; see the module notes).
 
     Returns
     -------
@@ -80,10 +97,11 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
         return mask != 0
     if mode != "auto":
         raise ValueError(f"unknown roi mode {mode!r}")
+    region = ~_zero_air(raw, image.shape, pixel_size_mm, outside_min_diameter_mm)
     labels, outside = _large_regions(image < dark_threshold, pixel_size_mm,
                                      outside_min_diameter_mm)
     if outside is None:
-        return np.ones(image.shape, bool)
+        return region
     # Air is the darkest thing in the slice: a large region whose median is not in the lower
     # half between the slice's darkest level and the threshold is dark matrix, not air.
     candidates = np.flatnonzero(outside)
@@ -91,11 +109,9 @@ def specimen_region(image: np.ndarray, pixel_size_mm: float, mode: str, dark_thr
         floor = float(np.percentile(image, 0.5))
         medians = np.atleast_1d(ndimage.median(image, labels, candidates))
         outside[candidates[medians > 0.5 * (floor + dark_threshold)]] = False
-    region = ~outside[labels]
-    n_out = int(outside.sum())
-    if n_out:
-        logger.info("specimen region: %d dark region(s) of %.1f %% of the image are outside",
-                    n_out, 100.0 * (~region).mean())
+    region &= ~outside[labels]
+    if not region.all():
+        logger.info("specimen region: %.1f %% of the image is outside", 100.0 * (~region).mean())
     return region
 
 
@@ -118,6 +134,16 @@ def region_of_classes(void, pixel_size_mm, outside_min_diameter_mm) -> np.ndarra
     if outside is None:
         return np.ones(void.shape, bool)
     return ~outside[labels]
+
+
+def _zero_air(raw, shape, pixel_size_mm, min_diameter_mm) -> np.ndarray:
+    """The regions of grey exactly 0 at least ``min_diameter_mm`` across, where 0 is the
+    darkest level of ``raw`` (all False, of ``shape``, otherwise or without ``raw``)."""
+    zero = np.zeros(shape, bool) if raw is None else np.asarray(raw) == 0
+    if not zero.any() or np.percentile(raw, 0.5) < 0:
+        return np.zeros(shape, bool)
+    labels, large = _large_regions(zero, pixel_size_mm, min_diameter_mm)
+    return large[labels]
 
 
 def _large_regions(dark, pixel_size_mm, min_diameter_mm):

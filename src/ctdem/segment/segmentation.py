@@ -127,7 +127,7 @@ def segment_image(image: np.ndarray, pixel_size_mm: float, params: dict | None =
     watch = Stopwatch()
     den = denoise(image, p["denoise"], p["denoise_size_px"])
     watch.lap("denoise")
-    roi = _region(den, pixel_size_mm, p, source)
+    roi = _region(den, image, pixel_size_mm, p, source)
     watch.lap("roi")
     corrected, bias = _correct_bias(den, roi, pixel_size_mm, p, source)
     watch.lap("bias")
@@ -166,15 +166,23 @@ class Stopwatch:
         self._clock = now
 
 
-def _region(den, pixel_size_mm, p, source):
-    """Step 2: the specimen region (True inside), checked to hold at least one aggregate."""
-    try:
-        t_dark = dark_threshold(den.ravel(), p["histogram_bins"], p["threshold_method"])
-    except ValueError as exc:
-        raise InputError(source, None, f"cannot classify: {exc}",
-                         "give an image with void, matrix and aggregate grey levels") from None
+def _region(den, raw, pixel_size_mm, p, source):
+    """Step 2: the specimen region (True inside), checked to hold at least one aggregate.
+
+    Dark is below the given void | matrix threshold, else below the histogram's
+    :func:`~ctdem.segment.classify.dark_threshold`; large regions of grey exactly 0 in the
+    image as read (``raw``) are outside on both paths (:mod:`ctdem.segment.roi`)."""
+    if p["thresholds"] is not None:
+        t_dark = float(p["thresholds"][0])
+    else:
+        try:
+            t_dark = dark_threshold(den.ravel(), p["histogram_bins"], p["threshold_method"])
+        except ValueError as exc:
+            raise InputError(source, None, f"cannot classify: {exc}",
+                             "give an image with void, matrix and aggregate grey levels") \
+                from None
     roi = specimen_region(den, pixel_size_mm, p["roi"], t_dark, p["outside_min_diameter_mm"],
-                          p["roi_circle_mm"], p["roi_mask"], source="config")
+                          p["roi_circle_mm"], p["roi_mask"], source="config", raw=raw)
     if roi.sum() < np.pi / 4 * (p["min_aggregate_diameter_mm"] / pixel_size_mm) ** 2:
         raise InputError(source, "segment.roi", "the specimen region is smaller than one "
                          "aggregate", "check roi, roi_circle_mm or outside_min_diameter_mm")
