@@ -18,20 +18,31 @@ Pink's 3-D PGM
 --------------
 A ``P5`` header whose size line has three numbers ``w h d``, then ``maxval``, then raw
 samples in z, y, x order (one byte each for ``maxval < 256``, else big-endian 16-bit).
+
+Stacks read one slice at a time
+-------------------------------
+:func:`open_stack` opens a stack for :meth:`Stack.read`, slice by slice (``ctdem segment
+--slices``).  A TIFF stack is read lazily: its page table is parsed once, and each slice reads
+only its own page (``tifffile.TiffFile.asarray(key=k)``), so a 10 GB scan is never in memory
+whole.  Pink's 3-D PGM and multi-frame PNG are read whole (they are small formats); MHD/RAW
+and NRRD are not read.
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, Iterator
 
 import numpy as np
 
 from ctdem.errors import InputError
 
-__all__ = ["ImageInfo", "read_image", "read_stack", "ColourImageWarning"]
+__all__ = ["ImageInfo", "Stack", "read_image", "read_stack", "open_stack",
+           "ColourImageWarning"]
 
 logger = logging.getLogger(__name__)
 
@@ -124,15 +135,7 @@ def read_image(path, slice_index: int | None = None) -> tuple[np.ndarray, ImageI
                              f"give 0 <= K < {n}")
         info.slice = int(slice_index)
         image = stack[int(slice_index)]
-    image = np.asarray(image, dtype=np.float64)
-    if image.size == 0 or min(image.shape) == 0:
-        raise InputError(path, None, f"the image is empty (shape {image.shape})",
-                         "give a non-empty greyscale image")
-    bad = ~np.isfinite(image)
-    if bad.any():
-        raise InputError(path, None, f"{int(bad.sum())} pixels are NaN or infinite",
-                         "replace them (e.g. by the specimen's mean) or crop them away")
-    return image, info
+    return _checked(image, path), info
 
 
 def read_stack(path) -> tuple[np.ndarray, ImageInfo]:
@@ -157,7 +160,7 @@ def read_stack(path) -> tuple[np.ndarray, ImageInfo]:
     if head[:2] in (b"P2", b"P5"):
         array, size_mm = _read_pgm(path), None
         colour = False
-    elif head[:4] in (b"II*\x00", b"MM\x00*", b"II+\x00", b"MM\x00+"):
+    elif head[:4] in _TIFF_MAGIC:
         array, size_mm, colour = _read_tiff(path)
     else:
         array, size_mm, colour = _read_pillow(path)
@@ -175,6 +178,123 @@ def read_stack(path) -> tuple[np.ndarray, ImageInfo]:
     info = ImageInfo(path=str(path), dtype=dtype, n_slices=n_slices, slice=-1,
                      pixel_size_mm=size_mm, was_colour=colour)
     return array, info
+
+
+@dataclass
+class Stack:
+    """A 3-D stack opened by :func:`open_stack`: its size, and one slice at a time.
+
+    Attributes
+    ----------
+    path : str
+    n_slices : int
+        Slices along axis 0 (at least 2).
+    shape : tuple of int
+        ``(M, N)`` of one slice.
+    dtype : str
+        The stored sample type, ``"colour"`` for colour converted to grey.
+    pixel_size_mm : float or None
+        From the file's metadata.
+    """
+
+    path: str
+    n_slices: int
+    shape: tuple
+    dtype: str
+    pixel_size_mm: float | None
+    _page: Callable[[int], np.ndarray]
+    _colour: bool = False
+
+    def read(self, slice_index: int) -> tuple[np.ndarray, ImageInfo]:
+        """Slice ``slice_index`` (``0 <= K < n_slices``) as :func:`read_image` returns it,
+        reading only that slice from the file."""
+        k = int(slice_index)
+        if not 0 <= k < self.n_slices:
+            raise InputError(self.path, "slice", f"slice {k} is out of range",
+                             f"give 0 <= K < {self.n_slices}")
+        page = self._page(k)
+        image = _to_grey(page) if self._colour else np.asarray(page, dtype=np.float64)
+        info = ImageInfo(path=self.path, dtype=self.dtype, n_slices=self.n_slices, slice=k,
+                         pixel_size_mm=self.pixel_size_mm, was_colour=self._colour)
+        return _checked(image, self.path), info
+
+
+@contextlib.contextmanager
+def open_stack(path) -> Iterator[Stack]:
+    """Open a 3-D stack to read it slice by slice (see the module notes).
+
+    Parameters
+    ----------
+    path : path-like
+        A TIFF stack (read lazily), or a Pink 3-D PGM or multi-frame image (read whole).
+
+    Yields
+    ------
+    Stack
+
+    Raises
+    ------
+    InputError
+        If the file is missing, unreadable, or holds a single 2-D image.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np, tifffile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.tif"
+    >>> tifffile.imwrite(p, np.arange(24, dtype=np.uint8).reshape(4, 2, 3))
+    >>> with open_stack(p) as stack:
+    ...     image, info = stack.read(2)
+    >>> stack.n_slices, image[0, 0], info.slice
+    (4, 12.0, 2)
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, None, "image file not found", "check the path")
+    with open(path, "rb") as handle:
+        head = handle.read(4)
+    if head not in _TIFF_MAGIC:
+        array, info = read_stack(path)
+        _refuse_2d(path, array.shape)
+        yield Stack(str(path), array.shape[0], array.shape[1:], info.dtype, info.pixel_size_mm,
+                    array.__getitem__)
+        return
+    import tifffile
+
+    try:
+        tif = tifffile.TiffFile(path)
+    except Exception as exc:  # tifffile raises many kinds on corrupt files
+        raise InputError(path, None, f"not a readable TIFF ({exc.__class__.__name__}: {exc})",
+                         "give an 8/16-bit or float greyscale TIFF stack") from None
+    with tif:
+        series, page = tif.series[0], tif.pages[0]
+        colour = int(getattr(page, "photometric", 0) or 0) == 2 or page.samplesperpixel > 1
+        shape = tuple(series.shape[:-1] if colour else series.shape)
+        _refuse_2d(path, shape)
+        yield Stack(str(path), shape[0], shape[1:], "colour" if colour else str(series.dtype),
+                    _tiff_pixel_size_mm(tif, page, path),
+                    lambda k: tif.asarray(key=k, series=0), colour)
+
+
+_TIFF_MAGIC = (b"II*\x00", b"MM\x00*", b"II+\x00", b"MM\x00+")
+
+
+def _refuse_2d(path, shape):
+    if len(shape) != 3 or shape[0] < 2:
+        raise InputError(path, "--slices", f"is not a stack of slices (shape {tuple(shape)})",
+                         "give a 3-D TIFF stack with --slices, or leave --slices out")
+
+
+def _checked(image, path) -> np.ndarray:
+    """``image`` as float64, refused when empty or not finite."""
+    image = np.asarray(image, dtype=np.float64)
+    if image.size == 0 or min(image.shape) == 0:
+        raise InputError(path, None, f"the image is empty (shape {image.shape})",
+                         "give a non-empty greyscale image")
+    bad = ~np.isfinite(image)
+    if bad.any():
+        raise InputError(path, None, f"{int(bad.sum())} pixels are NaN or infinite",
+                         "replace them (e.g. by the specimen's mean) or crop them away")
+    return image
 
 
 # --- PGM --------------------------------------------------------------------------------
