@@ -78,8 +78,16 @@ def _add_segment(subparsers):
                         help="record that the pixel size is an assumption, not a measurement")
     parser.add_argument("--slice", type=int, default=None, metavar="K",
                         help="slice index of a 3-D stack (axis 0)")
+    parser.add_argument("--slices", default=None, metavar="START:STOP[:STEP]",
+                        help="segment these slices of a 3-D stack, Python slice semantics "
+                             "(stop exclusive), each to -o DIR/phases_z<slice>.h5 with its "
+                             "side outputs in DIR/segment_z<slice>/ (ctdem.segment.stack)")
+    parser.add_argument("--strokes-slice", type=int, default=None, metavar="K",
+                        help="the stack's slice the --strokes are drawn on (default: the "
+                             "slice segmented, the first of --slices; segment.strokes_slice)")
     _add_config_option(parser)
-    parser.add_argument("-o", "--output", metavar="PHASES.h5", required=True)
+    parser.add_argument("-o", "--output", metavar="PHASES.h5 | DIR", required=True,
+                        help="the phase map; with --slices, the folder of the phase maps")
     parser.add_argument("--overlay", metavar="PNG", default=None,
                         help="overlay figure (default: <output folder>/segment/overlay.png)")
     parser.add_argument("--fractions", metavar="CSV", default=None,
@@ -113,7 +121,8 @@ def _add_segment(subparsers):
     parser.set_defaults(run=_run_segment)
 
 
-_SEGMENT_OPTIONS = ("labels", "label_map", "method", "strokes", "stroke_map", "model", "phases")
+_SEGMENT_OPTIONS = ("labels", "label_map", "method", "strokes", "stroke_map", "strokes_slice",
+                    "model", "phases")
 """The ``ctdem segment`` options that set a ``segment`` key of the same name."""
 
 
@@ -123,6 +132,17 @@ def _run_segment(args):
 
     given = {key: getattr(args, key) for key in _SEGMENT_OPTIONS if getattr(args, key) is not None}
     config = load_config(args.config, {"segment": given} if given else None)
+    if args.slices is not None:
+        from ctdem.segment.stack import run_stack
+
+        for option in ("slice", "overlay", "fractions", "aggregates"):
+            if getattr(args, option) is not None:
+                raise InputError(args.image, f"--{option}", "given with --slices",
+                                 f"leave --{option} out: each slice's files go into -o DIR")
+        run_stack(args.image, args.output, config, args.slices,
+                  pixel_size_mm=args.pixel_size_mm, model_output=args.model_output,
+                  pixel_size_is_assumption=args.pixel_size_assumed)
+        return
     segment.run(args.image, args.output, config,
                 pixel_size_mm=args.pixel_size_mm, slice_index=args.slice, overlay=args.overlay,
                 fractions=args.fractions, aggregates=args.aggregates,

@@ -170,6 +170,14 @@ properties:
         type: string
         pattern: "^ *[0-9]+ *: *(void|matrix|aggregate|outside) *( *, *[0-9]+ *: *(void|matrix|aggregate|outside) *)*$"
         default: "1:void,2:matrix,3:aggregate,4:outside"
+      strokes_slice:
+        description: >
+          The slice of the stack the strokes are drawn on (method trained): the model is
+          trained on it once and segments every slice asked for; null - the slice segmented
+          (--slice), or the first of --slices.
+        type: [integer, "null"]
+        minimum: 0
+        default: null
       model:
         description: >
           A model saved by an earlier trained segmentation (segment/model.joblib), used

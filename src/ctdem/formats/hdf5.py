@@ -77,12 +77,23 @@ def table_units(table: Iterable[Dataset], labels: bool = True) -> dict:
 
 
 def file_sha256(path, chunk_bytes=1 << 20):
-    """SHA-256 hex digest of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(chunk_bytes), b""):
-            digest.update(block)
-    return digest.hexdigest()
+    """SHA-256 hex digest of a file's bytes.
+
+    Remembered for the file's resolved path, size and modification time, so that the slices
+    of one stack (``ctdem segment --slices``) hash a 10 GB scan once, not once each."""
+    stat = os.stat(path)
+    key = (os.path.realpath(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _HASHES:
+        digest = hashlib.sha256()
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(chunk_bytes), b""):
+                digest.update(block)
+        _HASHES[key] = digest.hexdigest()
+    return _HASHES[key]
+
+
+_HASHES = {}
+"""The digests :func:`file_sha256` has computed, by (real path, size, mtime in ns)."""
 
 
 def provenance(inputs: Iterable = (), parameters: Mapping | None = None) -> dict:

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -65,12 +66,38 @@ def resolve_pixel_size(given_mm, metadata_mm, path) -> tuple[float, str]:
                      "give --pixel-size-mm P (mm per pixel)")
 
 
+@dataclass(frozen=True)
+class SliceOutputs:
+    """The files of one segmented slice: ``phases.h5`` and its side outputs."""
+
+    phases: Path
+    overlay: Path
+    fractions: Path
+    aggregates: Path
+
+    @classmethod
+    def beside(cls, phases, side=None, overlay=None, fractions=None, aggregates=None):
+        """``phases`` and the side outputs given, else ``<side>/{overlay.png,
+        phase_fractions.csv, aggregates.csv}`` (``side``: ``<phases' folder>/segment``)."""
+        phases = Path(phases)
+        side = Path(side) if side else phases.parent / "segment"
+        return cls(phases, Path(overlay) if overlay else side / "overlay.png",
+                   Path(fractions) if fractions else side / "phase_fractions.csv",
+                   Path(aggregates) if aggregates else side / "aggregates.csv")
+
+    def claims(self, suffix="") -> dict:
+        """The outputs keyed by their options, for :func:`~ctdem.formats.outputs.claim_outputs`."""
+        return {f"-o{suffix}": self.phases, f"--overlay{suffix}": self.overlay,
+                f"--fractions{suffix}": self.fractions, f"--aggregates{suffix}": self.aggregates}
+
+
 def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=None,
         fractions=None, aggregates=None, model_output=None,
         pixel_size_is_assumption=False) -> Segmentation:
     """Stage 1: read an image, segment it, write ``phases.h5`` and the side outputs.
 
-    What both ``ctdem segment`` and the Snakemake rule ``segment`` call.
+    What both ``ctdem segment`` and the Snakemake rule ``segment`` call; several slices of a
+    stack: :func:`ctdem.segment.stack.run_stack`.
 
     Parameters
     ----------
@@ -99,59 +126,120 @@ def run(image, phases, config, *, pixel_size_mm=None, slice_index=None, overlay=
     Segmentation
     """
     from ctdem.formats.image import read_image
-    from ctdem.formats.phases import write_phases
-    from ctdem.segment.tables import write_tables
 
-    output = Path(phases)
-    side = output.parent / "segment"
-    overlay = Path(overlay) if overlay else side / "overlay.png"
-    fractions = Path(fractions) if fractions else side / "phase_fractions.csv"
-    aggregates = Path(aggregates) if aggregates else side / "aggregates.csv"
-    params = {**default_parameters(), **((config or {}).get("segment") or {})}
-    method = _method(params)
+    outputs = SliceOutputs.beside(phases, None, overlay, fractions, aggregates)
+    params = parameters_of(config)
+    method = method_of(params)
     trains = method == "trained" and params["model"] is None
-    model_output = (Path(model_output) if model_output else side / "model.joblib") if trains \
-        else None
-    inputs = [image] + [params[key] for key in ("labels", "strokes", "model") if params[key]
-                        and (key != "strokes" or trains)]
-    claim_outputs(inputs, {"-o": output, "--overlay": overlay, "--fractions": fractions,
-                           "--aggregates": aggregates, "--model-output": model_output})
+    model_output = (Path(model_output) if model_output else outputs.phases.parent / "segment"
+                    / "model.joblib") if trains else None
+    inputs = inputs_of(image, params, trains)
+    claim_outputs(inputs, {**outputs.claims(), "--model-output": model_output})
 
     grey, info = read_image(image, slice_index)
     size_mm, origin = resolve_pixel_size(pixel_size_mm, info.pixel_size_mm, image)
-    seg = _METHODS[method](grey, size_mm, params, str(image), slice_index)
+    model = None
+    strokes_slice = params["strokes_slice"]
+    if trains and strokes_slice is not None and strokes_slice != info.slice:
+        model = trained_model(read_image(image, strokes_slice)[0], size_mm, params,
+                              str(image), strokes_slice)
+    seg = METHODS[method](grey, size_mm, params, str(image), slice_index, model)
+    write_slice(seg, grey, outputs, image, info.slice, size_mm, origin, inputs,
+                pixel_size_is_assumption, model_output)
+    return seg
 
+
+def parameters_of(config) -> dict:
+    """The ``segment`` section of ``config`` over the schema's defaults."""
+    return {**default_parameters(), **((config or {}).get("segment") or {})}
+
+
+def inputs_of(image, params, trains) -> list:
+    """The files a segmentation reads: the image, a label image, strokes (when it trains),
+    a model."""
+    return [image] + [params[key] for key in ("labels", "strokes", "model") if params[key]
+                      and (key != "strokes" or trains)]
+
+
+def write_slice(seg, grey, outputs, image, slice_index, size_mm, origin, inputs,
+                pixel_size_is_assumption=False, model_output=None):
+    """Write a model trained from strokes (when ``model_output``), the tables, the overlay and
+    then ``phases.h5`` of one slice, each atomically.
+
+    Parameters
+    ----------
+    seg : Segmentation
+    grey : (M, N) ndarray
+        The slice as read (the overlay's background).
+    outputs : SliceOutputs
+    image : path-like
+        The source image, stored in ``phases.h5``.
+    slice_index : int
+        The slice of a stack, -1 for a 2-D image (the ``slice`` attribute).
+    size_mm : float
+    origin : str
+        Where the pixel size came from (:func:`resolve_pixel_size`).
+    inputs : list of path-like
+        Provenance (hashed).
+    pixel_size_is_assumption : bool
+    model_output : path-like, optional
+    """
+    from ctdem.formats.phases import write_phases
     from ctdem.segment.figures import write_overlay
+    from ctdem.segment.tables import write_tables
 
     start = time.perf_counter()
     if model_output is not None:
         from ctdem.formats.segmenter import write_segmenter
 
         write_segmenter(model_output, seg.model)
-    write_tables(seg, fractions, aggregates)
-    write_overlay(seg, overlay, raw=grey, title=Path(image).name)
+    write_tables(seg, outputs.fractions, outputs.aggregates)
+    write_overlay(seg, outputs.overlay, raw=grey, title=Path(image).name
+                  + (f" (slice {slice_index})" if slice_index >= 0 else ""))
     seg.timings_s["side_outputs"] = time.perf_counter() - start
     write_phases(
-        output,
+        outputs.phases,
         {"phase": seg.phase, "aggregate_label": seg.aggregate_label, "image": seg.image},
         {"pixel_size_m": size_mm * 1e-3,
          "pixel_size_is_assumption": bool(pixel_size_is_assumption),
          "pixel_size_origin": origin,
          "source_image": str(image),
-         "slice": info.slice,
+         "slice": slice_index,
          "threshold_void_matrix": seg.thresholds[0],
          "threshold_matrix_aggregate": seg.thresholds[1],
          "n_aggregates": seg.n_aggregates,
          "segment_method": seg.method},
         inputs=inputs, parameters={"segment": seg.parameters, "pixel_size_mm": size_mm,
-                                         "slice": info.slice})
-    logger.info("wrote %s (%d aggregates, %s), %s, %s, %s%s", output, seg.n_aggregates,
-                seg.method, overlay, fractions, aggregates,
+                                   "slice": slice_index})
+    logger.info("wrote %s (%d aggregates, %s), %s, %s, %s%s", outputs.phases, seg.n_aggregates,
+                seg.method, outputs.overlay, outputs.fractions, outputs.aggregates,
                 f", {model_output}" if model_output else "")
-    return seg
 
 
-def _method(params) -> str:
+def trained_model(grey, size_mm, params, source, slice_index):
+    """The classifier of method trained: the saved ``model``, else one trained on ``grey``
+    (the slice the strokes are drawn on, ``slice_index`` of a strokes stack) from the
+    ``strokes``."""
+    from ctdem.formats.labels import parse_label_map, read_label_image
+    from ctdem.segment.segmentation import check_image
+    from ctdem.segment.trained import train
+
+    if params["model"] is not None:
+        from ctdem.formats.segmenter import read_segmenter
+
+        return read_segmenter(params["model"])
+    if params["strokes"] is None:
+        raise InputError("config", "segment.strokes", "method trained needs strokes or a model",
+                         "give --strokes FILE (a few strokes per phase) or --model FILE")
+    check_image(grey, size_mm, params, source)
+    mapping = parse_label_map(params["stroke_map"], field="segment.stroke_map")
+    strokes = read_label_image(params["strokes"], mapping, grey.shape, slice_index,
+                               strokes=True, field="segment.strokes",
+                               map_field="segment.stroke_map")
+    return train(grey, strokes, size_mm, params["trained"], source=params["strokes"])
+
+
+def method_of(params) -> str:
     """``"labels"`` when a label image is given, else ``segment.method``."""
     if params["labels"] is None:
         return params["method"]
@@ -161,11 +249,11 @@ def _method(params) -> str:
     return "labels"
 
 
-def _by_threshold(grey, size_mm, params, source, slice_index):
+def _by_threshold(grey, size_mm, params, source, slice_index, model):
     return segment_image(grey, size_mm, params, source=source)
 
 
-def _by_labels(grey, size_mm, params, source, slice_index):
+def _by_labels(grey, size_mm, params, source, slice_index, model):
     from ctdem.formats.labels import parse_label_map, read_label_image
     from ctdem.segment.classmap import segment_class_map
     from ctdem.segment.segmentation import check_image
@@ -178,27 +266,15 @@ def _by_labels(grey, size_mm, params, source, slice_index):
                              method="labels")
 
 
-def _by_training(grey, size_mm, params, source, slice_index):
-    from ctdem.formats.labels import parse_label_map, read_label_image
+def _by_training(grey, size_mm, params, source, slice_index, model):
     from ctdem.segment.classmap import segment_class_map
     from ctdem.segment.segmentation import Stopwatch, check_image
-    from ctdem.segment.trained import predict, train
+    from ctdem.segment.trained import predict
 
     check_image(grey, size_mm, params, source)
     watch = Stopwatch()
-    if params["model"] is not None:
-        from ctdem.formats.segmenter import read_segmenter
-
-        model = read_segmenter(params["model"])
-    elif params["strokes"] is not None:
-        mapping = parse_label_map(params["stroke_map"], field="segment.stroke_map")
-        strokes = read_label_image(params["strokes"], mapping, grey.shape, slice_index,
-                                   strokes=True, field="segment.strokes",
-                                   map_field="segment.stroke_map")
-        model = train(grey, strokes, size_mm, params["trained"], source=params["strokes"])
-    else:
-        raise InputError("config", "segment.strokes", "method trained needs strokes or a model",
-                         "give --strokes FILE (a few strokes per phase) or --model FILE")
+    if model is None:
+        model = trained_model(grey, size_mm, params, source, slice_index)
     watch.lap("train")
     classes = predict(model, grey, size_mm, source=source)
     watch.lap("predict")
@@ -208,6 +284,7 @@ def _by_training(grey, size_mm, params, source, slice_index):
     return seg
 
 
-_METHODS = {"threshold": _by_threshold, "labels": _by_labels, "trained": _by_training}
-"""Each way of classifying a slice: ``(grey, pixel_size_mm, params, source, slice) ->
-Segmentation``; ctdem's cleaning follows in every one."""
+METHODS = {"threshold": _by_threshold, "labels": _by_labels, "trained": _by_training}
+"""Each way of classifying a slice: ``(grey, pixel_size_mm, params, source, slice, model) ->
+Segmentation`` (``model``: a trained classifier for method trained, else ``None``, and
+``None`` trains one); ctdem's cleaning follows in every one."""
