@@ -38,8 +38,16 @@ from pathlib import Path
 
 from ctdem.errors import InputError
 from ctdem.formats.outputs import claim_outputs
-from ctdem.segment import (METHODS, SliceOutputs, inputs_of, method_of, parameters_of,
-                           resolve_pixel_size, trained_model, write_slice)
+from ctdem.segment import (
+    METHODS,
+    SliceOutputs,
+    inputs_of,
+    method_of,
+    parameters_of,
+    resolve_pixel_size,
+    trained_model,
+    write_slice,
+)
 
 __all__ = ["run_stack", "parse_slices", "slice_outputs"]
 
