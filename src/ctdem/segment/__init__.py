@@ -23,6 +23,8 @@ Snakemake rule call): it reads the image (:mod:`ctdem.formats.image`), resolves 
 size (:func:`resolve_pixel_size`), segments it (:func:`~ctdem.segment.segmentation.segment_image`,
 on arrays), writes ``phases.h5`` (:mod:`ctdem.formats.phases`) and the side outputs: the
 tables (:mod:`ctdem.segment.tables`) and the overlay (:mod:`ctdem.segment.figures`).
+Several slices of a 3-D stack, one phase map each (``ctdem segment --slices``):
+:func:`ctdem.segment.stack.run_stack`.
 :mod:`ctdem.segment.phantom` draws synthetic slices with a known truth (``ctdem phantom``).
 """
 
@@ -39,7 +41,7 @@ from ctdem.errors import InputError
 from ctdem.formats.outputs import claim_outputs
 from ctdem.segment.segmentation import Segmentation, default_parameters, segment_image
 
-__all__ = ["run", "resolve_pixel_size", "Segmentation", "segment_image"]
+__all__ = ["run", "resolve_pixel_size", "Segmentation", "SliceOutputs", "segment_image"]
 
 
 logger = logging.getLogger(__name__)
