@@ -241,7 +241,7 @@ def open_stack(path) -> Iterator[Stack]:
     --------
     >>> import tempfile, pathlib, numpy as np, tifffile
     >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.tif"
-    >>> tifffile.imwrite(p, np.arange(24, dtype=np.uint8).reshape(4, 2, 3))
+    >>> tifffile.imwrite(p, np.arange(24, dtype=np.uint8).reshape(4, 3, 2))
     >>> with open_stack(p) as stack:
     ...     image, info = stack.read(2)
     >>> stack.n_slices, image[0, 0], info.slice
