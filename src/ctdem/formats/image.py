@@ -25,7 +25,7 @@ Stacks read one slice at a time
 --slices``).  A TIFF stack is read lazily: its page table is parsed once, and each slice reads
 only its own page (``tifffile.TiffFile.asarray(key=k)``), so a 10 GB scan is never in memory
 whole.  Pink's 3-D PGM and multi-frame PNG are read whole (they are small formats); MHD/RAW
-and NRRD are not read.
+and NRRD are not read, nor colour TIFF stacks.
 """
 
 from __future__ import annotations
@@ -192,7 +192,7 @@ class Stack:
     shape : tuple of int
         ``(M, N)`` of one slice.
     dtype : str
-        The stored sample type, ``"colour"`` for colour converted to grey.
+        The stored sample type.
     pixel_size_mm : float or None
         From the file's metadata.
     """
@@ -203,7 +203,6 @@ class Stack:
     dtype: str
     pixel_size_mm: float | None
     _page: Callable[[int], np.ndarray]
-    _colour: bool = False
 
     def read(self, slice_index: int) -> tuple[np.ndarray, ImageInfo]:
         """Slice ``slice_index`` (``0 <= K < n_slices``) as :func:`read_image` returns it,
@@ -212,11 +211,9 @@ class Stack:
         if not 0 <= k < self.n_slices:
             raise InputError(self.path, "slice", f"slice {k} is out of range",
                              f"give 0 <= K < {self.n_slices}")
-        page = self._page(k)
-        image = _to_grey(page) if self._colour else np.asarray(page, dtype=np.float64)
         info = ImageInfo(path=self.path, dtype=self.dtype, n_slices=self.n_slices, slice=k,
-                         pixel_size_mm=self.pixel_size_mm, was_colour=self._colour)
-        return _checked(image, self.path), info
+                         pixel_size_mm=self.pixel_size_mm, was_colour=self.dtype == "colour")
+        return _checked(self._page(k), self.path), info
 
 
 @contextlib.contextmanager
@@ -235,17 +232,17 @@ def open_stack(path) -> Iterator[Stack]:
     Raises
     ------
     InputError
-        If the file is missing, unreadable, or holds a single 2-D image.
+        If the file is missing, unreadable, holds a single 2-D image or is a colour TIFF.
 
     Examples
     --------
     >>> import tempfile, pathlib, numpy as np, tifffile
     >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.tif"
-    >>> tifffile.imwrite(p, np.arange(24, dtype=np.uint8).reshape(4, 3, 2))
+    >>> tifffile.imwrite(p, np.arange(150, dtype=np.uint8).reshape(5, 5, 6))
     >>> with open_stack(p) as stack:
     ...     image, info = stack.read(2)
-    >>> stack.n_slices, image[0, 0], info.slice
-    (4, 12.0, 2)
+    >>> stack.n_slices, float(image[0, 0]), info.slice
+    (5, 60.0, 2)
     """
     path = Path(path)
     if not path.is_file():
@@ -267,12 +264,13 @@ def open_stack(path) -> Iterator[Stack]:
                          "give an 8/16-bit or float greyscale TIFF stack") from None
     with tif:
         series, page = tif.series[0], tif.pages[0]
-        colour = int(getattr(page, "photometric", 0) or 0) == 2 or page.samplesperpixel > 1
-        shape = tuple(series.shape[:-1] if colour else series.shape)
-        _refuse_2d(path, shape)
-        yield Stack(str(path), shape[0], shape[1:], "colour" if colour else str(series.dtype),
-                    _tiff_pixel_size_mm(tif, page, path),
-                    lambda k: tif.asarray(key=k, series=0), colour)
+        if int(getattr(page, "photometric", 0) or 0) == 2 or page.samplesperpixel > 1:
+            raise InputError(path, None, f"is a colour TIFF stack ({page.samplesperpixel} "
+                             "samples per pixel)", "save the stack as greyscale, one sample "
+                             "per pixel (tifffile: photometric='minisblack')")
+        _refuse_2d(path, series.shape)
+        yield Stack(str(path), series.shape[0], tuple(series.shape[1:]), str(series.dtype),
+                    _tiff_pixel_size_mm(tif, page, path), lambda k: tif.asarray(key=k, series=0))
 
 
 _TIFF_MAGIC = (b"II*\x00", b"MM\x00*", b"II+\x00", b"MM\x00+")
