@@ -95,7 +95,10 @@ def test_slice_ranges_follow_python_and_refuse_what_lies_outside():
 def _bad(tmp, stack_path):
     flat = tmp / "flat.tif"
     tifffile.imwrite(flat, np.ones((50, 50), np.uint8))
+    colour = tmp / "colour.tif"
+    tifffile.imwrite(colour, np.ones((2, 50, 50, 3), np.uint8), photometric="rgb")
     return {
+        "a colour stack": ([str(colour), "--slices", "0:2"], "is a colour TIFF stack"),
         "a range beyond the stack": ([str(stack_path), "--slices", "2:9"], "stop 9 is beyond"),
         "a start beyond the stack": ([str(stack_path), "--slices", "6:"], "start 6 is outside"),
         "an empty range": ([str(stack_path), "--slices", "4:2"], "selects no slice"),
@@ -112,7 +115,7 @@ def _bad(tmp, stack_path):
     }
 
 
-@pytest.mark.parametrize("case", ["a range beyond the stack", "a start beyond the stack",
+@pytest.mark.parametrize("case", ["a colour stack", "a range beyond the stack", "a start beyond the stack",
                                   "an empty range", "not a range", "a zero step", "a 2-D image",
                                   "--slice too", "an .h5 output", "a strokes slice outside"])
 def test_bad_slices_exit_2_with_one_line_naming_the_file_and_nothing_written(tmp_path, capsys,
