@@ -25,6 +25,7 @@ from ctdem.dem.scene import build_scene, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.dem.timestep import critical_dt
 from ctdem.errors import InputError
+from ctdem import memory
 from ctdem.memory import available_bytes
 from dem_helpers import hex_lattice, make_state, total_energy
 
@@ -437,7 +438,7 @@ def test_memory_predicted_before_the_run_bounds_what_it_allocates(D):
     state = prepare(scene, cfg)
     state.run(50)
     used = _state_bytes(state)
-    arrays = predicted - guard.BASE_BYTES
+    arrays = predicted - memory.BASE_BYTES
     assert used <= arrays <= 6 * used
 
 

@@ -13,6 +13,10 @@ rule analyze:
         config={"analysis": config["analysis"]},
     wildcard_constraints:
         name=NAME_PATTERN,
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["analyze"].mem_mb,
+        runtime=stage_runtime_min("analyze"),
     conda:
         "../envs/ctdem.yaml"
     script:

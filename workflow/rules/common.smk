@@ -1,6 +1,7 @@
 # Configuration checks and helpers shared by every rule file; no heavy imports here, since
 # this runs while Snakemake parses the DAG.
 import ctdem.config
+import ctdem.costs
 from ctdem.specimen.replicates import find_replicate
 
 
@@ -25,3 +26,13 @@ def assembly_of(wildcards):
     if seed is None or seed == config["pack"]["seed"]:
         return f"{RESULTS}/assembly.h5"
     return f"{RESULTS}/assembly_s{seed}.h5"
+
+
+def diameter_mm(wildcards):
+    """The disc diameter (mm) of the specimen ``wildcards.name``, from its name alone."""
+    return find_replicate(config, wildcards.name).diameter_mm
+
+
+def stage_runtime_min(stage):
+    """The runtime (minutes) of a job of ``stage`` (ctdem.costs.STAGES), times its attempt."""
+    return lambda wildcards, attempt: attempt * ctdem.costs.STAGES[stage].runtime_min

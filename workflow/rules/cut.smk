@@ -18,6 +18,10 @@ rule cut:
         config={"specimen": config["specimen"], "pack": {"seed": config["pack"]["seed"]}},
     wildcard_constraints:
         name=NAME_PATTERN,
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["cut"].mem_mb,
+        runtime=stage_runtime_min("cut"),
     conda:
         "../envs/ctdem.yaml"
     script:

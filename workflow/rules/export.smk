@@ -13,6 +13,10 @@ rule export:
         config={"analysis": config["analysis"]},
     wildcard_constraints:
         name=NAME_PATTERN,
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["export"].mem_mb,
+        runtime=stage_runtime_min("export"),
     conda:
         "../envs/ctdem.yaml"
     script:

@@ -13,6 +13,10 @@ rule pack:
         f"logs/pack/{SAMPLE['name']}.log",
     params:
         config={"pack": config["pack"]},
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["pack"].mem_mb,
+        runtime=stage_runtime_min("pack"),
     conda:
         "../envs/ctdem.yaml"
     script:
@@ -35,6 +39,10 @@ rule pack_seed:
         config=lambda wildcards: {"pack": dict(config["pack"], seed=int(wildcards.seed))},
     wildcard_constraints:
         seed=r"\d+",
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["pack"].mem_mb,
+        runtime=stage_runtime_min("pack"),
     conda:
         "../envs/ctdem.yaml"
     script:

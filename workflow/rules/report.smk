@@ -38,6 +38,12 @@ rule report:
     params:
         config=config,
         sample=SAMPLE,
+    threads: 1
+    resources:
+        mem_mb=lambda wildcards, input: ctdem.costs.report_mem_mb(len(input.metrics)),
+        runtime=lambda wildcards, input, attempt: ctdem.costs.report_runtime_min(
+            len(input.metrics), attempt
+        ),
     conda:
         "../envs/ctdem.yaml"
     script:

@@ -23,6 +23,10 @@ rule segment:
         pixel_size_mm=SAMPLE["pixel_size_mm"],
         pixel_size_is_assumption=bool(SAMPLE.get("pixel_size_is_assumption", False)),
         slice=SAMPLE["slice"],
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["segment"].mem_mb,
+        runtime=stage_runtime_min("segment"),
     conda:
         "../envs/ctdem.yaml"
     script:

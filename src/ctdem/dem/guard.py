@@ -38,7 +38,7 @@ import numpy as np
 from ctdem.codes import KIND_TOP
 from ctdem.dem.controls import CONTROLS, nominal_rate
 from ctdem.errors import InputError
-from ctdem.memory import available_bytes
+from ctdem.memory import available_bytes, largest_particles, predict_memory_bytes
 
 __all__ = ["inertial_number", "predict_memory_bytes", "largest_particles",
            "estimate_steps", "before_run", "annotate",
@@ -56,23 +56,6 @@ RATE_GUARD_MARGIN = 1.25
 #: (2.5 % of W at the peak row of a reference run at 0.0125 m/s whose rising branch held
 #: 0.03 %, benchmarks/trade).
 KINETIC_SHARE_LIMIT = 0.01
-
-#: Bytes of one particle: 11 state fields, scene arrays (x, y, r, m, I, kind, mat, phase,
-#: cluster), list pointers and the cell grid, all int64/float64.
-BYTES_PER_PARTICLE = 8 * 32
-#: Bytes of one interaction (about 24 float64/int64 arrays of the list) and of one bond
-#: (10 arrays), times the interactions and bonds per particle of a dense 2-D packing with
-#: its skin (at most 4 and 3.5).
-BYTES_PER_INTERACTION = 8 * 26
-BYTES_PER_BOND = 8 * 11
-INTERACTIONS_PER_PARTICLE = 4.0
-BONDS_PER_PARTICLE = 3.5
-#: Snapshots (peak, 0.8 P_max before and after, end) keep ~8 particle and ~5 contact arrays.
-SNAPSHOTS = 4
-#: Numba and NumPy working copies made while the list is rebuilt.
-WORKING_FACTOR = 1.5
-#: The interpreter, NumPy, Numba and the compiled kernels.
-BASE_BYTES = 300 * 2**20
 
 
 class GuardInfo(dict):
@@ -132,61 +115,6 @@ def _diameter(scene):
         return float(scene.diameter_m)
     spec = _spec(scene)
     return float(np.ptp(scene.y[spec]) + 2 * np.max(scene.r[spec]))
-
-
-def predict_memory_bytes(n_particles, *, n_rows=2000, n_clusters=0) -> int:
-    """Memory a run of ``n_particles`` will use at most (bytes), before it starts.
-
-    Parameters
-    ----------
-    n_particles : int
-        Particles of the scene (loading bodies included).
-    n_rows : int
-        Rows of the time series that will be kept (about 50 values each).
-    n_clusters : int
-        Rigid clusters.
-
-    Returns
-    -------
-    int
-    """
-    n = int(n_particles)
-    per = (BYTES_PER_PARTICLE + INTERACTIONS_PER_PARTICLE * BYTES_PER_INTERACTION
-           + BONDS_PER_PARTICLE * BYTES_PER_BOND)
-    snaps = SNAPSHOTS * 8 * (8 * n + 5 * INTERACTIONS_PER_PARTICLE * n)
-    series = 8 * 50 * int(n_rows)
-    return int(BASE_BYTES + WORKING_FACTOR * per * n + snaps + series + 8 * 16 * n_clusters)
-
-
-def largest_particles(memory_bytes, *, n_rows=2000) -> int:
-    """The most particles whose predicted memory (:func:`predict_memory_bytes`) fits.
-
-    Parameters
-    ----------
-    memory_bytes : int
-        Memory that may be used.
-    n_rows : int
-        Rows of the time series.
-
-    Returns
-    -------
-    int
-        0 when not even the interpreter's share fits.
-    """
-    lo, hi = 0, 1
-    while predict_memory_bytes(hi, n_rows=n_rows) <= memory_bytes:
-        hi *= 2
-        if hi > 2**50:
-            break
-    if predict_memory_bytes(0, n_rows=n_rows) > memory_bytes:
-        return 0
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if predict_memory_bytes(mid, n_rows=n_rows) <= memory_bytes:
-            lo = mid
-        else:
-            hi = mid
-    return lo
 
 
 def estimate_steps(scene, dem, material, dt, rate=None) -> float:
