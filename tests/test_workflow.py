@@ -15,13 +15,10 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.slow
 def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     results = tmp_path / "results"
-    command = [
-        sys.executable, "-m", "snakemake", "-j2", "--directory", str(ROOT),
-        "--configfile", str(ROOT / ".test/config/config.yaml"),
-        "--config", f"results_dir={results}",
-        "--quiet", "rules",
-    ]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=1500)
+    # as the Snakemake workflow catalogue's CI runs it: from the root, in .test
+    command = [sys.executable, "-m", "snakemake", "-j2", "--directory", ".test",
+               "--config", f"results_dir={results}", "--quiet", "rules"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=1500, cwd=ROOT)
     assert done.returncode == 0, done.stderr[-3000:]
     sample = results / "mortar"
     # D20 has two replicates (.test/config: loading axes 0 and 90 degrees, pack seeds 0 and
@@ -57,6 +54,17 @@ def test_the_workflow_passes_snakemakes_lint():
                            "--directory", str(ROOT)], capture_output=True, text=True,
                           timeout=300, cwd=ROOT)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+
+
+def test_the_catalogue_dry_run_from_the_root_finds_the_snakefile_and_the_test_config(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "snakemake", "--directory", ".test", "-n",
+                           "--quiet", "rules", "--config", f"results_dir={tmp_path}"],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    jobs = dict(line.split() for line in done.stdout.splitlines()
+                if len(line.split()) == 2 and line.split()[1].isdigit())
+    # .test/config: D20 twice (pack seeds 0 and 1), D30 once
+    assert (jobs["cut"], jobs["pack_seed"], jobs["report"]) == ("3", "1", "1")
 
 
 def _dry_run_jobs(results, *targets) -> dict:

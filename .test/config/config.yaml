@@ -1,6 +1,9 @@
-# The tiny configuration the test suite runs the real workflow on (tests/test_workflow.py):
+# The tiny configuration the test suite runs the real workflow on (tests/test_workflow.py), as
+# the Snakemake workflow catalogue's CI does: `snakemake --directory .test -j2` from the
+# repository root (the root Snakefile, this file as its config/config.yaml, paths relative
+# to .test, results and logs under .test/):
 # the sample slice, two small discs, defaults everywhere else.
-sample: data/sample/sample.yaml
+sample: ../data/sample/sample.yaml   # relative to .test, the working directory
 results_dir: results
 specimen:
   diameters_mm: [20, 30]

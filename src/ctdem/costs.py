@@ -102,12 +102,13 @@ class StageCost:
 #: segment); pack 3.4 s warm (28.6 s with a cold Numba cache), 206 MB; cut D = 45 mm 3.1 s,
 #: 202 MB; analyze D45_a060_s0 1.3 s, 63 MB (the FPZ search alone takes up to 5.5 s at
 #: D = 290 mm); export 1.2 s, 67 MB (a 170k-particle snapshot in under 10 s).  Asked: five
-#: times the memory or more, 10 minutes (pack and segment 15, for larger slices).
+#: times the memory or more; 5 minutes for cut and analyze (batched by the slurm profile, a
+#: batch adds them up), 10 for export, 15 for pack and segment (larger slices).
 STAGES = {
     "segment": StageCost(mem_mb=2000, runtime_min=15),
     "pack": StageCost(mem_mb=2000, runtime_min=15),
-    "cut": StageCost(mem_mb=1000, runtime_min=10),
-    "analyze": StageCost(mem_mb=500, runtime_min=10),
+    "cut": StageCost(mem_mb=1000, runtime_min=5),
+    "analyze": StageCost(mem_mb=500, runtime_min=5),
     "export": StageCost(mem_mb=1000, runtime_min=10),
 }
 #: The report of n specimens: 10.4 s for 1, 16.3 s for 3, 63 s and 1077 MB resident for the
