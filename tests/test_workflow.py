@@ -1,13 +1,17 @@
 """The real Snakemake workflow, end to end, on a tiny configuration of the sample slice."""
 
+import importlib.util
 import json
+import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -98,3 +102,87 @@ def test_a_trained_segmentation_has_its_strokes_as_input_and_its_model_as_output
     job = done.stdout.split("rule segment:")[1].split("rule ")[0]
     assert str(strokes) in job.split("output:")[0]
     assert "segment/model.joblib" in job.split("output:")[1]
+
+
+#: A sweep of 10 diameters x 20 loading axes (9 degrees apart): 200 specimens, each cut,
+#: simulated and analysed, 604 jobs with segment, pack, report and all.
+SWEEP = {"sample": "data/sample/sample.yaml",
+         "specimen": {"diameters_mm": [20, 25, 30, 35, 40, 45, 50, 55, 60, 70], "replicates": 20}}
+
+
+def _job_blocks(stdout, rule):
+    """``{name: (threads, {resource: value})}`` of every job of ``rule`` a dry run printed."""
+    jobs = {}
+    for block in stdout.split(f"rule {rule}:")[1:]:
+        block = block.split("Shell command")[0]
+        name = re.search(r"wildcards: name=(\S+)", block)[1]
+        threads = re.search(r"threads: (\d+)", block)
+        resources = dict(item.split("=", 1) for item in
+                         re.search(r"resources: (.*)", block)[1].split(", "))
+        jobs[name] = (int(threads[1]) if threads else 1, resources)
+    return jobs
+
+
+def test_a_slurm_dry_run_of_a_200_specimen_sweep_asks_the_cost_models_resources(tmp_path):
+    import ctdem.costs
+    from ctdem.config import validate_config
+    from ctdem.specimen.replicates import find_replicate
+
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(yaml.safe_dump(SWEEP))
+    # without snakemake-executor-plugin-slurm (not a dependency) the profile's `executor:
+    # slurm` is not a choice; a dry run submits nothing, so the dryrun executor stands in
+    executor = ([] if importlib.util.find_spec("snakemake_executor_plugin_slurm")
+                else ["--executor", "dryrun"])
+    started = time.monotonic()
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--profile",
+                           "profiles/slurm", *executor, "--configfile", str(sweep), "--config",
+                           f"results_dir={tmp_path / 'results'}"],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert time.monotonic() - started < 60
+    counts = {row[0]: int(row[1]) for row in map(str.split, done.stdout.splitlines())
+              if len(row) == 2 and row[1].isdigit()}
+    assert counts["total"] == 604 and counts["simulate"] == counts["cut"] == 200
+    # the profile batches cut jobs 20 and analyze jobs 40 to a Slurm job
+    assert done.stdout.count("Group job cut_batch") == 10
+    assert done.stdout.count("Group job analyze_batch") == 5
+    config = validate_config({**SWEEP, "results_dir": str(tmp_path / "results")})
+    jobs = _job_blocks(done.stdout, "simulate")
+    assert len(jobs) == 200
+    for name, (threads, resources) in jobs.items():
+        d = find_replicate(config, name).diameter_mm
+        assert threads == ctdem.costs.simulate_threads(d, config), name
+        assert int(resources["mem_mb"]) == ctdem.costs.simulate_mem_mb(d, config), name
+        assert int(resources["runtime"]) == ctdem.costs.simulate_runtime_min(d, config), name
+    assert {threads for threads, _ in jobs.values()} == {1, 2}  # D = 70 mm runs in parallel
+
+
+def test_rule_simulate_resumes_from_a_checkpoint_snakemake_does_not_delete(tmp_path, monkeypatch):
+    import runpy
+    from types import SimpleNamespace
+
+    import ctdem.dem
+    from ctdem.dem import checkpoint_path
+
+    sim = tmp_path / "D20" / "sim.h5"
+    sim.parent.mkdir()
+    checkpoint_path(sim).write_bytes(b"left by a job killed at its time limit")
+    calls = []
+    monkeypatch.setattr(ctdem.dem, "run", lambda *args, **kwargs: calls.append((args, kwargs)))
+    job = SimpleNamespace(log=[str(tmp_path / "simulate.log")], threads=1,
+                          input=SimpleNamespace(specimen="specimen_D20.h5"),
+                          output=SimpleNamespace(sim=str(sim)),
+                          params=SimpleNamespace(config={}))
+    runpy.run_path(str(ROOT / "workflow/scripts/simulate.py"), init_globals={"snakemake": job})
+    (_, output, _), kwargs = calls[0]
+    assert output == str(sim)
+    assert kwargs == {"resume": True, "foreign_checkpoint": "set_aside"}
+    # the checkpoint is no output of the rule: a failed or incomplete job's outputs are
+    # deleted by Snakemake, the checkpoint stays for the rerun
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--directory", ".test",
+                           "--config", f"results_dir={tmp_path}"],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    outputs = re.findall(r"output: (.*)", done.stdout)
+    assert any(line.endswith("/sim.h5") for line in outputs)
+    assert not any("ckpt" in line for line in outputs)

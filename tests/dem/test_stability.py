@@ -13,6 +13,7 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import memory
 from ctdem.analysis.completeness import completeness
 from ctdem.config import validate_config
 from ctdem.dem import guard
@@ -25,7 +26,6 @@ from ctdem.dem.scene import build_scene, materials_from_config
 from ctdem.dem.synthetic import lattice_disc
 from ctdem.dem.timestep import critical_dt
 from ctdem.errors import InputError
-from ctdem import memory
 from ctdem.memory import available_bytes
 from dem_helpers import hex_lattice, make_state, total_energy
 
