@@ -13,6 +13,7 @@ import h5py
 import numpy as np
 import pytest
 
+from ctdem import memory
 from ctdem.analysis.completeness import completeness
 from ctdem.config import validate_config
 from ctdem.dem import guard
@@ -437,7 +438,7 @@ def test_memory_predicted_before_the_run_bounds_what_it_allocates(D):
     state = prepare(scene, cfg)
     state.run(50)
     used = _state_bytes(state)
-    arrays = predicted - guard.BASE_BYTES
+    arrays = predicted - memory.BASE_BYTES
     assert used <= arrays <= 6 * used
 
 
