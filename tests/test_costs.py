@@ -73,9 +73,9 @@ def test_a_preset_changes_the_steps_as_the_solver_applies_it(config):
 
 
 def test_report_resources_grow_with_the_specimens():
-    # 2 x (10 + 7.5 x 9) s = 155 s -> 3 min; 2 x (300 + 90 x 9) MB = 2220 MB
+    # 2 x (10 + 7.5 x 9) s = 155 s -> 3 min; 2 x (300 + 150 x 9) MB = 3300 MB
     assert costs.report_runtime_min(9) == 3
-    assert costs.report_mem_mb(9) == 2220
+    assert costs.report_mem_mb(9) == 3300
 
 
 def test_the_step_bound_agrees_with_the_solvers():

@@ -112,9 +112,11 @@ STAGES = {
     "export": StageCost(mem_mb=1000, runtime_min=10),
 }
 #: The report of n specimens: 10.4 s for 1, 16.3 s for 3, 63 s and 1077 MB resident for the
-#: nine sample discs (BENCHMARKS.md "analyze and report"; the nine measured like STAGES).
+#: nine sample discs (BENCHMARKS.md "analyze and report"; the nine measured like STAGES); with
+#: its PNGs written by a forked child (ctdem.report.pngs), the two processes' resident sets
+#: add up to 1655 MB for the nine (shared pages counted twice).
 REPORT_BASE_S, REPORT_PER_SPECIMEN_S = 10.0, 7.5
-REPORT_BASE_MB, REPORT_PER_SPECIMEN_MB = 300.0, 90.0
+REPORT_BASE_MB, REPORT_PER_SPECIMEN_MB = 300.0, 150.0
 #: The report's measured figures times this.
 REPORT_SAFETY = 2.0
 

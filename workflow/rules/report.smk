@@ -38,7 +38,7 @@ rule report:
     params:
         config=config,
         sample=SAMPLE,
-    threads: 1
+    threads: 2  # the PNGs are written by a second process beside the PDF (ctdem.report.pngs)
     resources:
         mem_mb=lambda wildcards, input: ctdem.costs.report_mem_mb(len(input.metrics)),
         runtime=lambda wildcards, input, attempt: ctdem.costs.report_runtime_min(

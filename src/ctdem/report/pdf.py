@@ -20,6 +20,7 @@ from ctdem.analysis.completeness import SERIES_FALL_FRACTION
 from ctdem.formats.hdf5 import atomic_path
 from ctdem.formats.speed_accuracy import pareto_metric
 from ctdem.report.canvas import add_caption
+from ctdem.report.pngs import PngWriter
 from ctdem.report.sizeeffect import size_effect_sentence
 
 __all__ = ["EXTRA_CAPTIONS", "FAILURE_METHOD", "METHODS", "PAGE", "write_pdf", "summary_page",
@@ -253,7 +254,10 @@ FAILURE_METHOD = textwrap.fill(
     "along the loaded diameter from the centre. Positions are the bonds' midpoints (initial "
     "centres), R = D/2. Of the bonds broken up to the peak, the central share lies in the band "
     f"|x| < {failure.CENTRAL_BAND_HALF_WIDTH:g} R, |y| < {failure.CENTRAL_BAND_HALF_HEIGHT:g} R, "
-    f"the loader share in the zones |y| > {failure.LOADER_ZONE_FROM:g} R. The final crack runs "
+    f"the loader share in the zones |y| > {failure.LOADER_ZONE_FROM:g} R, the contact zones "
+    f"within {1 - failure.LOADER_ZONE_FROM:.1f} R of the poles (nearer the centre the split's "
+    "own tension reaches along the loaded diameter: Hondros's elastic solution puts its sign "
+    "change at 0.70 to 0.87 R for bearing widths D/4 to D/15). The final crack runs "
     f"from pole to pole when each of {failure.CRACK_BINS} equal bins of y over "
     f"|y| <= {failure.CRACK_HALF_SPAN:g} R holds a bond broken by the end within "
     f"|x| < {failure.CRACK_STRIP_HALF_WIDTH:g} R. central_split: a crack from pole to pole and a "
@@ -364,7 +368,9 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
 
     Pages: the summary, the inputs, the methods, the speed and accuracy of the runs (and
     of the numerical knobs, with their Pareto figures, when given), the earlier stages'
-    figures, then ``figures`` in order, each written as PNG as its page is.
+    figures, then ``figures`` in order, each also written as PNG (by a second process where
+    one is free, :class:`ctdem.report.pngs.PngWriter`); the PDF is in place only once every
+    PNG is.
 
     Parameters
     ----------
@@ -381,10 +387,11 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
     (Path, list of Path)
         The PDF and the PNGs.
     """
-    written_figures = []
     dpi = report.options["dpi"]
     pdf_path = out_dir / "report.pdf"
     title = f"Size effect in the Brazilian test: {report.sample.get('name', 'specimens')}"
+    written_figures = [out_dir / "figures" / f"{name}.png" for name, _fig, _caption in figures]
+    pngs = PngWriter(figures, written_figures, dpi)
     with atomic_path(pdf_path) as tmp_pdf:
         with PdfPages(tmp_pdf) as pdf:
             summary_page(pdf, report, tables, title)
@@ -405,14 +412,12 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
                 caption = EXTRA_CAPTIONS.get(Path(path).stem, f"Figure of an earlier stage: "
                                              f"{Path(path).name}.")
                 image_page(pdf, path, caption)
-            for name, fig, _caption in figures:
-                png = out_dir / "figures" / f"{name}.png"
-                with atomic_path(png) as tmp:
-                    fig.savefig(tmp, dpi=dpi, format="png")
-                written_figures.append(png)
+            for _name, fig, _caption in figures:
                 pdf.savefig(fig, dpi=dpi)  # the resolution of the rasterized particle maps
-                plt.close(fig)
             info = pdf.infodict()
             info["Title"] = title
             info["Subject"] = json.dumps([s.label for s in report.specs])
+        pngs.finish()
+    for _name, fig, _caption in figures:
+        plt.close(fig)
     return pdf_path, written_figures
