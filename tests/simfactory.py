@@ -273,12 +273,12 @@ def central_line(mx, my, R):
 
 
 def under_loaders(mx, my, R):
-    """The bonds under the loaders: |y| > 0.7 R, |x| < 0.3 R (inside the loader zones)."""
-    return (np.abs(my) > 0.7 * R) & (np.abs(mx) < 0.3 * R)
+    """The bonds under the loaders: |y| > 0.85 R, |x| < 0.3 R (inside the loader zones)."""
+    return (np.abs(my) > 0.85 * R) & (np.abs(mx) < 0.3 * R)
 
 
 def loader_clusters(mx, my, R):
-    """Breaks clustered under the loaders (|y| > 0.7 R) up to the peak, more beside them
+    """Breaks clustered under the loaders (|y| > 0.85 R) up to the peak, more beside them
     (|y| > 0.65 R) after it; none in the middle."""
     under = under_loaders(mx, my, R)
     return np.where(under, 1, np.where(np.abs(my) > 0.65 * R, 2, 0))

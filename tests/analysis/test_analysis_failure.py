@@ -20,16 +20,29 @@ from ctdem.formats.sim import load_sim
 from simfactory import both, central_line, loader_clusters, make_sim, on_line, under_loaders
 
 
-def issue_shares(mx, my, R):
-    """The landed sample's damage (issue 13: 45 % under the loaders, 33 % central, the rest
-    elsewhere) up to the peak, then a full crack along the diameter."""
+def rod_shares(mx, my, R):
+    """A rod-loaded disc of the sample (BENCHMARKS.md, failure mode: D = 45 mm under the rod,
+    15 % of the damage up to the peak in the contact zones): the middle of the line and, beside
+    it, a sixth as many bonds under the loaders up to the peak, then the whole line."""
     cls = central_line(mx, my, R)
     centre = np.flatnonzero(cls == 1)
-    loader = np.flatnonzero(under_loaders(mx, my, R))
-    elsewhere = np.flatnonzero((np.abs(my) < 0.5 * R) & (np.abs(mx) > 0.4 * R)
-                               & (np.abs(mx) < 0.8 * R))
-    cls[loader[:round(centre.size * 45 / 33)]] = 1
-    cls[elsewhere[:round(centre.size * 22 / 33)]] = 1
+    loader = np.flatnonzero(under_loaders(mx, my, R) & (cls == 0))
+    cls[loader[:round(centre.size * 15 / 85)]] = 1
+    return cls
+
+
+def long_split(mx, my, R):
+    """The sample's strip-loaded splits: up to the peak the line breaks over |y| < 0.78 R (the
+    split's tension reaches that far, Hondros), every other bond beside it at 0.6-0.78 R
+    (|x| < 0.3 R) and a few bonds beyond 0.85 R; the rest of the line after."""
+    line = on_line(mx, my, R)
+    cls = np.where(line, 2, 0)
+    cls[line & (np.abs(my) < 0.78 * R)] = 1
+    beside = np.flatnonzero(~line & (np.abs(mx) < 0.3 * R) & (np.abs(my) > 0.6 * R)
+                            & (np.abs(my) < 0.78 * R))
+    cls[beside[::2]] = 1
+    pole = np.flatnonzero(line & (np.abs(my) > 0.85 * R))
+    cls[pole[::4]] = 1
     return cls
 
 
@@ -77,7 +90,7 @@ def test_a_pure_map_gives_its_mode_and_all_its_damage_in_one_region(tmp_path, br
     assert f["rule"] == failure.RULE
 
 
-@pytest.mark.parametrize("breaks", [both, issue_shares])
+@pytest.mark.parametrize("breaks", [both, rod_shares])
 def test_loader_damage_beside_a_full_crack_is_mixed_with_the_shares_the_map_implies(tmp_path,
                                                                                     breaks):
     m, known = _run(tmp_path, breaks)
@@ -92,12 +105,25 @@ def test_loader_damage_beside_a_full_crack_is_mixed_with_the_shares_the_map_impl
     assert m["failure_mode"] == "mixed"
 
 
-def test_the_issue_shares_are_not_a_central_split(tmp_path):
-    m, _ = _run(tmp_path, issue_shares)
+def test_the_rod_shares_are_not_a_central_split(tmp_path):
+    m, _ = _run(tmp_path, rod_shares)
     f = m["failure"]
-    assert f["loader_share_peak"] == pytest.approx(45 / 100, abs=0.02)  # rounding of counts
-    assert f["central_share_peak"] == pytest.approx(33 / 100, abs=0.02)
-    assert m["failure_mode"] != "central_split"
+    assert f["loader_share_peak"] == pytest.approx(15 / 100, abs=0.02)  # rounding of counts
+    assert f["crack_pole_to_pole"] is True
+    assert m["failure_mode"] == "mixed"
+
+
+def test_a_split_whose_crack_nears_the_loaders_before_the_peak_is_central(tmp_path):
+    m, known = _run(tmp_path, long_split)
+    f = m["failure"]
+    total, in_zones = _counts(known, lambda mx, my, R: np.abs(my) > 0.85 * R)
+    _, towards_poles = _counts(known, lambda mx, my, R: np.abs(my) > 0.6 * R)
+    assert 0 < in_zones and f["loader_share_peak"] == in_zones / total
+    assert f["loader_share_peak"] < failure.LOADER_AREA_SHARE
+    # The map's premise: a quarter and more of the damage beyond 0.6 R, which a rule with
+    # loader zones from 0.6 R (area share 0.285) would have called mixed.
+    assert towards_poles / total > 0.285
+    assert m["failure_mode"] == "central_split"
 
 
 def test_a_gap_in_the_line_is_no_crack_from_pole_to_pole(tmp_path):
@@ -126,8 +152,8 @@ def test_without_break_steps_the_run_is_unclassified(tmp_path):
 
 
 def test_the_loader_zones_cover_their_closed_form_share_of_the_disc():
-    # Two circular segments of height 0.4 R: 2 (acos 0.6 - 0.6 * 0.8) / pi.
-    assert failure.LOADER_AREA_SHARE == pytest.approx(2 * (math.acos(0.6) - 0.48) / math.pi,
+    # Two circular segments of height 0.2 R: 2 (acos 0.8 - 0.8 * 0.6) / pi.
+    assert failure.LOADER_AREA_SHARE == pytest.approx(2 * (math.acos(0.8) - 0.48) / math.pi,
                                                       rel=1e-15)
     rng = np.random.default_rng(0)
     xy = rng.uniform(-1.0, 1.0, (400_000, 2))

@@ -111,7 +111,8 @@ def test_the_summary_says_how_many_and_why_and_the_methods_state_the_rule(three)
     methods = " ".join(" ".join(pdf[k].get_textpage().get_text_range().split())
                        for k in range(1, len(pdf)))
     assert "Failure mode. A Brazilian test measures the tensile strength only" in methods
-    assert "loader share below 0.285" in methods
+    assert "loader share below 0.104" in methods
+    assert "within 0.2 R of the poles" in methods
 
 
 def test_incomplete_and_off_mode_marks_combine_and_old_files_are_classified(tmp_path):

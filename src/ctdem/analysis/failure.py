@@ -8,10 +8,21 @@ where the bonds broke, with positions at each bond's midpoint from the initial c
 
 - the damage up to the peak (bonds broken at a step <= the peak's), as the shares of those
   bonds in the *central band* ``|x| < 0.25 R, |y| < 0.6 R`` and in the *loader zones*
-  ``|y| > 0.6 R`` (within 0.4 R of the poles), the regions issue 13 measured;
+  ``|y| > 0.8 R``, the contact zones within 0.2 R of the poles where the bearing body's
+  compression concentrates;
 - the final crack (bonds broken by the end): it runs *pole to pole* when each of
   :data:`CRACK_BINS` equal bins of y over ``|y| <= 0.8 R`` holds at least one broken bond
   within ``|x| < 0.25 R``.
+
+Why the loader zones start at 0.8 R: along the loaded diameter the split's own tension
+reaches far towards the poles.  In Hondros's elastic solution for a load spread over a strip
+of width b, sigma_xx on the diameter at 0.6 R is still 0.95, 0.74 and 0.47 of its centre value
+for b = D/15, D/6 and D/4 and turns compressive only at 0.87, 0.77 and 0.70 R (under a point
+load it is tensile all along).  Damage at 0.6-0.8 R is therefore the split crack growing
+towards the loaders, as on the sample's strip-loaded discs, where every bond broken before
+the peak broke in tension and 0-7 % of them lie beyond 0.8 R (BENCHMARKS.md, failure mode);
+an earlier rule that counted 0.6-0.8 R as the loaders' classified such splits as mixed
+whenever their crack grew a little longer before the peak.
 
 Rules: ``central_split`` when the crack runs pole to pole and the loader zones do not
 dominate the damage up to the peak (their share below :data:`LOADER_AREA_SHARE`, the share
@@ -38,13 +49,14 @@ CENTRAL_BAND_HALF_WIDTH = 0.25
 #: Half-height of the central band, in units of R (issue 13: |y| < 0.6 R).
 CENTRAL_BAND_HALF_HEIGHT = 0.6
 
-#: The loader zones are |y| > this, in units of R: within 0.4 R of the poles (issue 13).
-LOADER_ZONE_FROM = 0.6
+#: The loader zones are |y| > this, in units of R: the last 0.2 R under each loader is its
+#: contact zone, where the compressed wedge under a rod or strip breaks in every mode (see
+#: the module's note on Hondros's solution for why the zones start no nearer the centre).
+LOADER_ZONE_FROM = 0.8
 
-#: The final crack is sought over |y| <= this, in units of R: the last 0.2 R under each
-#: loader is its contact zone, where the compressed wedge under a rod or strip breaks in
-#: every mode and a split crack ends beside the wedge rather than through it.
-CRACK_HALF_SPAN = 0.8
+#: The final crack is sought over |y| <= this, in units of R: up to the loader zones, since a
+#: split crack ends beside the compressed wedge rather than through it.
+CRACK_HALF_SPAN = LOADER_ZONE_FROM
 
 #: Bins of y over the crack's span: each 0.2 R high, about three particle diameters on the
 #: sample discs (R / r_mean = 31 at D = 25 mm), so a continuous crack puts several broken
@@ -57,7 +69,7 @@ CRACK_BINS = 8
 CRACK_STRIP_HALF_WIDTH = CENTRAL_BAND_HALF_WIDTH
 
 #: The share of the disc's area in the loader zones, 2 (acos(h) - h sqrt(1 - h^2)) / pi with
-#: h = LOADER_ZONE_FROM (two circular segments), 0.285: damage spread uniformly over the disc
+#: h = LOADER_ZONE_FROM (two circular segments), 0.104: damage spread uniformly over the disc
 #: would put this share there; the loader zones dominate when they hold at least as much.
 LOADER_AREA_SHARE = 2.0 * (math.acos(LOADER_ZONE_FROM)
                            - LOADER_ZONE_FROM * math.sqrt(1.0 - LOADER_ZONE_FROM ** 2)) / math.pi
