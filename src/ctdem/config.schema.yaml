@@ -1067,3 +1067,123 @@ properties:
         minimum: 50
         maximum: 600
         default: 150
+
+  calibrate:
+    description: >
+      ctdem calibrate (ctdem.calibrate), not part of the default workflow (target
+      `calibrate`): virtual uniaxial tension and compression tests of a rectangle of the
+      study's meso-structure, and the micro-parameters (material.matrix_E_GPa, nu,
+      matrix_T_MPa, matrix_C_MPa; the ITZ keeps its ratios) that meet the targets, searched
+      from the material section's values.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      source:
+        description: >
+          The rectangle tested. assembly - cut from the assembly.h5 of ctdem pack (the
+          meso-structure, grading and out-of-plane length L of the study's discs); random -
+          packed with pack.random's mesostructure (seed pack.seed); lattice - a regular
+          triangular lattice of lattice_diameter_mm spheres (closed-form constants).
+        type: string
+        enum: [assembly, random, lattice]
+        default: assembly
+      targets:
+        description: The macroscopic values to meet; null - not a target. At least one.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          E_GPa:
+            description: Young's modulus (the compression test's gauge, 10-50 % of its peak).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 1000
+            default: null
+          nu:
+            description: Poisson's ratio (the same fit; a triangular lattice reaches 0 to 1/3).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: null
+          f_t_MPa:
+            description: Uniaxial tensile strength (peak stress of the tension test).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: null
+          f_c_MPa:
+            description: Uniaxial compressive strength (peak stress of the compression test).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: null
+      parameters:
+        description: >
+          The material keys to move, each with its target (matrix_E_GPa for E_GPa, nu for nu,
+          matrix_T_MPa for f_t_MPa, matrix_C_MPa for f_c_MPa); with one strength target and
+          both matrix_T_MPa and matrix_C_MPa they scale together. null - the targets' own,
+          T and C together for a single strength target.
+        type: [array, "null"]
+        uniqueItems: true
+        minItems: 1
+        items:
+          type: string
+          enum: [matrix_E_GPa, nu, matrix_T_MPa, matrix_C_MPa]
+        default: null
+      width_mm:
+        description: Width of the test rectangle (at least 8 mean sphere diameters).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 12.0
+      height_mm:
+        description: >
+          Height of the test rectangle, between the platens (at least 4 widths: the grips,
+          one width deep at each end, must not pass the gauge at a quarter of the height).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 48.0
+      center_mm:
+        description: Centre [x_mm, y_mm] of the rectangle in the assembly; null - the field's centre.
+        type: [array, "null"]
+        items: {type: number, minimum: -10000, maximum: 10000}
+        minItems: 2
+        maxItems: 2
+        default: null
+      lattice_diameter_mm:
+        description: Sphere diameter of the lattice source (its L as well).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+      tolerance:
+        description: Largest relative misfit |measured / target - 1| accepted for every target.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.01
+      max_iterations:
+        description: Most virtual-test sets (parameter sets tried, one log line each) before giving up.
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 12
+      steps_to_peak:
+        description: >
+          Time steps to each test's strain scale (T/E_c in tension, 2 C/E_c in compression);
+          more is slower and closer to quasi-static (on a 12 x 48 mm cut of the sample's
+          assembly E is 7.0 GPa at 60,000 and 120,000 steps, 6.5 at 10,000).
+        type: integer
+        minimum: 100
+        maximum: 10000000
+        default: 60000
+
+  calibration:
+    description: >
+      The record a calibration.yaml carries beside its material section (ctdem
+      calibrate; docs/file-formats.md), taken as it is so that the file can be given as
+      --configfile / --config; read by no stage.
+    type: [object, "null"]
+    default: null

@@ -16,7 +16,7 @@ import pytest
 
 from ctdem.calibrate import (
     lattice_rectangle,
-    run,
+    respond,
     triangular_elastic_constants,
     triangular_strengths,
 )
@@ -37,7 +37,7 @@ def _config():
 def lattice_result():
     config = _config()
     rect = lattice_rectangle(0.012, 0.048, R_M, materials_from_config(config["material"]))
-    return config, rect, run(rect, config)
+    return config, rect, respond(rect, config, steps_to_peak=10000)
 
 
 def _closed_form(config, thickness_m):
@@ -94,10 +94,14 @@ def test_tensile_strength_is_the_bond_capacity(lattice_result):
     assert result["f_t_Pa"] == pytest.approx(strengths["f_t_Pa"], rel=0.03)
 
 
-def test_result_names_its_units_and_windows(lattice_result):
+def test_result_says_how_each_value_was_measured(lattice_result):
     _, _, result = lattice_result
-    assert set(result) >= {"E_Pa", "nu", "f_t_Pa", "f_c_Pa", "windows"}
-    assert set(result["windows"]) == {"tension", "compression"}
+    how = result["how"]
+    assert set(how) == {"E_Pa", "nu", "f_t_Pa", "f_c_Pa"}
+    assert how["E_Pa"]["test"] == how["nu"]["test"] == "compression"
+    lo, hi = how["E_Pa"]["strain_window"]
+    assert 0 < lo < hi < how["f_c_Pa"]["peak_strain"]
+    assert how["f_t_Pa"]["peak_reached"] and how["f_c_Pa"]["peak_reached"]
     assert result["f_c_Pa"] > result["f_t_Pa"] > 0
 
 

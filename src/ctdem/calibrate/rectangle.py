@@ -187,4 +187,5 @@ def cut_rectangle(asm, width_m, height_m, materials, *, center=None,
                       "file_density_kg_m3": sub.density}
     scene = _platen_scene(sub.x, sub.y, sub.r, sub.phase, sub.cluster.astype(np.int64),
                           materials, sub.thickness, source, **cluster_kw)
+    scene.bond_factor_hint = 1.0 + float(sub.attrs.get("bond_tolerance", 0.0))
     return Rectangle(scene, float(width_m), float(sub.y.max() - sub.y.min()), None, source)

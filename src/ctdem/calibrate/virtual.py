@@ -1,9 +1,10 @@
 """The virtual uniaxial test of a rectangle: displacement control between clamped platens.
 
 The bottom platen is fixed, the top one moves at a constant speed (down: compression, up:
-tension) through the solver's velocity control, with the ``dem`` section's damping, time
-step rule and mass scaling (:func:`ctdem.dem.driver.prepare`).  The speed brings the
-specimen to the strain ``strain_scale`` in ``steps_to_peak`` steps: quasi-static when the
+tension; reached by a linear ramp over the first 5 % of ``steps_to_peak``) through the
+solver's velocity control, with the ``dem`` section's damping, time step rule and mass
+scaling (:func:`ctdem.dem.driver.prepare`).  The speed brings the specimen to about the
+strain ``strain_scale`` in ``steps_to_peak`` steps: quasi-static when the
 loading time is many wave transits (the run reports ``transits_to_scale``, the loading time
 to ``strain_scale`` over the P-wave transit time ``H sqrt(rho / E_matrix)``).
 
@@ -66,6 +67,22 @@ def _gauge(rect):
     return lower, upper, left, right
 
 
+def _check_grips(rect, depth_widths):
+    """Refuse a rectangle whose strengthened grips would pass the gauge's bands.
+
+    A band (within half a mean diameter of a quarter of the height) may lie in a grip, which
+    changes no stiffness; a grip beyond it would put strengthened bonds in the gauge length.
+    """
+    s = rect.scene
+    d = 2.0 * float(np.mean(s.r[s.kind < KIND_TOP]))
+    if depth_widths * rect.width_m > 0.25 * rect.height_m + 0.5 * d:
+        raise InputError(rect.source, "height_m", f"{rect.height_m * 1e3:.3g} mm is too "
+                         f"small for a virtual test of width {rect.width_m * 1e3:.3g} mm: its "
+                         f"grips ({depth_widths:g} width each) pass the gauge at a quarter "
+                         "of the height", f"make the height at least "
+                         f"{4 * depth_widths:g} times the width")
+
+
 def _strengthen_grips(state, rect, depth_widths, factor) -> int:
     s = state.scene
     depth = depth_widths * rect.width_m
@@ -83,7 +100,7 @@ def _strengthen_grips(state, rect, depth_widths, factor) -> int:
 
 def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strain_scales=4.0,
              record_every=None, grip_depth_widths=1.0, grip_factor=10.0,
-             stop_fraction=0.5) -> dict:
+             stop_fraction=0.5, ramp_share=0.05) -> dict:
     """Run a uniaxial compression or tension test on a rectangle.
 
     Parameters
@@ -106,6 +123,12 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
         Strengthened grips (module docstring); ``grip_factor = 1`` turns them off.
     stop_fraction : float
         The test also stops once bonds broke and the stress fell below this share of its peak.
+    ramp_share : float
+        The platen's speed grows linearly to its value over the first ``ramp_share *
+        steps_to_peak`` steps (set at each recorded row): started at full speed, the platen
+        sends a stress wave whose front breaks bonds at a few per cent of the strength
+        (measured on a 12 x 48 mm cut of the sample's assembly: a compression test stopped
+        at step 140 of 10,000, its peak the wave's).
 
     Returns
     -------
@@ -119,10 +142,12 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
     Raises
     ------
     InputError
-        An unknown mode, or a gauge band or side with no sphere.
+        An unknown mode, grips that pass the gauge (a height under ``4 grip_depth_widths``
+        widths), or a gauge band or side with no sphere.
     """
     if mode not in MODES:
         raise InputError(None, "mode", f"unknown test {mode!r}", f"use one of {sorted(MODES)}")
+    _check_grips(rect, grip_depth_widths if grip_factor != 1.0 else 0.0)
     config = apply_preset(config)
     material = dict(config["material"], bearing_zone_mm=None)
     dem = dict(config["dem"], control="velocity")
@@ -140,7 +165,6 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
     h = rect.height_m
     dt = state.dt
     v = MODES[mode] * strain_scale * h / (steps_to_peak * dt)
-    state.prm[PRM_VELOCITY] = v
     c_wave = math.sqrt(config["material"]["matrix_E_GPa"] * 1e9 / material["density_kg_m3"])
     transits = steps_to_peak * dt / (h / c_wave) / math.sqrt(dem.get("mass_scaling", 1.0))
     every = record_every or max(1, steps_to_peak // 500)
@@ -152,7 +176,9 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
     area = rect.width_m * s.thickness_m
     peak = 0.0
     reason = "max strain"
+    ramp = max(1.0, ramp_share * steps_to_peak)
     while state.step < max_steps:
+        state.prm[PRM_VELOCITY] = v * min(1.0, (state.step + 0.5 * every) / ramp)
         state.run(every)
         x, y = state.p["x"], state.p["y"]
         stress = sign * 0.5 * (state.sc[SC_P] + state.sc[SC_P_BOTTOM]) / area

@@ -1,0 +1,386 @@
+"""Micro-parameters that meet macroscopic targets, from a few virtual tests.
+
+Each target has the micro-parameter that moves it (:data:`TARGET_PARAMETER`): E the matrix
+contact modulus ``E_c`` (``material.matrix_E_GPa``), nu the contact ratio ``ks/kn``
+(``material.nu``), f_t the tensile bond strength ``T`` and f_c the shear cohesion ``C``.  The
+ITZ keeps its ratios to the matrix (:data:`ITZ_OF`).  The search uses what the model
+guarantees (:mod:`ctdem.calibrate.response`: each test is similar to itself under a change of
+``E_c`` and under a common scaling of ``T`` and ``C``):
+
+- E is proportional to ``E_c``, and nothing else depends on ``E_c``: after every test
+  ``E_c <- E_c E_target / E``, exactly;
+- the strengths are proportional to ``T`` and ``C`` scaled together: with both among the
+  parameters, after every test both are scaled by ``f_target / f`` (by f_t's when it is a
+  target, else by f_c's), exactly; what is left is one number, ``C / T``, which sets
+  ``f_c / f_t``;
+- nu depends on ``ks/kn`` (and on the packing), not on ``E_c`` nor on the strength scale.
+
+What remains is at most two one-dimensional roots, each found by :func:`scipy.optimize.brentq`
+once a first guess has bracketed it: ``ks/kn`` for nu (the first guess from the triangular
+lattice's ``nu = (1 - a)/(3 + a)`` scaled to the measured value), then ``log(C/T)`` for
+``f_c/f_t`` (the guess takes f_c proportional to C and f_t to T, as in the lattice).  With
+only one of ``T``, ``C`` among the parameters, its logarithm is the root instead.  A value
+within the tolerance counts as a root, so Brent's method stops there.  Then one more set of
+tests checks every target at the parameters found; the whole repeats until it holds or
+``calibrate.max_iterations`` tests have run.
+
+Every test is one parameter set, logged on one line (parameters, measured values, misfit)
+and kept in the history.  A target the model cannot reach (no sign change of the misfit up
+to the bound of :data:`NU_C_BOUNDS` or :data:`CT_RATIO_BOUNDS`, or a parameter beyond its
+schema bound) and a search that runs out of tests stop with an :class:`InputError`, after
+the log of what was tried.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+from scipy.optimize import brentq
+
+from ctdem.calibrate.response import respond
+from ctdem.errors import InputError
+
+__all__ = ["calibrate", "plan", "TARGET_PARAMETER", "ITZ_OF", "NU_C_BOUNDS",
+           "CT_RATIO_BOUNDS", "PARAMETER_BOUNDS"]
+
+log = logging.getLogger(__name__)
+
+#: each target (SI, as :func:`ctdem.calibrate.response.respond` names it) and the
+#: ``material`` key that moves it
+TARGET_PARAMETER = {"E_Pa": "matrix_E_GPa", "nu": "nu", "f_t_Pa": "matrix_T_MPa",
+                    "f_c_Pa": "matrix_C_MPa"}
+#: the ITZ value that keeps its ratio to each matrix parameter
+ITZ_OF = {"matrix_E_GPa": "itz_E_GPa", "matrix_T_MPa": "itz_T_MPa",
+          "matrix_C_MPa": "itz_C_MPa"}
+#: ``ks/kn`` searched for a nu target: 0.01 (almost central forces: a lattice's nu 0.329)
+#: to 1 (ks = kn: nu 0)
+NU_C_BOUNDS = (0.01, 1.0)
+#: ``C/T`` searched for an ``f_c/f_t`` target (the paper's 5.6 well inside)
+CT_RATIO_BOUNDS = (0.5, 50.0)
+#: the schema's bounds of the parameters (``material`` section)
+PARAMETER_BOUNDS = {"matrix_E_GPa": (0.0, 1000.0), "nu": (0.0, 1.0),
+                    "matrix_T_MPa": (0.0, 10000.0), "matrix_C_MPa": (0.0, 10000.0)}
+#: the config's name of each target (``calibrate.targets``) and its factor to SI
+TARGET_CONFIG = {"E_Pa": ("E_GPa", 1e9), "nu": ("nu", 1.0), "f_t_Pa": ("f_t_MPa", 1e6),
+                 "f_c_Pa": ("f_c_MPa", 1e6)}
+_STRENGTHS = ("f_t_Pa", "f_c_Pa")
+_PAIR = ("matrix_T_MPa", "matrix_C_MPa")
+
+
+def plan(targets: dict, parameters, source="config") -> list:
+    """The parameters a calibration moves: given, or those of the targets.
+
+    Parameters
+    ----------
+    targets : dict
+        SI targets (keys of :data:`TARGET_PARAMETER`).
+    parameters : list of str or None
+        ``calibrate.parameters``; None gives each target's parameter, and both ``T`` and
+        ``C`` (scaled together) for a single strength target.
+    source : str
+        The configuration's name, for messages.
+
+    Returns
+    -------
+    list of str
+        In the order of :data:`PARAMETER_BOUNDS`.
+
+    Raises
+    ------
+    InputError
+        No target; a target whose parameter is not listed; a listed parameter that no target
+        moves (``T`` or ``C`` without its target is allowed when its partner's target is
+        given: the two are then scaled together).
+    """
+    if not targets:
+        raise InputError(source, "calibrate.targets", "no target given",
+                         "give at least one of E_GPa, nu, f_t_MPa, f_c_MPa")
+    needed = {TARGET_PARAMETER[key] for key in targets}
+    if parameters is None:
+        chosen = set(needed)
+        if len(set(targets) & set(_STRENGTHS)) == 1:
+            chosen |= set(_PAIR)
+    else:
+        chosen = set(parameters)
+        missing = sorted(needed - chosen)
+        if missing:
+            raise InputError(source, "calibrate.parameters", f"{missing[0]} is not listed, "
+                             "yet its target is given", f"add {missing[0]} (or leave "
+                             "calibrate.parameters null)")
+        strengths = set(targets) & set(_STRENGTHS)
+        for name in sorted(chosen - needed):
+            if not (name in _PAIR and strengths and set(_PAIR) <= chosen):
+                raise InputError(source, "calibrate.parameters", f"no target moves {name}",
+                                 "remove it, or give its target")
+    return [name for name in PARAMETER_BOUNDS if name in chosen]
+
+
+def _set(material: dict, name: str, value: float) -> dict:
+    """``material`` with ``name`` at ``value`` and its ITZ value at the same ratio."""
+    out = dict(material)
+    if name in ITZ_OF:
+        out[ITZ_OF[name]] = material[ITZ_OF[name]] * value / material[name]
+    out[name] = float(value)
+    return out
+
+
+def _line(index, material, measured, misfit) -> str:
+    """One log line: the parameters, the measured values and the misfit of each target."""
+    params = (f"E_c {material['matrix_E_GPa']:.5g} GPa, ks/kn {material['nu']:.4g}, "
+              f"T {material['matrix_T_MPa']:.5g} MPa, C {material['matrix_C_MPa']:.5g} MPa")
+    units = {"E_Pa": ("E", 1e9, "GPa"), "nu": ("nu", 1.0, ""), "f_t_Pa": ("f_t", 1e6, "MPa"),
+             "f_c_Pa": ("f_c", 1e6, "MPa")}
+    values = ", ".join(f"{units[k][0]} {measured[k] / units[k][1]:.5g}{' ' if units[k][2] else ''}"
+                       f"{units[k][2]}" for k in units if k in measured)
+    fit = ", ".join(f"{units[k][0]} {100 * v:+.2f} %" for k, v in misfit.items())
+    return f"calibrate test {index}: {params} -> {values}; misfit {fit}"
+
+
+class _Trials:
+    """The virtual tests tried: each runs, logs one line and joins the history."""
+
+    def __init__(self, rect, config, targets, tolerance, max_iterations, steps_to_peak,
+                 source):
+        self.rect, self.config, self.targets = rect, config, targets
+        self.tolerance, self.max_iterations = tolerance, max_iterations
+        self.steps_to_peak, self.source = steps_to_peak, source
+        self.tests = tuple(mode for mode, key in (("tension", "f_t_Pa"),
+                                                  ("compression", "f_c_Pa"))
+                           if key in targets or (mode == "compression"
+                                                 and {"E_Pa", "nu"} & set(targets)))
+        self.history = []
+
+    def __call__(self, material: dict) -> dict:
+        if len(self.history) >= self.max_iterations:
+            worst = max(self.history, key=lambda h: -max(map(abs, h["misfit"].values())))
+            raise InputError(self.source, "calibrate.max_iterations", "the calibration did not "
+                             f"converge in {self.max_iterations} virtual tests (the closest "
+                             f"was test {worst['test']}, largest misfit "
+                             f"{100 * max(map(abs, worst['misfit'].values())):.2f} %, "
+                             f"tolerance {100 * self.tolerance:g} %)", "raise "
+                             "calibrate.max_iterations or calibrate.tolerance; every test "
+                             "tried is in the log")
+        config = dict(self.config, material=material)
+        res = respond(self.rect, config, tests=self.tests, steps_to_peak=self.steps_to_peak)
+        misfit = {key: res[key] / target - 1.0 for key, target in self.targets.items()}
+        entry = {"test": len(self.history) + 1,
+                 "parameters": {name: material[name] for name in PARAMETER_BOUNDS},
+                 "measured": {k: res[k] for k in TARGET_PARAMETER if k in res},
+                 "misfit": misfit,
+                 "peaks_reached": {k: res["how"][k]["peak_reached"] for k in _STRENGTHS
+                                   if k in res}}
+        self.history.append(entry)
+        log.info(_line(entry["test"], material, entry["measured"], misfit))
+        return res
+
+    def converged(self, res) -> bool:
+        return all(abs(res[k] / t - 1.0) <= self.tolerance for k, t in self.targets.items()) \
+            and all(res["how"][k]["peak_reached"] for k in _STRENGTHS if k in self.targets)
+
+
+def _rescale(material, res, targets, parameters, source) -> dict:
+    """The exact updates: E_c to E's target, T and C together to a strength target."""
+    out = dict(material)
+    if "E_Pa" in targets:
+        out = _set(out, "matrix_E_GPa", out["matrix_E_GPa"] * targets["E_Pa"] / res["E_Pa"])
+    if set(_PAIR) <= set(parameters):
+        key = "f_t_Pa" if "f_t_Pa" in targets else "f_c_Pa"
+        factor = targets[key] / res[key]
+        for name in _PAIR:
+            out = _set(out, name, out[name] * factor)
+    for name in parameters:
+        lo, hi = PARAMETER_BOUNDS[name]
+        if not lo < out[name] <= hi:
+            key = next(k for k, p in TARGET_PARAMETER.items() if p == name)
+            raise InputError(source, f"calibrate.targets.{TARGET_CONFIG[key][0]}",
+                             f"out of reach: it needs material.{name} = {out[name]:.4g}, "
+                             f"beyond its bounds ({lo:g}, {hi:g}]", "give a target the model "
+                             "can reach")
+    return out
+
+
+def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable):
+    """Root of ``residual`` from ``x0`` (residual ``r0``) and a first guess ``x1``.
+
+    ``residual(x)`` runs a test; a residual within ``tolerance`` counts as zero.  Once two
+    points bracket the root, :func:`scipy.optimize.brentq` finds it; without a sign change
+    the search goes on to the bound beyond the point nearer the root, and
+    ``unreachable(values)`` (the residuals seen, by x) is raised when even the bound has
+    the same sign.
+    """
+    seen = {x0: r0}
+
+    def banded(x):
+        if x not in seen:
+            seen[x] = residual(x)
+        return 0.0 if abs(seen[x]) <= tolerance else seen[x]
+
+    lo, hi = bounds
+    x1 = min(max(x1, lo), hi)
+    if banded(x0) == 0.0:
+        return x0
+    if x1 == x0:  # the guess lies beyond the bound the start sits on
+        raise unreachable(seen)
+    if banded(x1) == 0.0:
+        return x1
+    if math.copysign(1.0, seen[x0]) != math.copysign(1.0, seen[x1]):
+        return brentq(banded, x0, x1, xtol=1e-6, rtol=1e-6)
+    near, other = (x1, x0) if abs(seen[x1]) < abs(seen[x0]) else (x0, x1)
+    bound = hi if near > other else lo
+    if bound == near or banded(bound) != 0.0 and math.copysign(1.0, seen[bound]) \
+            == math.copysign(1.0, seen[near]):
+        raise unreachable(seen)
+    if banded(bound) == 0.0:
+        return bound
+    return brentq(banded, near, bound, xtol=1e-6, rtol=1e-6)
+
+
+def _lattice_nu(a):
+    return (1.0 - a) / (3.0 + a)
+
+
+def calibrate(rect, config, targets: dict, *, parameters=None, tolerance=0.01,
+              max_iterations=12, steps_to_peak=10000, source="config") -> dict:
+    """Find the micro-parameters whose virtual tests meet ``targets``.
+
+    Parameters
+    ----------
+    rect : Rectangle
+        The specimen of the virtual tests (:mod:`ctdem.calibrate.rectangle`).
+    config : dict
+        Validated configuration: ``material`` holds the starting values, ``dem`` the
+        numerics of the tests.
+    targets : dict
+        SI targets, any of ``E_Pa``, ``nu``, ``f_t_Pa``, ``f_c_Pa``.
+    parameters : list of str, optional
+        The parameters to move (:func:`plan`).
+    tolerance : float
+        Largest relative misfit ``|measured / target - 1|`` accepted for every target.
+    max_iterations : int
+        Most virtual tests (parameter sets) tried.
+    steps_to_peak : int
+        Steps to each test's strain scale (:func:`ctdem.calibrate.response.respond`).
+    source : str
+        The configuration's name, for messages.
+
+    Returns
+    -------
+    dict
+        ``material`` (the ``material`` section at the values found, ITZ included),
+        ``parameters``, ``response`` (:func:`~ctdem.calibrate.response.respond` at them),
+        ``misfit``, ``history`` (every test: its parameters, measured values, misfit),
+        ``tests_run``.
+
+    Raises
+    ------
+    InputError
+        A target out of reach, or no convergence in ``max_iterations`` tests (module
+        docstring).
+    """
+    parameters = plan(targets, parameters, source)
+    material = dict(config["material"])
+    for name in parameters:
+        if material[name] <= 0:
+            raise InputError(source, f"material.{name}", "the start of a calibration must be "
+                             "positive", f"give material.{name} > 0")
+    trials = _Trials(rect, config, targets, tolerance, max_iterations, steps_to_peak, source)
+    state = {"material": material, "res": trials(material)}
+
+    def run_at(material_at):
+        res = trials(material_at)
+        state["material"] = _rescale(material_at, res, targets, parameters, source)
+        state["res"] = res
+        return res
+
+    while not trials.converged(state["res"]):
+        state["material"] = _rescale(state["material"], state["res"], targets, parameters,
+                                     source)
+        if "nu" in targets:
+            _search_nu(state, run_at, targets["nu"], tolerance, source)
+        strengths = [k for k in _STRENGTHS if k in targets]
+        if len(strengths) == 2:
+            _search_ratio(state, run_at, targets, tolerance, source)
+        elif strengths and not set(_PAIR) <= set(parameters):
+            _search_single(state, run_at, strengths[0], targets[strengths[0]], tolerance,
+                           source)
+        state["res"] = trials(state["material"])
+    res = state["res"]
+    return {"material": state["material"], "parameters": parameters, "response": res,
+            "misfit": {k: res[k] / t - 1.0 for k, t in targets.items()},
+            "history": trials.history, "tests_run": trials.tests}
+
+
+def _search_nu(state, run_at, nu_target, tolerance, source):
+    """ks/kn for the nu target (nu depends on nothing else the calibration moves)."""
+    a0 = state["material"]["nu"]
+    r0 = state["res"]["nu"] / nu_target - 1.0
+    base = _lattice_nu(a0)
+    scale = state["res"]["nu"] / base if base > 0 else 1.0
+    v = nu_target / scale  # the lattice's nu that corresponds to the target
+    a1 = (1.0 - 3.0 * v) / (1.0 + v) if 0.0 < v < 1.0 / 3.0 else \
+        (NU_C_BOUNDS[0] if v >= 1.0 / 3.0 else NU_C_BOUNDS[1])
+
+    def residual(a):
+        return run_at(_set(state["material"], "nu", a))["nu"] / nu_target - 1.0
+
+    def unreachable(seen):
+        nus = sorted(nu_target * (1.0 + r) for r in seen.values())
+        return InputError(source, "calibrate.targets.nu", f"{nu_target:g} is out of reach: "
+                          f"the specimen's nu went from {nus[0]:.4g} to {nus[-1]:.4g} over "
+                          f"ks/kn {min(seen):.3g} to {max(seen):.3g} (searched "
+                          f"{NU_C_BOUNDS[0]:g}-{NU_C_BOUNDS[1]:g}; a triangular lattice "
+                          "reaches 0 to 1/3)", "give a nu target in that range")
+
+    a = _solve(residual, a0, r0, a1, NU_C_BOUNDS, tolerance, unreachable)
+    state["material"] = _set(state["material"], "nu", a)
+
+
+def _search_ratio(state, run_at, targets, tolerance, source):
+    """log(C/T) for the target f_c/f_t; T and C scale together to f_t after every test."""
+    wanted = targets["f_c_Pa"] / targets["f_t_Pa"]
+    m = state["material"]
+    s0 = math.log(m["matrix_C_MPa"] / m["matrix_T_MPa"])
+    ratio0 = state["res"]["f_c_Pa"] / state["res"]["f_t_Pa"]
+    s1 = s0 + math.log(wanted / ratio0)
+
+    def residual(s):
+        m = state["material"]
+        res = run_at(_set(m, "matrix_C_MPa", m["matrix_T_MPa"] * math.exp(s)))
+        return res["f_c_Pa"] / res["f_t_Pa"] / wanted - 1.0
+
+    def unreachable(seen):
+        ratios = sorted(wanted * (1.0 + r) for r in seen.values())
+        return InputError(source, "calibrate.targets", f"f_c/f_t = {wanted:.4g} is out of "
+                          f"reach: the specimen's f_c/f_t went from {ratios[0]:.4g} to "
+                          f"{ratios[-1]:.4g} over C/T {math.exp(min(seen)):.3g} to "
+                          f"{math.exp(max(seen)):.3g} (searched {CT_RATIO_BOUNDS[0]:g}-"
+                          f"{CT_RATIO_BOUNDS[1]:g})", "give f_t_MPa and f_c_MPa whose "
+                          "ratio lies in that range")
+
+    bounds = tuple(math.log(b) for b in CT_RATIO_BOUNDS)
+    s = _solve(residual, s0, ratio0 / wanted - 1.0, s1, bounds, tolerance, unreachable)
+    m = state["material"]
+    state["material"] = _set(m, "matrix_C_MPa", m["matrix_T_MPa"] * math.exp(s))
+
+
+def _search_single(state, run_at, key, target, tolerance, source):
+    """log of T (or C) alone for its strength target, the other held."""
+    name = TARGET_PARAMETER[key]
+    s0 = math.log(state["material"][name])
+    r0 = state["res"][key] / target - 1.0
+    s1 = s0 - math.log1p(r0)
+
+    def residual(s):
+        return run_at(_set(state["material"], name, math.exp(s)))[key] / target - 1.0
+
+    def unreachable(seen):
+        values = sorted(target * (1.0 + r) / 1e6 for r in seen.values())
+        return InputError(source, f"calibrate.targets.{TARGET_CONFIG[key][0]}",
+                          f"{target / 1e6:g} MPa is out of reach with material.{name} "
+                          f"alone: the specimen gave {values[0]:.4g} to {values[-1]:.4g} MPa",
+                          f"list both matrix_T_MPa and matrix_C_MPa in calibrate.parameters")
+
+    bounds = (math.log(1e-3 * PARAMETER_BOUNDS[name][1]), math.log(PARAMETER_BOUNDS[name][1]))
+    s = _solve(residual, s0, r0, s1, bounds, tolerance, unreachable)
+    state["material"] = _set(state["material"], name, math.exp(s))
