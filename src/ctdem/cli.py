@@ -306,6 +306,60 @@ def _run_import(args):
 
 
 @verb
+def _add_calibrate(subparsers):
+    parser = subparsers.add_parser(
+        "calibrate", help="micro-parameters from macroscopic targets: ASSEMBLY.h5 -> "
+                          "calibration.yaml",
+        description="Virtual uniaxial tension and compression tests of a rectangle of the "
+                    "meso-structure (cut from ASSEMBLY.h5, or --random, or --lattice); moves "
+                    "material.matrix_E_GPa, nu, matrix_T_MPa and matrix_C_MPa (the ITZ at its "
+                    "ratios) from the config's values until E, nu, f_t and f_c meet the "
+                    "targets, one log line per test. Writes CALIBRATION.yaml: a material "
+                    "section a study takes with --configfile / --config, and the record.")
+    parser.add_argument("assembly", nargs="?", metavar="ASSEMBLY.h5",
+                        help="assembly of ctdem pack (calibrate.source: assembly)")
+    source = parser.add_mutually_exclusive_group()
+    source.add_argument("--random", action="store_true",
+                        help="pack the rectangle with pack.random (calibrate.source: random)")
+    source.add_argument("--lattice", action="store_true",
+                        help="a regular triangular lattice (calibrate.source: lattice)")
+    for option, key, unit in (("--E-GPa", "E_GPa", "GPa"), ("--nu", "nu", ""),
+                              ("--f-t-MPa", "f_t_MPa", "MPa"), ("--f-c-MPa", "f_c_MPa", "MPa")):
+        parser.add_argument(option, dest=key, type=float, default=None, metavar=unit or "NU",
+                            help=f"target (calibrate.targets.{key})")
+    parser.add_argument("--parameters", default=None, metavar="NAMES",
+                        help="comma-separated material keys to move (calibrate.parameters), "
+                             "e.g. matrix_E_GPa,matrix_T_MPa")
+    parser.add_argument("--seed", type=int, default=None, help="overrides pack.seed (--random)")
+    parser.add_argument("-o", "--output", required=True, metavar="CALIBRATION.yaml")
+    _add_config_option(parser)
+    parser.set_defaults(run=_run_calibrate)
+
+
+def _run_calibrate(args):
+    from ctdem import calibrate
+    from ctdem.config import load_config
+
+    given = {}
+    if args.random or args.lattice:
+        if args.assembly is not None:
+            raise InputError(args.assembly, "ASSEMBLY.h5", "given with --random or --lattice",
+                             "give one source")
+        given["source"] = "random" if args.random else "lattice"
+    elif args.assembly is not None:
+        given["source"] = "assembly"
+    targets = {key: getattr(args, key) for key in ("E_GPa", "nu", "f_t_MPa", "f_c_MPa")
+               if getattr(args, key) is not None}
+    if targets:
+        given["targets"] = targets
+    if args.parameters is not None:
+        given["parameters"] = [name.strip() for name in args.parameters.split(",")]
+    config = load_config(args.config, {"calibrate": given} if given else None)
+    calibrate.run(args.assembly, args.output, config, seed=args.seed,
+                  source_name=args.config or "config")
+
+
+@verb
 def _add_simulate(subparsers):
     parser = subparsers.add_parser(
         "simulate", help="specimen -> DEM Brazilian test (sim.h5)",

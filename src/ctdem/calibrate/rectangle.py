@@ -24,10 +24,13 @@ from ctdem.dem.scene import MAT_MATRIX, build_scene
 from ctdem.errors import InputError
 
 __all__ = ["Rectangle", "lattice_rectangle", "cut_rectangle", "MIN_ACROSS",
-           "PLATEN_DEPTH_DIAMETERS"]
+           "PLATEN_DEPTH_DIAMETERS", "LATTICE_BOND_FACTOR"]
 
 #: fewest mean diameters across the width (twice that along the height)
 MIN_ACROSS = 8
+#: the lattice's bond tolerance (its spheres touch: 1 + round-off), the solver's default
+#: for it unless ``material.bond_tolerance`` is set
+LATTICE_BOND_FACTOR = 1.0 + 1e-6
 #: spheres whose centre lies within this many mean diameters of the top or bottom edge
 #: form the platens
 PLATEN_DEPTH_DIAMETERS = 0.5
@@ -126,6 +129,7 @@ def lattice_rectangle(width_m, height_m, r_m, materials, *, thickness_m=None) ->
     r = np.full(x.size, float(r_m))
     scene = _platen_scene(x, y, r, np.ones(x.size), None, materials,
                           d if thickness_m is None else thickness_m, source)
+    scene.bond_factor_hint = LATTICE_BOND_FACTOR
     return Rectangle(scene, n_cols * pitch, float(y.max() - y.min()), d, source)
 
 

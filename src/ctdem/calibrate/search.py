@@ -200,14 +200,17 @@ def _rescale(material, res, targets, parameters, source) -> dict:
     return out
 
 
-def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable):
+def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable, *, increasing=True):
     """Root of ``residual`` from ``x0`` (residual ``r0``) and a first guess ``x1``.
 
-    ``residual(x)`` runs a test; a residual within ``tolerance`` counts as zero.  Once two
-    points bracket the root, :func:`scipy.optimize.brentq` finds it; without a sign change
-    the search goes on to the bound beyond the point nearer the root, and
-    ``unreachable(values)`` (the residuals seen, by x) is raised when even the bound has
-    the same sign.
+    ``residual(x)`` runs a test; a residual within ``tolerance`` counts as zero, and the
+    residual grows with x (``increasing``) or falls, as the model's physics says: so a
+    positive residual sends the search down (up when falling).  Once two points bracket the
+    root, :func:`scipy.optimize.brentq` finds it; without a sign change the search goes on to
+    the bound the sign points to, and ``unreachable(values)`` (the residuals seen, by x) is
+    raised when even the bound has the same sign.  The direction comes from the physics, not
+    from the two points' values: near a flat stretch the noise of a test (a few per cent on a
+    thousand particles) can make the nearer point the wrong one.
     """
     seen = {x0: r0}
 
@@ -216,24 +219,30 @@ def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable):
             seen[x] = residual(x)
         return 0.0 if abs(seen[x]) <= tolerance else seen[x]
 
+    def sign(x):
+        return math.copysign(1.0, seen[x])
+
     lo, hi = bounds
-    x1 = min(max(x1, lo), hi)
     if banded(x0) == 0.0:
         return x0
-    if x1 == x0:  # the guess lies beyond the bound the start sits on
+    down = (sign(x0) > 0) == increasing
+    bound = lo if down else hi
+    x1 = min(max(x1, lo), hi)
+    if (x1 < x0) != down or x1 == x0:  # a guess against the physics: take the bound
+        x1 = bound
+    if x1 == x0:
         raise unreachable(seen)
     if banded(x1) == 0.0:
         return x1
-    if math.copysign(1.0, seen[x0]) != math.copysign(1.0, seen[x1]):
+    if sign(x1) != sign(x0):
         return brentq(banded, x0, x1, xtol=1e-6, rtol=1e-6)
-    near, other = (x1, x0) if abs(seen[x1]) < abs(seen[x0]) else (x0, x1)
-    bound = hi if near > other else lo
-    if bound == near or banded(bound) != 0.0 and math.copysign(1.0, seen[bound]) \
-            == math.copysign(1.0, seen[near]):
+    if x1 == bound:
         raise unreachable(seen)
     if banded(bound) == 0.0:
         return bound
-    return brentq(banded, near, bound, xtol=1e-6, rtol=1e-6)
+    if sign(bound) == sign(x1):
+        raise unreachable(seen)
+    return brentq(banded, x1, bound, xtol=1e-6, rtol=1e-6)
 
 
 def _lattice_nu(a):
@@ -332,7 +341,8 @@ def _search_nu(state, run_at, nu_target, tolerance, source):
                           f"{NU_C_BOUNDS[0]:g}-{NU_C_BOUNDS[1]:g}; a triangular lattice "
                           "reaches 0 to 1/3)", "give a nu target in that range")
 
-    a = _solve(residual, a0, r0, a1, NU_C_BOUNDS, tolerance, unreachable)
+    a = _solve(residual, a0, r0, a1, NU_C_BOUNDS, tolerance, unreachable,
+               increasing=False)
     state["material"] = _set(state["material"], "nu", a)
 
 

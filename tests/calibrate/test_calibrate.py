@@ -1,0 +1,122 @@
+"""ctdem calibrate: parameters recovered from their own response; bad targets exit 2.
+
+Scenes: a random packing of 414 spheres (10 x 40 mm, 0.6-1.2 mm matrix and 2-3 mm
+aggregates) for the recovery, the 9 x 36 mm triangular lattice of 1 mm spheres (370) for the
+exits; each test set runs in about a second after compile.
+"""
+
+import math
+
+import pytest
+import yaml
+
+from ctdem.calibrate import calibrate, respond, specimen_rectangle, triangular_elastic_constants
+from ctdem.calibrate.search import plan
+from ctdem.cli import main
+from ctdem.config import load_config
+from ctdem.errors import InputError
+from ctdem.formats.calibration import read_calibration
+
+GRADING = [{"d_min_mm": 0.6, "d_max_mm": 1.2, "percent": 70.0},
+           {"d_min_mm": 2.0, "d_max_mm": 3.0, "percent": 30.0}]
+#: the parameter set to recover, C/T = 1.5: in this packing f_c moves with C only when C/T is
+#: low (at the default C/T = 5.6 compression fails by bond tension: f_c changed 0.3 % when C
+#: went from 100 to 168 MPa, so C is not identifiable there)
+KNOWN = {"matrix_E_GPa": 20.0, "itz_E_GPa": 16.0, "matrix_T_MPa": 30.0, "itz_T_MPa": 24.0,
+         "matrix_C_MPa": 45.0, "itz_C_MPa": 36.0}
+LATTICE = {"source": "lattice", "width_mm": 9.0, "height_mm": 36.0, "steps_to_peak": 5000}
+
+
+def test_a_known_parameter_set_is_recovered_from_its_own_response():
+    """E_c, T and C come back within 3 % from E, f_t and f_c measured at them.
+
+    E_c follows exactly from E (E is proportional to E_c) and T from f_t once C/T is found;
+    C/T is found to the tolerance 0.5 % of f_c/f_t over the sensitivity of f_c to C
+    (measured: E_c and T to 1e-5, C -0.2 %).
+    """
+    base = {"calibrate": {"source": "random", "width_mm": 10.0, "height_mm": 40.0,
+                          "steps_to_peak": 20000}, "pack": {"random": {"grading": GRADING}}}
+    known = load_config(None, dict(base, material=KNOWN))
+    rect = specimen_rectangle(known)
+    response = respond(rect, known, steps_to_peak=20000)
+    targets = {key: response[key] for key in ("E_Pa", "f_t_Pa", "f_c_Pa")}
+    start = load_config(None, base)  # E_c 15 GPa, T 25 MPa, C 140 MPa
+    found = calibrate(rect, start, targets, tolerance=0.005, steps_to_peak=20000)
+    for name, value in KNOWN.items():
+        assert found["material"][name] == pytest.approx(value, rel=0.03), name
+    assert len(found["history"]) <= 12
+    assert all(abs(m) <= 0.005 for m in found["misfit"].values())
+
+
+def test_the_calibration_file_is_a_config_and_meets_the_lattice_closed_form(tmp_path):
+    """An E target on the lattice: E_c = E / (E per unit E_c of the closed form), within 2 %
+    (the lattice's measured E is within 2 % of its closed form, test_lattice.py)."""
+    out = tmp_path / "calibration.yaml"
+    config = tmp_path / "c.yaml"
+    config.write_text(yaml.safe_dump({"calibrate": LATTICE}))
+    assert main(["calibrate", "--lattice", "--E-GPa", "20", "--config", str(config),
+                 "-o", str(out)]) == 0
+    material, record = read_calibration(out)
+    loaded = load_config(out)  # the file is a configuration as it is
+    assert loaded["material"] == material
+    r = 0.5e-3
+    per_e_c = triangular_elastic_constants(1e9 * r, 0.2e9 * r, 2 * r)["E_Pa"]  # E_c = 1 GPa
+    assert material["matrix_E_GPa"] == pytest.approx(20e9 / per_e_c, rel=0.02)
+    assert material["itz_E_GPa"] / material["matrix_E_GPa"] == pytest.approx(12.0 / 15.0)
+    assert record["measured"]["E_Pa"] == pytest.approx(20e9, rel=0.01)
+    assert record["how"]["E_Pa"]["test"] == "compression"
+    assert record["parameters"] == ["matrix_E_GPa"]
+    assert [h["test"] for h in record["history"]] == list(range(1, len(record["history"]) + 1))
+
+
+def _fails(tmp_path, capsys, *args, calibrate=None):
+    out = tmp_path / "calibration.yaml"
+    config = tmp_path / "c.yaml"
+    config.write_text(yaml.safe_dump({"calibrate": dict(LATTICE, **(calibrate or {}))}))
+    code = main(["calibrate", "--lattice", *args, "--config", str(config), "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert not out.exists() and not list(tmp_path.glob(".calibration*"))
+    errors = [line for line in err.splitlines() if line.startswith("ctdem calibrate: error:")]
+    assert len(errors) == 1 and err.rstrip().endswith(errors[0])
+    return errors[0], err
+
+
+def test_a_nu_target_beyond_the_lattices_range_exits_2(tmp_path, capsys):
+    """A triangular lattice's nu = (1 - a)/(3 + a) stays below 1/3 for every ks/kn = a."""
+    line, _ = _fails(tmp_path, capsys, "--nu", "0.4")
+    assert "calibrate.targets.nu: 0.4 is out of reach" in line and "give a nu target" in line
+
+
+@pytest.mark.parametrize("size, words", [({"width_mm": 5.0}, "too small for a virtual test"),
+                                         ({"height_mm": 24.0}, "grips")])
+def test_a_specimen_too_small_for_a_virtual_test_exits_2(tmp_path, capsys, size, words):
+    line, _ = _fails(tmp_path, capsys, "--E-GPa", "20", calibrate=size)
+    assert words in line
+
+
+def test_no_convergence_in_the_iteration_limit_exits_2_after_logging_every_test(tmp_path,
+                                                                                 capsys,
+                                                                                 caplog):
+    caplog.set_level("INFO", logger="ctdem.calibrate")
+    line, _ = _fails(tmp_path, capsys, "--E-GPa", "20", calibrate={"max_iterations": 1})
+    assert "did not converge in 1 virtual tests" in line and "max_iterations" in line
+    tried = [r.getMessage() for r in caplog.records if "calibrate test" in r.getMessage()]
+    assert len(tried) == 1
+    assert tried[0].startswith("calibrate test 1: E_c 15 GPa") and "misfit E" in tried[0]
+
+
+@pytest.mark.parametrize("targets, parameters, words", [
+    ({}, None, "no target given"),
+    ({"E_Pa": 1e10}, ["matrix_T_MPa"], "matrix_E_GPa is not listed"),
+    ({"E_Pa": 1e10}, ["matrix_E_GPa", "nu"], "no target moves nu"),
+])
+def test_targets_and_parameters_must_pair(targets, parameters, words):
+    with pytest.raises(InputError, match=words):
+        plan(targets, parameters)
+
+
+def test_a_single_strength_target_moves_t_and_c_together():
+    assert plan({"f_t_Pa": 3e6}, None) == ["matrix_T_MPa", "matrix_C_MPa"]
+    assert plan({"f_t_Pa": 3e6}, ["matrix_T_MPa"]) == ["matrix_T_MPa"]
+    assert math.isclose(len(plan({"E_Pa": 1, "nu": 0.2, "f_t_Pa": 1, "f_c_Pa": 1}, None)), 4)
