@@ -85,8 +85,12 @@ def textured():
 def test_textured_phantom_defeats_thresholds(textured):
     ph, _, _ = textured
     assert abs(ph.image[ph.phase == 2].mean() - ph.image[ph.phase == 1].mean()) < 0.05
-    seg = segment_image(ph.image, 0.1)
-    assert iou(seg.phase == 2, ph.phase == 2) < 0.7
+    with pytest.raises(InputError) as info:
+        segment_image(ph.image, 0.1)
+    assert "one peak" in str(info.value) and "--method trained" in str(info.value)
+    given = dict(default_parameters(), thresholds=[0.3, float(np.median(ph.image[ph.phase == 1]))])
+    seg = segment_image(ph.image, 0.1, given)
+    assert iou(seg.phase == 2, ph.phase == 2) < 0.7  # thresholds cannot tell texture apart
 
 
 def test_one_peak_error_names_the_other_methods():

@@ -56,7 +56,8 @@ def thresholds(values: np.ndarray, bins: int = 256, method: str = "otsu_midpoint
         its valley) and the midpoint between the darkest pixels (0.5th percentile) and the
         matrix peak: never a split of the matrix.
     require_peaks : bool
-        Raise :class:`NoAggregatePeak` when the aggregate class has no peak of its own.
+        Raise :class:`NoAggregatePeak` when the matrix and the aggregate classes do not each
+        have a peak of their own (the solid shows one peak).
 
     Returns
     -------
@@ -99,7 +100,7 @@ def thresholds(values: np.ndarray, bins: int = 256, method: str = "otsu_midpoint
             t1 = min(float(centres[_foot(smooth, m1)]), 0.5 * (darkest + float(centres[m1])))
         else:
             t1 = float(edges[0])
-    if require_peaks and m2 is None:
+    if require_peaks and (m1 is None or m2 is None):
         raise NoAggregatePeak("the histogram has no aggregate peak brighter than the matrix")
     if method == "otsu_midpoint" and m1 is not None:
         if m0 is not None:
