@@ -1,6 +1,6 @@
 # ctdem default configuration: the sample slice, quick enough for a laptop.
 # Every key and its bounds: workflow/schemas/config.schema.yaml. Missing keys take defaults.
-sample: data/sample/sample.yaml
+samples: config/samples.tsv       # one row per CT slice: the bundled sample (results/mortar/)
 results_dir: results
 
 # Stage 1 (ctdem.segment): defaults suit the sample; all keys in the schema.

@@ -1,7 +1,7 @@
 # ctdem at the scale of the reference paper (Suchorzewski et al. 2018, shared/paper/DIGEST.md).
 # Organised by stage section; each stage's engineer keeps its own section. Keys and bounds:
 # workflow/schemas/config.schema.yaml.
-sample: data/sample/sample.yaml
+samples: config/samples.tsv
 results_dir: results
 
 # --- pack (stage 2) -------------------------------------------------------------------------

@@ -3,7 +3,7 @@
 # repository root (the root Snakefile, this file as its config/config.yaml, paths relative
 # to .test, results and logs under .test/):
 # the sample slice, two small discs, defaults everywhere else.
-sample: ../data/sample/sample.yaml   # relative to .test, the working directory
+samples: config/samples.tsv      # relative to .test, the working directory: the sample slice
 results_dir: results
 specimen:
   diameters_mm: [20, 30]

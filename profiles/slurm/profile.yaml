@@ -10,12 +10,13 @@ jobs: 100
 # default-resources:
 #   slurm_account: YOUR_ACCOUNT
 #   slurm_partition: YOUR_PARTITION
-# Short jobs go to the scheduler in batches: up to 20 cut and 40 analyze jobs in one Slurm
-# job each; `cores` caps a batch at 4 jobs at a time on its node (Snakemake runs the rest
+# Short jobs go to the scheduler in batches: up to 20 cut and 40 analyze jobs (of the plain
+# run or of a sweep's points) in one Slurm job each; `cores` caps a batch at 4 jobs at a time on its node (Snakemake runs the rest
 # after them and adds their runtimes to the batch's).
 groups:
   cut: cut_batch
   analyze: analyze_batch
+  analyze_point: analyze_batch
 group-components:
   cut_batch: 20
   analyze_batch: 40

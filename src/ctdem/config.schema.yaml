@@ -8,13 +8,76 @@ type: object
 additionalProperties: false
 properties:
   sample:
-    description: Path of the sample description YAML (image, pixel size, source, licence).
+    description: >
+      Path of the sample description YAML (image, pixel size, source, licence) that `ctdem
+      report --config` shows on its inputs page; the workflow reads the samples sheet
+      (samples) instead.
     type: string
     default: data/sample/sample.yaml
+  samples:
+    description: >
+      The samples sheet the workflow runs on, relative to its working directory: a TSV with
+      one row per CT slice or slice of a stack (sample, image, pixel_size_mm, source,
+      licence; optional slice, series, pixel_size_is_assumption, note; columns in
+      workflow/schemas/samples.schema.yaml and below). Every sample gets its own
+      results/<sample>/ and report; results/size_effect.csv pools the samples of a series.
+    type: string
+    default: config/samples.tsv
   results_dir:
     description: Folder the workflow writes its results under.
     type: string
     default: results
+
+  sweep:
+    description: >
+      A sweep, diameters x replicates x presets x material sets (ctdem.sweep): each specimen
+      of each sample is cut once and simulated at every point, a combination of a preset and
+      a material set, under results/<sample>/<point>/<specimen>/ with the point named by its
+      values (preset~fast_material~weak, Snakemake's Paramspace), so sweeps never overwrite
+      each other and a rerun skips what is done. Neither presets nor material_sets - no
+      points: the configured dem and material, under results/<sample>/<specimen>/.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      diameters_mm:
+        description: Disc diameters of the sweep; null - specimen.diameters_mm.
+        type: [array, "null"]
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: null
+      replicates:
+        description: Replicates per diameter (one integer, or one per diameter), as specimen.replicates; null - specimen.replicates.
+        type: [integer, array, "null"]
+        minimum: 1
+        items: {type: integer, minimum: 1}
+        default: null
+      presets:
+        description: >
+          The numerical presets swept (dem.preset; none - the configured dem keys); null -
+          not swept.
+        type: [array, "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [none, fast, balanced, accurate]}
+        default: null
+      material_sets:
+        description: >
+          The material sets swept, by name (letters, digits, _ . -): each a mapping of
+          material keys over the configured material ({} - the material as configured),
+          e.g. {paper: {}, weak-itz: {itz_T_MPa: 10}}; null - not swept.
+        type: [object, "null"]
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+        additionalProperties: {type: object}
+        default: null
+      max_simulations:
+        description: >
+          Largest number of simulations, samples x specimens x points; a larger sweep is
+          refused before anything runs (a typo in a list must not flood a cluster).
+        type: integer
+        minimum: 1
+        default: 1000
 
   segment:
     description: Stage 1, CT slice to phase map (ctdem.segment).

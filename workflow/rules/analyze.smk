@@ -1,4 +1,5 @@
-# Stage 5: metrics of every simulated specimen (ctdem.analysis), one job per specimen.
+# Stage 5: metrics of every simulated specimen (ctdem.analysis), one job per specimen, of the
+# configured run (rule analyze) or of a sweep's point (rule analyze_point).
 
 
 rule analyze:
@@ -8,11 +9,9 @@ rule analyze:
         metrics=f"{RESULTS}/{{name}}/metrics.json",
         row=f"{RESULTS}/{{name}}/metrics.csv",
     log:
-        f"logs/analyze/{SAMPLE['name']}_{{name}}.log",
+        "logs/analyze/{sample}_{name}.log",
     params:
         config={"analysis": config["analysis"]},
-    wildcard_constraints:
-        name=NAME_PATTERN,
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["analyze"].mem_mb,
@@ -23,4 +22,16 @@ rule analyze:
         "../scripts/analyze.py"
 
 
-FINAL_TARGETS["analyze"] = [f"{RESULTS}/{name}/metrics.json" for name in SPECIMENS]
+use rule analyze as analyze_point with:
+    input:
+        sim=f"{RESULTS}/{{point}}/{{name}}/sim.h5",
+    output:
+        metrics=f"{RESULTS}/{{point}}/{{name}}/metrics.json",
+        row=f"{RESULTS}/{{point}}/{{name}}/metrics.csv",
+    log:
+        "logs/analyze/{sample}_{point}_{name}.log",
+
+
+FINAL_TARGETS["analyze"] = [
+    f"{folder}/{name}/metrics.json" for _, _, folder in run_dirs() for name in SPECIMENS
+]

@@ -1,5 +1,5 @@
 # VTK files for ParaView of every simulated specimen (ctdem export), one job per specimen.
-# Not in the default target: `snakemake -j2 export_all` (or one RESULTS/<name>/vtk).
+# Not in the default target: `snakemake -j2 export_all` (or one results/<sample>/<name>/vtk).
 
 
 rule export:
@@ -8,11 +8,9 @@ rule export:
     output:
         vtk=directory(f"{RESULTS}/{{name}}/vtk"),
     log:
-        f"logs/export/{SAMPLE['name']}_{{name}}.log",
+        "logs/export/{sample}_{name}.log",
     params:
         config={"analysis": config["analysis"]},
-    wildcard_constraints:
-        name=NAME_PATTERN,
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["export"].mem_mb,
@@ -23,6 +21,15 @@ rule export:
         "../scripts/export.py"
 
 
+use rule export as export_point with:
+    input:
+        sim=f"{RESULTS}/{{point}}/{{name}}/sim.h5",
+    output:
+        vtk=directory(f"{RESULTS}/{{point}}/{{name}}/vtk"),
+    log:
+        "logs/export/{sample}_{point}_{name}.log",
+
+
 rule export_all:
     input:
-        expand(f"{RESULTS}/{{name}}/vtk", name=SPECIMENS),
+        [f"{folder}/{name}/vtk" for _, _, folder in run_dirs() for name in SPECIMENS],

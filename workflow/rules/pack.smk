@@ -10,7 +10,7 @@ rule pack:
         grading=f"{RESULTS}/pack/grading.png",
         report=f"{RESULTS}/pack/pack_report.json",
     log:
-        f"logs/pack/{SAMPLE['name']}.log",
+        "logs/pack/{sample}.log",
     params:
         config={"pack": config["pack"]},
     threads: 1
@@ -34,11 +34,9 @@ rule pack_seed:
         grading=f"{RESULTS}/pack/s{{seed}}/grading.png",
         report=f"{RESULTS}/pack/s{{seed}}/pack_report.json",
     log:
-        f"logs/pack/{SAMPLE['name']}_s{{seed}}.log",
+        "logs/pack/{sample}_s{seed}.log",
     params:
         config=lambda wildcards: {"pack": dict(config["pack"], seed=int(wildcards.seed))},
-    wildcard_constraints:
-        seed=r"\d+",
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["pack"].mem_mb,

@@ -1,13 +1,15 @@
-# Stage 6: the size-effect report over every specimen, all replicates (ctdem.report).
+# Stage 6: the size-effect report of each sample over all its specimens (ctdem.report), of
+# the configured run (rule report: results/<sample>/report.pdf) or of each point of a sweep
+# (rule report_point: results/<sample>/<point>/report.pdf); and one table across them all,
+# the replicates of every sample of a series pooled (rule size_effect: results/size_effect.csv
+# and results/replicates.csv, which says the sample and the slice of every replicate).
 from ctdem.formats.speed_accuracy import pareto_figures
-
-REPORT_DIR = config["results_dir"]
 
 
 rule report:
     input:
-        metrics=expand(f"{RESULTS}/{{name}}/metrics.json", name=SPECIMENS),
-        sims=expand(f"{RESULTS}/{{name}}/sim.h5", name=SPECIMENS),
+        metrics=lambda wildcards: run_files(wildcards, "metrics.json"),
+        sims=lambda wildcards: run_files(wildcards, "sim.h5"),
         overlay=f"{RESULTS}/segment/overlay.png",
         assembly=f"{RESULTS}/pack/assembly.png",
         grading=f"{RESULTS}/pack/grading.png",
@@ -17,27 +19,32 @@ rule report:
         speed_figures=pareto_figures(config["report"]["speed_accuracy_csv"]),
     output:
         pdf=report(
-            f"{REPORT_DIR}/report.pdf",
+            f"{RESULTS}/report.pdf",
             caption="../report/report_pdf.rst",
             category="Report",
+            subcategory="{sample}",
         ),
         tables=report(
-            directory(f"{REPORT_DIR}/tables"),
+            directory(f"{RESULTS}/tables"),
             patterns=["{name}.csv"],
             caption="../report/tables.rst",
             category="Tables",
+            subcategory="{sample}",
         ),
         figures=report(
-            directory(f"{REPORT_DIR}/figures"),
+            directory(f"{RESULTS}/figures"),
             patterns=["{name}.png"],
             caption="../report/figures.rst",
             category="Figures",
+            subcategory="{sample}",
         ),
     log:
-        f"logs/report/{SAMPLE['name']}.log",
+        "logs/report/{sample}.log",
     params:
-        config=config,
-        sample=SAMPLE,
+        config=lambda wildcards: {
+            key: value for key, value in run_config(wildcards).items() if key != "sweep"
+        },
+        sample=sample_of,
     threads: 1
     resources:
         mem_mb=lambda wildcards, input: ctdem.costs.report_mem_mb(len(input.metrics)),
@@ -50,5 +57,65 @@ rule report:
         "../scripts/report.py"
 
 
-# tables/ and figures/ are made with it.
-FINAL_TARGETS["report"] = [f"{REPORT_DIR}/report.pdf"]
+use rule report as report_point with:
+    output:
+        pdf=report(
+            f"{RESULTS}/{{point}}/report.pdf",
+            caption="../report/report_pdf.rst",
+            category="Report",
+            subcategory="{sample} {point}",
+        ),
+        tables=report(
+            directory(f"{RESULTS}/{{point}}/tables"),
+            patterns=["{name}.csv"],
+            caption="../report/tables.rst",
+            category="Tables",
+            subcategory="{sample} {point}",
+        ),
+        figures=report(
+            directory(f"{RESULTS}/{{point}}/figures"),
+            patterns=["{name}.png"],
+            caption="../report/figures.rst",
+            category="Figures",
+            subcategory="{sample} {point}",
+        ),
+    log:
+        "logs/report/{sample}_{point}.log",
+
+
+rule size_effect:
+    input:
+        metrics=[
+            f"{folder}/{name}/metrics.json" for _, _, folder in run_dirs() for name in SPECIMENS
+        ],
+    output:
+        table=f"{RESULTS_DIR}/size_effect.csv",
+        replicates=f"{RESULTS_DIR}/replicates.csv",
+    log:
+        "logs/report/size_effect.log",
+    params:
+        origins=[
+            {
+                "series": SAMPLES[sample]["series"],
+                "sample": sample,
+                "slice": SAMPLES[sample]["slice"],
+                **POINT_VALUES.get(point, {}),
+            }
+            for sample, point, _ in run_dirs()
+            for _ in SPECIMENS
+        ],
+        config={"report": config["report"]},
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["size_effect"].mem_mb,
+        runtime=stage_runtime_min("size_effect"),
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/size_effect.py"
+
+
+# tables/ and figures/ are made with each report.
+FINAL_TARGETS["report"] = [f"{folder}/report.pdf" for _, _, folder in run_dirs()] + [
+    f"{RESULTS_DIR}/size_effect.csv"
+]

@@ -1,4 +1,5 @@
-# Stage 1: the sample's CT slice -> phase map (phases.h5) and its overlay and tables; with
+# Stage 1: each sample's CT slice (a row of the samples sheet: image, pixel size, slice of a
+# stack) -> phase map (phases.h5) and its overlay and tables; with
 # segment.labels, .strokes or .model, those files are inputs too, and a model trained from
 # strokes is an output (segment/model.joblib).
 SEGMENT = config["segment"]
@@ -7,7 +8,7 @@ SEGMENT_TRAINS = SEGMENT.get("method") == "trained" and not SEGMENT.get("model")
 
 rule segment:
     input:
-        image=SAMPLE["image"],
+        image=lambda wildcards: sample_of(wildcards)["image"],
         **{key: SEGMENT[key] for key in ("labels", "model") if SEGMENT.get(key)},
         **({"strokes": SEGMENT["strokes"]} if SEGMENT_TRAINS and SEGMENT.get("strokes") else {}),
     output:
@@ -17,12 +18,12 @@ rule segment:
         aggregates=f"{RESULTS}/segment/aggregates.csv",
         **({"model": f"{RESULTS}/segment/model.joblib"} if SEGMENT_TRAINS else {}),
     log:
-        f"logs/segment/{SAMPLE['name']}.log",
+        "logs/segment/{sample}.log",
     params:
         config={"segment": config["segment"]},
-        pixel_size_mm=SAMPLE["pixel_size_mm"],
-        pixel_size_is_assumption=bool(SAMPLE.get("pixel_size_is_assumption", False)),
-        slice=SAMPLE["slice"],
+        pixel_size_mm=lambda wildcards: sample_of(wildcards)["pixel_size_mm"],
+        pixel_size_is_assumption=lambda wildcards: sample_of(wildcards)["pixel_size_is_assumption"],
+        slice=lambda wildcards: sample_of(wildcards)["slice"],
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["segment"].mem_mb,

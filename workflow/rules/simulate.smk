@@ -1,9 +1,11 @@
-# Stage 4: the DEM Brazilian test of every specimen (ctdem.dem), one job per specimen.
+# Stage 4: the DEM Brazilian test of every specimen (ctdem.dem), one job per specimen: with
+# the configured dem and material (rule simulate), or at each point of a sweep, a preset and
+# a material set, under results/<sample>/<point>/ (rule simulate_point).
 # Threads, memory and runtime from the cost model (ctdem.costs), known from the specimen's
-# name before it is cut. A job killed at its time limit (or by anything else) leaves the
-# checkpoint <name>/sim.ckpt.h5 beside its output, not an output itself, so Snakemake keeps
-# it; the rerun (or the profile's retry, with twice the runtime) resumes from it
-# (workflow/scripts/simulate.py passes resume=True).
+# name and the run's configuration before it is cut. A job killed at its time limit (or by
+# anything else) leaves the checkpoint <name>/sim.ckpt.h5 beside its output, not an output
+# itself, so Snakemake keeps it; the rerun (or the profile's retry, with twice the runtime)
+# resumes from it (workflow/scripts/simulate.py passes resume=True).
 
 
 rule simulate:
@@ -12,20 +14,27 @@ rule simulate:
     output:
         sim=f"{RESULTS}/{{name}}/sim.h5",
     log:
-        f"logs/simulate/{SAMPLE['name']}_{{name}}.log",
+        "logs/simulate/{sample}_{name}.log",
     benchmark:
-        f"logs/simulate/{SAMPLE['name']}_{{name}}.benchmark.tsv"
+        "logs/simulate/{sample}_{name}.benchmark.tsv"
     params:
-        config={"material": config["material"], "dem": config["dem"]},
-    wildcard_constraints:
-        name=NAME_PATTERN,
-    threads: lambda wildcards: ctdem.costs.simulate_threads(diameter_mm(wildcards), config)
+        config=lambda wildcards: {
+            key: run_config(wildcards)[key] for key in ("material", "dem")
+        },
+    threads: simulate_threads
     resources:
-        mem_mb=lambda wildcards: ctdem.costs.simulate_mem_mb(diameter_mm(wildcards), config),
-        runtime=lambda wildcards, attempt: ctdem.costs.simulate_runtime_min(
-            diameter_mm(wildcards), config, attempt
-        ),
+        mem_mb=simulate_mem_mb,
+        runtime=simulate_runtime_min,
     conda:
         "../envs/ctdem.yaml"
     script:
         "../scripts/simulate.py"
+
+
+use rule simulate as simulate_point with:
+    output:
+        sim=f"{RESULTS}/{{point}}/{{name}}/sim.h5",
+    log:
+        "logs/simulate/{sample}_{point}_{name}.log",
+    benchmark:
+        "logs/simulate/{sample}_{point}_{name}.benchmark.tsv"

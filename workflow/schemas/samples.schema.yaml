@@ -1,0 +1,1 @@
+../../src/ctdem/samples.schema.yaml

@@ -1,0 +1,15 @@
+"""Snakemake script of rule size_effect: the size-effect table across samples, the replicates
+of every sample of a series pooled (ctdem.report.combined)."""
+
+import logging
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
+                    format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+
+from ctdem.config import validate_config  # noqa: E402
+from ctdem.report.combined import write_combined  # noqa: E402
+
+entries = [{"metrics": path, **origin}  # noqa: F821
+           for path, origin in zip(snakemake.input.metrics, snakemake.params.origins)]  # noqa: F821
+write_combined(entries, snakemake.output.table, snakemake.output.replicates,  # noqa: F821
+               validate_config(snakemake.params.config))  # noqa: F821
