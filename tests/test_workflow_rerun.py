@@ -25,7 +25,7 @@ import yaml
 from h5_helpers import datasets
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = {"sample": "data/sample/sample.yaml", "specimen": {"diameters_mm": [20], "replicates": 1},
+TINY = {"samples": "config/samples.tsv", "specimen": {"diameters_mm": [20], "replicates": 1},
         "dem": {"checkpoint_every_s": 1.0}}
 #: metrics that are wall-clock times or paths, not results
 VOLATILE = {"wall_s", "sim_file", "sim_sha256"}
@@ -91,7 +91,7 @@ def test_kill_9_at_any_point_then_rerun_gives_the_clean_bits(tmp_path):
     clean = tmp_path / "clean"
     _finish(_command(clean, configfile))
     reference = _results(clean)
-    assert (clean / "report.pdf").is_file()
+    assert (clean / "mortar" / "report.pdf").is_file()
 
     sample = lambda results: results / "mortar"  # noqa: E731
     points = {
@@ -107,7 +107,7 @@ def test_kill_9_at_any_point_then_rerun_gives_the_clean_bits(tmp_path):
         assert killed, f"the workflow ended before the kill point {name!r}"
         _finish(_command(results, configfile))
         _same(_results(results), reference)
-        assert (results / "report.pdf").is_file()
+        assert (results / "mortar" / "report.pdf").is_file()
 
 
 @pytest.mark.slow

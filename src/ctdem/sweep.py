@@ -113,7 +113,7 @@ def check_sweep(config, samples, source="config") -> list[dict]:
     total = samples * len(names) * max(1, len(combos))
     limit = config["sweep"]["max_simulations"]
     if total > limit:
-        factors = [f"{samples} samples", f"{len(names)} specimens"]
+        factors = [f"{samples} sample{'' if samples == 1 else 's'}", f"{len(names)} specimens"]
         factors += [f"{len(config['sweep'][key])} {key.replace('_', ' ')}"
                     for key in COLUMNS if config["sweep"][key] is not None]
         raise InputError(source, "sweep.max_simulations",
