@@ -10,6 +10,7 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -47,8 +48,15 @@ def test_tiny_workflow_runs_every_stage_to_the_report(tmp_path):
     assert metrics["D_mm"] == pytest.approx(20.0)
     assert metrics["particles"] > 100
     assert metrics["sigma_max_MPa"] > 0.0
-    pdf = results / "report.pdf"
+    # one report per sample, and the size-effect table across the samples
+    pdf = sample / "report.pdf"
     assert pdf.stat().st_size > 10_000
+    assert (sample / "tables/size_effect_statistics.csv").is_file()
+    replicates = pd.read_csv(results / "replicates.csv")
+    assert sorted(replicates["specimen"]) == ["D20_a000_s0", "D20_a090_s1", "D30"]
+    assert set(replicates["sample"]) == {"mortar"} and replicates["slice"].isna().all()
+    pooled = pd.read_csv(results / "size_effect.csv")
+    assert pooled["D_mm"].tolist() == [20, 30] and pooled["replicates"].tolist() == [2, 1]
     pdfium = pytest.importorskip("pypdfium2")
     assert len(pdfium.PdfDocument(str(pdf))) >= 5
 
@@ -104,58 +112,192 @@ def test_a_trained_segmentation_has_its_strokes_as_input_and_its_model_as_output
     assert "segment/model.joblib" in job.split("output:")[1]
 
 
-#: A sweep of 10 diameters x 20 loading axes (9 degrees apart): 200 specimens, each cut,
-#: simulated and analysed, 604 jobs with segment, pack, report and all.
-SWEEP = {"sample": "data/sample/sample.yaml",
-         "specimen": {"diameters_mm": [20, 25, 30, 35, 40, 45, 50, 55, 60, 70], "replicates": 20}}
+#: A sweep block of 5 diameters x 10 replicates (loading axes 18 degrees apart) x 2 presets x
+#: 2 material sets: 50 specimens, each cut once, 200 simulations and analyses, 458 jobs with
+#: segment, pack, the 4 reports (one per point), the table across samples and all.
+SWEEP = {"samples": "config/samples.tsv",
+         "sweep": {"diameters_mm": [20, 30, 45, 60, 70], "replicates": 10,
+                   "presets": ["fast", "accurate"],
+                   "material_sets": {"paper": {}, "stiff-itz": {"itz_E_GPa": 30.0}}}}
 
 
 def _job_blocks(stdout, rule):
-    """``{name: (threads, {resource: value})}`` of every job of ``rule`` a dry run printed."""
+    """``{(point, name): (threads, {resource: value}, output)}`` of every job of ``rule``
+    a dry run printed."""
     jobs = {}
     for block in stdout.split(f"rule {rule}:")[1:]:
         block = block.split("Shell command")[0]
-        name = re.search(r"wildcards: name=(\S+)", block)[1]
+        point = re.search(r"point=([^,\s]+)", block)
+        name = re.search(r"name=(\S+)", block)[1]
         threads = re.search(r"threads: (\d+)", block)
         resources = dict(item.split("=", 1) for item in
                          re.search(r"resources: (.*)", block)[1].split(", "))
-        jobs[name] = (int(threads[1]) if threads else 1, resources)
+        output = re.search(r"output: (.*)", block)[1]
+        jobs[(point[1] if point else None, name)] = (int(threads[1]) if threads else 1,
+                                                      resources, output)
     return jobs
 
 
-def test_a_slurm_dry_run_of_a_200_specimen_sweep_asks_the_cost_models_resources(tmp_path):
-    import ctdem.costs
-    from ctdem.config import validate_config
-    from ctdem.specimen.replicates import find_replicate
-
-    sweep = tmp_path / "sweep.yaml"
-    sweep.write_text(yaml.safe_dump(SWEEP))
+def _slurm_dry_run(tmp_path, configuration):
+    """A dry run with the slurm profile: its stdout, in under a minute."""
+    configfile = tmp_path / "sweep.yaml"
+    configfile.write_text(yaml.safe_dump(configuration))
     # without snakemake-executor-plugin-slurm (not a dependency) the profile's `executor:
     # slurm` is not a choice; a dry run submits nothing, so the dryrun executor stands in
     executor = ([] if importlib.util.find_spec("snakemake_executor_plugin_slurm")
                 else ["--executor", "dryrun"])
     started = time.monotonic()
     done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--profile",
-                           "profiles/slurm", *executor, "--configfile", str(sweep), "--config",
-                           f"results_dir={tmp_path / 'results'}"],
+                           "profiles/slurm", *executor, "--configfile", str(configfile),
+                           "--config", f"results_dir={tmp_path / 'results'}"],
                           capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     assert time.monotonic() - started < 60
-    counts = {row[0]: int(row[1]) for row in map(str.split, done.stdout.splitlines())
+    return done.stdout
+
+
+def test_a_slurm_dry_run_of_a_200_simulation_sweep_asks_the_cost_models_resources(tmp_path):
+    import ctdem.costs
+    from ctdem.config import validate_config
+    from ctdem.sweep import check_sweep, points
+
+    stdout = _slurm_dry_run(tmp_path, SWEEP)
+    counts = {row[0]: int(row[1]) for row in map(str.split, stdout.splitlines())
               if len(row) == 2 and row[1].isdigit()}
-    assert counts["total"] == 604 and counts["simulate"] == counts["cut"] == 200
+    assert counts["total"] == 458 and counts["cut"] == 50
+    assert counts["simulate_point"] == counts["analyze_point"] == 200
+    assert counts["report_point"] == 4 and counts["size_effect"] == 1
+    assert "simulate" not in counts  # no run outside the sweep's points
     # the profile batches cut jobs 20 and analyze jobs 40 to a Slurm job
-    assert done.stdout.count("Group job cut_batch") == 10
-    assert done.stdout.count("Group job analyze_batch") == 5
+    assert stdout.count("Group job cut_batch") == 3
+    assert stdout.count("Group job analyze_batch") == 5
     config = validate_config({**SWEEP, "results_dir": str(tmp_path / "results")})
-    jobs = _job_blocks(done.stdout, "simulate")
-    assert len(jobs) == 200
-    for name, (threads, resources) in jobs.items():
-        d = find_replicate(config, name).diameter_mm
-        assert threads == ctdem.costs.simulate_threads(d, config), name
-        assert int(resources["mem_mb"]) == ctdem.costs.simulate_mem_mb(d, config), name
-        assert int(resources["runtime"]) == ctdem.costs.simulate_runtime_min(d, config), name
-    assert {threads for threads, _ in jobs.values()} == {1, 2}  # D = 70 mm runs in parallel
+    folders = ["_".join(f"{key}~{value}" for key, value in point.items())
+               for point in points(config)]
+    point_configs = dict(zip(folders, check_sweep(config, 1)))
+    assert folders == ["preset~fast_material~paper", "preset~fast_material~stiff-itz",
+                       "preset~accurate_material~paper", "preset~accurate_material~stiff-itz"]
+    jobs = _job_blocks(stdout, "simulate_point")
+    assert len(jobs) == 200 and {point for point, _ in jobs} == set(folders)
+    for (point, name), (threads, resources, output) in jobs.items():
+        d = float(re.match(r"D(\d+)", name)[1])
+        assert output == f"{tmp_path}/results/mortar/{point}/{name}/sim.h5"
+        assert threads == ctdem.costs.simulate_threads(d, point_configs[point]), name
+        assert int(resources["mem_mb"]) == ctdem.costs.simulate_mem_mb(d, point_configs[point])
+        assert int(resources["runtime"]) == ctdem.costs.simulate_runtime_min(
+            d, point_configs[point]), (point, name)
+    assert {threads for threads, _, _ in jobs.values()} == {1, 2}  # D = 70 mm runs in parallel
+    runtimes = {point: int(jobs[(point, "D45_a036_s0")][1]["runtime"]) for point in folders}
+    assert runtimes["preset~fast_material~paper"] < runtimes["preset~accurate_material~paper"]
+    assert runtimes["preset~accurate_material~paper"] < \
+        runtimes["preset~accurate_material~stiff-itz"]  # stiffer ITZ, smaller time step
+
+
+def _dry_run_outputs(results, configfile):
+    """``(rule, output paths)`` of every job a dry run of ``configfile`` would run."""
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--directory", str(ROOT),
+                           "--configfile", str(configfile), "--config",
+                           f"results_dir={results}"], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    jobs = []
+    for block in done.stdout.split("\nrule ")[1:]:
+        output = re.search(r"output: (.*)", block)
+        jobs.append((block.split(":")[0], output[1].split(", ") if output else []))
+    return jobs
+
+
+def test_sweeps_never_write_each_others_files_and_a_larger_sweep_reruns_only_the_new(tmp_path):
+    results = tmp_path / "results"
+    small = {"sweep": {"diameters_mm": [20], "replicates": 2, "presets": ["fast"],
+                       "material_sets": {"paper": {}}}}
+    large = {"sweep": {"diameters_mm": [20, 30], "replicates": 2, "presets": ["fast", "none"],
+                       "material_sets": {"paper": {}}}}
+    for name, sweep in (("small.yaml", small), ("large.yaml", large)):
+        (tmp_path / name).write_text(yaml.safe_dump(sweep))
+    before = _dry_run_outputs(results, tmp_path / "small.yaml")
+    made = [Path(path) for _, paths in before for path in paths]
+    assert len(made) == len(set(made))
+    for path in made:  # the small sweep, as if it had run
+        if path.suffix:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(b"")
+        else:
+            path.mkdir(parents=True, exist_ok=True)
+    after = _dry_run_outputs(results, tmp_path / "large.yaml")
+    rerun = {path for _, paths in after for path in map(Path, paths)}
+    # the table across samples and the report of the old point (now with D30) take the new
+    # runs; every file of a specimen of the small sweep stays
+    old_point = results / "mortar" / "preset~fast_material~paper"
+    assert rerun & set(made) == {results / "size_effect.csv", results / "replicates.csv",
+                                 old_point / "report.pdf", old_point / "tables",
+                                 old_point / "figures"}
+    sims = sorted(str(path.relative_to(results)) for path in rerun if path.name == "sim.h5")
+    assert sims == sorted(f"mortar/{point}/{name}/sim.h5"
+                          for point in ("preset~fast_material~paper", "preset~none_material~paper")
+                          for name in ("D20_a000_s0", "D20_a090_s0", "D30_a000_s0", "D30_a090_s0")
+                          if (point, name[:3]) != ("preset~fast_material~paper", "D20"))
+    assert {rule for rule, _ in after if rule.startswith("cut")} == {"cut"}
+    assert sum(rule == "cut" for rule, _ in after) == 2  # D30 only: D20 is cut for both
+
+
+def test_the_slices_of_one_scan_are_samples_of_one_series_with_a_report_each(tmp_path):
+    stack = tmp_path / "scan.tif"
+    stack.write_bytes(b"")  # the dry run only checks that it exists
+    sheet = tmp_path / "samples.tsv"
+    sheet.write_text("sample\timage\tpixel_size_mm\tslice\tseries\tsource\tlicence\n"
+                     + "".join(f"scan-z{k:03d}\t{stack}\t0.1\t{k}\tscan\tlab\tCC0\n"
+                               for k in (20, 60, 100)))
+    jobs = _dry_run_outputs(tmp_path / "results", _write(tmp_path, {
+        "samples": str(sheet), "specimen": {"diameters_mm": [30], "replicates": 2}}))
+    rules = [rule for rule, _ in jobs]
+    assert (rules.count("segment"), rules.count("simulate"), rules.count("report")) == (3, 6, 3)
+    outputs = {path for _, paths in jobs for path in paths}
+    for k in (20, 60, 100):
+        assert f"{tmp_path}/results/scan-z{k:03d}/report.pdf" in outputs
+        assert f"{tmp_path}/results/scan-z{k:03d}/D30_a090_s0/sim.h5" in outputs
+    assert rules.count("size_effect") == 1
+
+
+def _write(tmp_path, configuration, name="config.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(configuration))
+    return path
+
+
+HEADER = "sample\timage\tpixel_size_mm\tsource\tlicence"
+IMAGE = ROOT / "data/sample/mortier_2d.pgm"
+
+
+@pytest.mark.parametrize("sheet, configuration, words", [
+    ([f"sample\timage\tsource\tlicence", f"a\t{IMAGE}\tlab\tCC0"], {},
+     "samples.tsv: pixel_size_mm: column missing; add it to the header row"),
+    ([HEADER, f"a\t{IMAGE}\t0.2\tlab\tCC0", f"a\t{IMAGE}\t0.2\tlab\tCC0"], {},
+     "samples.tsv: sample (line 3): 'a' already names the sample of line 2; give every row"),
+    ([HEADER, f"a\t{IMAGE}\t0.2mm\tlab\tCC0"], {},
+     "samples.tsv: pixel_size_mm (line 2): '0.2mm' is not a number; write a number"),
+    ([HEADER, "a\tno/such/scan.tif\t0.2\tlab\tCC0"], {},
+     "samples.tsv: image (line 2): no/such/scan.tif not found"),
+    ([HEADER, f"a\t{IMAGE}\t0.2\tlab\tCC0", f"b\t{IMAGE}\t0.2\tlab\tCC0"],
+     {"sweep": {"diameters_mm": [20, 30], "replicates": 10, "presets": ["fast", "balanced"],
+                "max_simulations": 79}},
+     "config.yaml + config/config.yaml: sweep.max_simulations: 2 samples x 20 specimens x 2 "
+     "presets = 80 simulations, above the limit 79; sweep fewer values, or raise"),
+])
+def test_bad_input_stops_the_workflow_before_any_job_with_one_line_and_exit_code_2(
+        tmp_path, sheet, configuration, words):
+    (tmp_path / "samples.tsv").write_text("\n".join(sheet) + "\n")
+    configfile = _write(tmp_path, {"samples": str(tmp_path / "samples.tsv"), **configuration})
+    results = tmp_path / "results"
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-j1", "--directory", str(ROOT),
+                           "--configfile", str(configfile), "--config",
+                           f"results_dir={results}"], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+    assert done.returncode == 2, done.stdout[-3000:] + done.stderr[-3000:]
+    errors = [line for line in (done.stdout + done.stderr).splitlines() if "error" in line]
+    assert len(errors) == 1 and errors[0].startswith("snakemake: error: ")
+    assert words in errors[0]
+    assert "Traceback" not in done.stderr and not results.exists()
 
 
 def test_rule_simulate_resumes_from_a_checkpoint_snakemake_does_not_delete(tmp_path, monkeypatch):
