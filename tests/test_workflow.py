@@ -241,6 +241,14 @@ def test_sweeps_never_write_each_others_files_and_a_larger_sweep_reruns_only_the
     assert sum(rule == "cut" for rule, _ in after) == 2  # D30 only: D20 is cut for both
 
 
+def test_the_bundled_sweep_runs_every_point_of_its_block(tmp_path):
+    jobs = [rule for rule, _ in _dry_run_outputs(tmp_path / "results",
+                                                  ROOT / "config/sweep.yaml")]
+    # 3 diameters x 3 replicates, cut once; x 2 presets x 2 material sets
+    assert (jobs.count("cut"), jobs.count("simulate_point"), jobs.count("report_point")) == \
+        (9, 36, 4)
+
+
 def test_the_slices_of_one_scan_are_samples_of_one_series_with_a_report_each(tmp_path):
     stack = tmp_path / "scan.tif"
     stack.write_bytes(b"")  # the dry run only checks that it exists

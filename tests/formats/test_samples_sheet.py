@@ -48,6 +48,7 @@ def test_cells_take_their_column_types_and_empty_optional_cells_their_defaults(t
     assert [s["pixel_size_is_assumption"] for s in samples.values()] == [True, False, False]
     assert samples["single"]["pixel_size_mm"] == 0.25
     assert samples["single"]["image"] == "scan.tif"  # as written, relative to the root
+    assert "note" not in samples["single"]
 
 
 def test_every_column_of_the_schema_is_described_and_the_required_ones_have_no_default():

@@ -146,7 +146,8 @@ def read_samples(path, root=".") -> dict:
     dict of str to dict
         Per sample name, in the sheet's order, its description: ``name``, ``image`` (as
         written), ``slice``, ``series`` (the sample's name when the cell is empty),
-        ``pixel_size_mm``, ``pixel_size_is_assumption``, ``source``, ``licence``, ``note``.
+        ``pixel_size_mm``, ``pixel_size_is_assumption``, ``source``, ``licence`` and, where
+        the row has one, ``note``.
 
     Raises
     ------
@@ -188,8 +189,13 @@ def read_samples(path, root=".") -> dict:
 
 
 def _description(row) -> dict:
-    """A row as the sample description the workflow and the report use."""
-    return {"name": row["sample"], "image": row["image"], "slice": row["slice"],
-            "series": row["series"] or row["sample"], "pixel_size_mm": row["pixel_size_mm"],
-            "pixel_size_is_assumption": row["pixel_size_is_assumption"],
-            "source": row["source"], "licence": row["licence"], "note": row["note"]}
+    """A row as the sample description the workflow and the report use (``note`` only when
+    the row has one)."""
+    description = {"name": row["sample"], "image": row["image"], "slice": row["slice"],
+                   "series": row["series"] or row["sample"],
+                   "pixel_size_mm": row["pixel_size_mm"],
+                   "pixel_size_is_assumption": row["pixel_size_is_assumption"],
+                   "source": row["source"], "licence": row["licence"]}
+    if row["note"] is not None:
+        description["note"] = row["note"]
+    return description
