@@ -110,6 +110,8 @@ STAGES = {
     "cut": StageCost(mem_mb=1000, runtime_min=5),
     "analyze": StageCost(mem_mb=500, runtime_min=5),
     "export": StageCost(mem_mb=1000, runtime_min=10),
+    # the table across samples of 1000 replicates (sweep.max_simulations' default; copies of
+    # a real metrics.json): 5.0 s, 241 MB resident
     "size_effect": StageCost(mem_mb=1000, runtime_min=5),
 }
 #: The report of n specimens: 10.4 s for 1, 16.3 s for 3, 63 s and 1077 MB resident for the
