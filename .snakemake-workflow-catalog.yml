@@ -3,8 +3,10 @@
 usage:
   mandatory-flags:
     desc: >
-      None: `snakemake -j2` runs the bundled sample with config/config.yaml (every key in
-      config/README.md); `--configfile config/paper.yaml` runs the paper's study.
+      None: `snakemake -j2` runs the samples of config/samples.tsv (the bundled sample)
+      with config/config.yaml (every key and the sheet's columns in config/README.md);
+      `--configfile config/sweep.yaml` runs a sweep, `--configfile config/paper.yaml` the
+      paper's study.
     flags: ""
   software-stack-deployment:
     conda: true

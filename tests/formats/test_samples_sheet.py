@@ -7,7 +7,7 @@ import yaml
 
 from ctdem.config import load_sample
 from ctdem.errors import InputError
-from ctdem.formats.samples_sheet import load_sheet_schema, read_samples
+from ctdem.formats.samples_sheet import check_per_image_keys, load_sheet_schema, read_samples
 
 ROOT = Path(__file__).resolve().parents[2]
 HEADER = "sample\timage\tpixel_size_mm\tsource\tlicence"
@@ -95,3 +95,15 @@ def test_a_missing_sheet_says_which_config_key_names_it(tmp_path):
 def test_the_schema_file_is_yaml_beside_the_config_schema():
     linked = ROOT / "workflow/schemas/samples.schema.yaml"
     assert yaml.safe_load(linked.read_text()) == load_sheet_schema()
+
+
+def test_a_label_image_or_strokes_serve_one_sample_only_a_trained_model_serves_many(tmp_path):
+    path = _sheet(tmp_path, HEADER, "a\tscan.tif\t0.1\tlab\tCC0", "b\tscan.tif\t0.1\tlab\tCC0")
+    samples = read_samples(path, root=tmp_path)
+    check_per_image_keys(samples, {"labels": None, "strokes": None, "model": "m.joblib"})
+    check_per_image_keys({"a": samples["a"]}, {"labels": "labels.tif"})
+    for key in ("labels", "strokes"):
+        with pytest.raises(InputError) as caught:
+            check_per_image_keys(samples, {key: "drawn.png"}, source="c.yaml")
+        assert (caught.value.path, caught.value.field) == ("c.yaml", f"segment.{key}")
+        assert "segment.model" in caught.value.fix

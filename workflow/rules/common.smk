@@ -11,7 +11,7 @@ import ctdem.config
 import ctdem.costs
 import ctdem.sweep
 from ctdem.errors import InputError
-from ctdem.formats.samples_sheet import read_samples
+from ctdem.formats.samples_sheet import check_per_image_keys, read_samples
 from ctdem.specimen.replicates import NAME_PATTERN, find_replicate, specimen_names
 
 CONFIG_SOURCE = " + ".join(str(path) for path in workflow.configfiles) or "config"
@@ -32,6 +32,7 @@ def checked(load):
 config.update(checked(lambda: ctdem.config.validate_config(config, source=CONFIG_SOURCE)))
 # every row of the samples sheet: results/<sample>/..., each with its own report
 SAMPLES = checked(lambda: read_samples(config["samples"]))
+checked(lambda: check_per_image_keys(SAMPLES, config["segment"], CONFIG_SOURCE))
 # the specimens (sweep.diameters_mm x .replicates, else specimen's), cut once per sample
 SPECIMEN_CONFIG = ctdem.sweep.specimen_config(config)
 SPECIMENS = checked(lambda: specimen_names(SPECIMEN_CONFIG))

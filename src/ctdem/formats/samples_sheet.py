@@ -26,7 +26,11 @@ import yaml
 
 from ctdem.errors import InputError
 
-__all__ = ["load_sheet_schema", "read_samples"]
+__all__ = ["PER_IMAGE_KEYS", "load_sheet_schema", "read_samples", "check_per_image_keys"]
+
+#: ``segment`` keys that name a file drawn on one image (a label image, strokes): they cannot
+#: serve several samples; a trained model (``segment.model``) can.
+PER_IMAGE_KEYS = ("labels", "strokes")
 
 #: Cell texts of a boolean column.
 _BOOLEAN = {"true": True, "yes": True, "false": False, "no": False}
@@ -199,3 +203,30 @@ def _description(row) -> dict:
     if row["note"] is not None:
         description["note"] = row["note"]
     return description
+
+
+def check_per_image_keys(samples, segment_cfg, source="config"):
+    """Refuse a label image or strokes (:data:`PER_IMAGE_KEYS`) given for several samples.
+
+    Parameters
+    ----------
+    samples : dict
+        :func:`read_samples`.
+    segment_cfg : dict
+        The validated ``segment`` section.
+    source : str
+        Where the configuration came from, for the error message.
+
+    Raises
+    ------
+    InputError
+        When ``segment.labels`` or ``segment.strokes`` is set and the sheet has more than
+        one sample: each is drawn on one image.
+    """
+    for key in PER_IMAGE_KEYS:
+        if segment_cfg.get(key) and len(samples) > 1:
+            raise InputError(source, f"segment.{key}",
+                             f"one file drawn on one image for the {len(samples)} samples "
+                             f"{', '.join(samples)}",
+                             "run it with a samples sheet of that one image, then segment the "
+                             "others with the model it trained (segment.model)")
