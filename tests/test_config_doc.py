@@ -38,3 +38,13 @@ def test_a_constructed_schema_renders_type_default_bounds_and_nesting():
     assert "| `n` | integer | `3` | >= 1; <= 9 | a \\| b |" in text
     assert "| `s` | section | | | see `s` below |" in text
     assert "## `s`\n\nsub\n" in text and "| `k` | one of `x`, `y` | `\"x\"` |" in text
+
+
+def test_every_column_of_the_samples_sheet_has_a_row():
+    from ctdem.formats.samples_sheet import load_sheet_schema
+
+    sheet = load_sheet_schema()
+    block = markdown().split("## Samples sheet (`samples`)\n", 1)[1]
+    for name in sheet["properties"]:
+        row = next(line for line in block.splitlines() if line.startswith(f"| `{name}` |"))
+        assert ("| required |" in row) == (name in sheet["required"]), name

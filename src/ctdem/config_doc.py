@@ -1,8 +1,9 @@
 """config/README.md, every configuration key described, generated from the schema.
 
 The schema (``config.schema.yaml``) is the one place a key's type, default, bounds and meaning
-are written; this module renders it as Markdown so the description a user reads cannot drift
-from what the workflow accepts (``tests/test_config_doc.py`` compares the file with it).
+are written, and ``samples.schema.yaml`` the one place of the samples sheet's columns; this
+module renders both as Markdown so the description a user reads cannot drift from what the
+workflow accepts (``tests/test_config_doc.py`` compares the file with it).
 
     python -m ctdem.config_doc > config/README.md
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 import json
 
 from ctdem.config import load_schema
+from ctdem.formats.samples_sheet import load_sheet_schema
 
 __all__ = ["markdown"]
 
@@ -66,9 +68,22 @@ def _section(lines, path, spec):
         _section(lines, key, sub)
 
 
-def markdown(schema=None) -> str:
-    """config/README.md from the configuration ``schema`` (default: ctdem's own)."""
+def _sheet_section(lines, sheet):
+    """The table of the samples sheet's columns (``sheet``: its schema)."""
+    lines += ["## Samples sheet (`samples`)", "", _cell(sheet.get("description", "")), "",
+              "| column | type | default | bounds | meaning |", "|---|---|---|---|---|"]
+    for name, spec in sheet["properties"].items():
+        default = "required" if name in sheet.get("required", ()) else _default(spec)
+        lines.append(f"| `{name}` | {_cell(_type(spec))} | {_cell(default)} | "
+                     f"{_cell(_bounds(spec))} | {_cell(spec.get('description', ''))} |")
+    lines.append("")
+
+
+def markdown(schema=None, sheet=None) -> str:
+    """config/README.md from the configuration ``schema`` and the samples ``sheet`` schema
+    (default: ctdem's own)."""
     schema = load_schema() if schema is None else schema
+    sheet = load_sheet_schema() if sheet is None else sheet
     lines = ["# Configuration keys", "",
              "Generated from `src/ctdem/config.schema.yaml` (linked as "
              "`workflow/schemas/config.schema.yaml`) by `python -m ctdem.config_doc > "
@@ -77,6 +92,7 @@ def markdown(schema=None) -> str:
              "`config/config.yaml` is the default run, `config/paper.yaml` the paper's study; a "
              "key left out takes its default, an unknown key is refused.", ""]
     _section(lines, "", schema)
+    _sheet_section(lines, sheet)
     return "\n".join(lines).rstrip() + "\n"
 
 
