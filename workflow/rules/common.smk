@@ -4,7 +4,6 @@
 import re
 import sys
 
-import pandas as pd
 from snakemake.utils import Paramspace
 
 import ctdem.config
@@ -39,8 +38,13 @@ SPECIMENS = checked(lambda: specimen_names(SPECIMEN_CONFIG))
 # the sweep's points (presets x material sets), each simulated under results/<sample>/<point>/
 # named by its values (Paramspace); none without a sweep: results/<sample>/<specimen>/
 POINT_CONFIGS = checked(lambda: ctdem.sweep.check_sweep(config, len(SAMPLES), CONFIG_SOURCE))
-POINTS = (Paramspace(pd.DataFrame(ctdem.sweep.points(config)), filename_params="*",
-                     single_wildcard="point") if POINT_CONFIGS else None)
+if POINT_CONFIGS:
+    import pandas as pd  # only for a sweep: the default run's DAG is built without it
+
+    POINTS = Paramspace(pd.DataFrame(ctdem.sweep.points(config)), filename_params="*",
+                        single_wildcard="point")
+else:
+    POINTS = None
 POINT_NAMES = list(POINTS.instance_patterns) if POINTS else []
 POINT_CONFIG = dict(zip(POINT_NAMES, POINT_CONFIGS))
 POINT_VALUES = dict(zip(POINT_NAMES, ctdem.sweep.points(config)))
