@@ -113,6 +113,9 @@ STAGES = {
     # the table across samples of 1000 replicates (sweep.max_simulations' default; copies of
     # a real metrics.json): 5.0 s, 241 MB resident
     "size_effect": StageCost(mem_mb=1000, runtime_min=5),
+    # the sample's calibration, targets E, f_t, f_c: 5 test sets on 982 particles in 8.4 s
+    # (BENCHMARKS.md "calibrate"); an hour leaves room for larger rectangles and nu targets
+    "calibrate": StageCost(mem_mb=2000, runtime_min=60),
 }
 #: The report of n specimens: 10.4 s for 1, 16.3 s for 3, 63 s and 1077 MB resident for the
 #: nine sample discs (BENCHMARKS.md "analyze and report"; the nine measured like STAGES); with

@@ -1,7 +1,7 @@
 # ctdem calibrate: the micro-parameters whose virtual tests meet calibrate.targets, from the
 # sample's assembly (calibrate.source: assembly), a random packing or a lattice.
-# Not in the default target: `snakemake -j2 calibrate`; then give the file to the study,
-# `snakemake -j2 --configfile RESULTS/calibrate/calibration.yaml`.
+# Not in the default target: `snakemake -j2 calibrate` (every sample of the sheet); then give
+# the file to the study, `snakemake -j2 --configfile results/<sample>/calibrate/calibration.yaml`.
 
 CALIBRATE_INPUT = (
     {"assembly": f"{RESULTS}/assembly.h5"}
@@ -10,23 +10,27 @@ CALIBRATE_INPUT = (
 )
 
 
-rule calibrate:
+rule calibrate_sample:
     input:
         **CALIBRATE_INPUT,
     output:
         calibration=f"{RESULTS}/calibrate/calibration.yaml",
     log:
-        f"logs/calibrate/{SAMPLE['name']}.log",
+        "logs/calibrate/{sample}.log",
     params:
         config={
             key: config[key] for key in ("calibrate", "material", "dem", "pack")
         },
     threads: 1
     resources:
-        # a few thousand particles, one test set every few seconds (README "Calibrate")
-        mem_mb=2000,
-        runtime=lambda wildcards, attempt: attempt * 60,
+        mem_mb=ctdem.costs.STAGES["calibrate"].mem_mb,
+        runtime=stage_runtime_min("calibrate"),
     conda:
         "../envs/ctdem.yaml"
     script:
         "../scripts/calibrate.py"
+
+
+rule calibrate:
+    input:
+        [f"{RESULTS_DIR}/{sample}/calibrate/calibration.yaml" for sample in SAMPLES],
