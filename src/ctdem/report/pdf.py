@@ -271,8 +271,11 @@ FAILURE_METHOD = textwrap.fill(
 
 METHODS = f"""\
 Strength. sigma = 2 P / (pi D L), P the force on the top loading body, L the out-of-plane
-length (analysis.thickness_mm, else the specimen's thickness_m). The peak is the sample of
-largest P; v/D and CMOD are read there.
+length (analysis.thickness_mm, else the specimen's thickness_m: by ctdem's convention the mean
+diameter of the packing's free spheres, whose 3-D masses the solver uses). Every stress, and
+E, scales as 1/L: with this L a virtual compression test of the sample's assembly gives
+E = 0.46 E_c (ctdem calibrate; BENCHMARKS.md, calibrate), where the paper reports about 3 E_c.
+The peak is the sample of largest P; v/D and CMOD are read there.
 
 Brittleness angle alpha. Least-squares line through the post-peak samples of sigma [MPa]
 against CMOD/D (per mille unless analysis.alpha_cmod_unit says percent) whose stress lies
