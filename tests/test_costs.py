@@ -61,15 +61,15 @@ def test_simulate_memory_is_the_solvers_prediction_with_its_margin(config):
 
 def test_threads_follow_the_solvers_switch_to_parallel_kernels(config):
     assert costs.simulate_threads(45, config) == 1
-    # 150 mm: 0.9 x 17671 mm^2 x 1.819 = 28,940 particles, above parallel_min_particles 4000
+    # 150 mm: 0.9 x 17671 mm^2 x 1.819 = 28,940 particles, above parallel_min_particles 4096
     assert costs.simulate_threads(150, config) == costs.PARALLEL_THREADS == 2
 
 
 def test_a_preset_changes_the_steps_as_the_solver_applies_it(config):
-    # balanced: velocity control at 0.05 m/s, dt_safety 0.8:
-    # 3 x 5 x 0.045 x 25 / 15000 / (0.05 x 8.7429e-8) = 1.125e-3 / 4.37145e-9 = 2.5735e5
-    balanced = validate_config({"dem": {"preset": "balanced"}})
-    assert costs.steps(45, balanced) == pytest.approx(2.5735e5, rel=1e-4)
+    # fast: velocity control at 0.2 m/s, dt_safety 0.95 (the critical step 8.7429e-8 / 0.8 x
+    # 0.95): 3 x 5 x 0.045 x 25 / 15000 / (0.2 x 1.03822e-7) = 1.125e-3 / 2.07644e-8 = 5.418e4
+    fast = validate_config({"dem": {"preset": "fast"}})
+    assert costs.steps(45, fast) == pytest.approx(5.418e4, rel=1e-3)
 
 
 def test_report_resources_grow_with_the_specimens():

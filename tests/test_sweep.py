@@ -1,7 +1,9 @@
 """Sweeps: the points of presets x material sets, each point's configuration, the limit."""
 
 import pytest
+import yaml
 
+import ctdem.sweep
 from ctdem.config import validate_config
 from ctdem.errors import InputError
 from ctdem.specimen.replicates import specimen_names
@@ -30,14 +32,29 @@ def test_points_are_every_combination_the_last_column_fastest():
 
 
 def test_a_point_sets_its_preset_and_its_material_set_over_the_configured_material():
-    config = _config(presets=["balanced", "none"], material_sets={"weak": {"itz_T_MPa": 10.0}})
-    weak = point_config(config, {"preset": "balanced", "material": "weak"})
-    assert weak["dem"]["preset"] == "balanced"
+    config = _config(presets=["fast", "none"], material_sets={"weak": {"itz_T_MPa": 10.0}})
+    weak = point_config(config, {"preset": "fast", "material": "weak"})
+    assert weak["dem"]["preset"] == "fast"
     assert weak["material"]["itz_T_MPa"] == 10.0
     assert weak["material"]["matrix_T_MPa"] == config["material"]["matrix_T_MPa"]
     assert point_config(config, {"preset": "none"})["dem"]["preset"] is None
     assert config["dem"]["preset"] is None and config["material"]["itz_T_MPa"] != 10.0  # kept
-    assert [c["dem"]["preset"] for c in check_sweep(config, 1)] == ["balanced", None]
+    assert [c["dem"]["preset"] for c in check_sweep(config, 1)] == ["fast", None]
+
+
+def test_a_preset_that_does_not_keep_its_promise_on_ct_discs_is_refused(tmp_path, monkeypatch):
+    presets = tmp_path / "presets.yaml"
+    presets.write_text(yaml.safe_dump({"presets": {
+        "fast": {"dem": {"velocity_m_s": 0.2}, "refuses": ["random"]},
+        "balanced": {"dem": {}, "refuses": ["all"]},
+        "accurate": {"dem": {"velocity_m_s": 0.4}, "refuses": ["ct"]}}}))
+    monkeypatch.setattr(ctdem.sweep, "PRESETS_FILE", presets)
+    assert len(check_sweep(_config(presets=["fast"]), 1)) == 1  # refuses random discs only
+    for name in ("balanced", "accurate"):
+        with pytest.raises(InputError) as caught:
+            check_sweep(_config(presets=[name]), 1, source="sweep.yaml")
+        assert (caught.value.path, caught.value.field) == ("sweep.yaml", "sweep.presets")
+        assert repr(name) in caught.value.problem and "CT discs" in caught.value.problem
 
 
 @pytest.mark.parametrize("material_set, field", [
@@ -52,7 +69,7 @@ def test_a_material_set_that_is_no_material_section_is_refused_by_its_key(materi
 
 
 def test_a_sweep_above_its_limit_is_refused_naming_each_factor():
-    config = _config(diameters_mm=[20, 30, 40], replicates=4, presets=["fast", "balanced"],
+    config = _config(diameters_mm=[20, 30, 40], replicates=4, presets=["fast", "accurate"],
                      material_sets={"a": {}, "b": {}, "c": {}}, max_simulations=143)
     assert len(check_sweep(dict(config, sweep={**config["sweep"], "max_simulations": 144}),
                            2)) == 6  # 2 samples x 12 specimens x 6 points: at the limit

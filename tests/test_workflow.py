@@ -287,7 +287,7 @@ IMAGE = ROOT / "data/sample/mortier_2d.pgm"
     ([HEADER, "a\tno/such/scan.tif\t0.2\tlab\tCC0"], {},
      "samples.tsv: image (line 2): no/such/scan.tif not found"),
     ([HEADER, f"a\t{IMAGE}\t0.2\tlab\tCC0", f"b\t{IMAGE}\t0.2\tlab\tCC0"],
-     {"sweep": {"diameters_mm": [20, 30], "replicates": 10, "presets": ["fast", "balanced"],
+     {"sweep": {"diameters_mm": [20, 30], "replicates": 10, "presets": ["fast", "accurate"],
                 "max_simulations": 79}},
      "config.yaml + config/config.yaml: sweep.max_simulations: 2 samples x 20 specimens x 2 "
      "presets = 80 simulations, above the limit 79; sweep fewer values, or raise"),

@@ -20,10 +20,10 @@ reference: reference
 # sigma_max by several per cent: the setting reference_perturbed measures that floor), so
 # every setting runs on five packing seeds of each kind and is judged by its mean error over
 # the seeds and the standard error of that mean (ctdem.dem.presets.select_presets).
-# Presets are chosen on the CT discs, the specimens of the pipeline: on the random D40 discs
-# (D / d_max = 5) the floor is sd 7 % per run (CT: 2.5 %), so five seeds resolve about +-3 %
-# there; their errors stand in the table beside the CT ones (BENCHMARKS.md "trade").
-preset_criterion_kinds: [ct]
+# Presets are judged on both kinds, the CT discs first (the specimens of the pipeline): a
+# preset is the cheapest setting that keeps its promise on both, else on the CT discs, and
+# refuses the kind it does not keep it on (ctdem.dem.presets.refused_kind).
+preset_criterion_kinds: [ct, random]
 # One knob changed per setting (plus combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
 # sqrt f: bit-identical to the rate x sqrt f). Settings with a variant repack the specimen
@@ -49,6 +49,14 @@ settings:
   dmin_0.7: {knob: d_min, value: 0.7, dem: {}, variant: dmin_0.7}
   graded: {knob: graded_resolution, value: 0, dem: {}, variant: graded}
   graded_rate_x4: {knob: combination, value: 0, dem: {velocity_m_s: 0.2}, variant: graded}
+  # CMOD control (the pipeline's default loading), judged against the same reference: a
+  # quasi-static peak does not depend on which displacement the servo holds.
+  cmod_default: {knob: cmod_rate, value: 0.002, dem: {control: cmod, cmod_rate_m_s: 0.002}}
+  cmod_rate_x0.5: {knob: cmod_rate, value: 0.001, dem: {control: cmod, cmod_rate_m_s: 0.001}}
+  cmod_rate_x2: {knob: cmod_rate, value: 0.004, dem: {control: cmod, cmod_rate_m_s: 0.004}}
+  cmod_rate_x4: {knob: cmod_rate, value: 0.008, dem: {control: cmod, cmod_rate_m_s: 0.008}}
+  cmod_dt_0.95: {knob: combination, value: 0,
+                 dem: {control: cmod, cmod_rate_m_s: 0.002, dt_safety: 0.95}}
 # Specimens: discs of the sample's CT slice (packed from results/mortar/phases.h5 with the
 # default config's matrix grading, d_min 0.35 mm; the seed moves the mortar spheres, the
 # aggregates stay where the image has them) and random discs, five seeds each. Graded
@@ -76,7 +84,7 @@ ct:
       grading: *ct_default
       graded: {band_width_mm: 10.0, outside_d_min_mm: 0.7}
 random:
-  diameter_mm: 40
+  diameter_mm: 74
   seeds: [0, 1, 2, 3, 4]
   variants:
     default:

@@ -305,9 +305,8 @@ def finish(study, specimens, settings, out, outputs):
         pareto_figure(summary, metric, path, study)
     compact = compact_table(summary)
     compact.to_csv(Path(outputs.table).with_name("speed_accuracy.csv"), index=False)
-    kinds = tuple(study.get("preset_criterion_kinds", ["ct", "random"]))
-    chosen = select_presets([{**r, "dem": json.loads(r["dem"])} for r in rows
-                             if r["kind"] in kinds])
+    kinds = list(study.get("preset_criterion_kinds", ["ct", "random"]))
+    chosen = select_presets([{**r, "dem": json.loads(r["dem"])} for r in rows], kinds=kinds)
     write_presets(chosen, outputs.table, outputs.presets)
     Path(outputs.table).with_name("trade.md").write_text(markdown(summary, rows, chosen, study))
     log.info("presets: %s", {k: v for k, v in chosen.items()})
@@ -376,26 +375,38 @@ def markdown(summary, rows, chosen, study):
     lines += ["", "Scatter of the reference sigma_max between the seeds (std/mean): "
               f"CT {100 * s0.seed_scatter_sigma_max_ct:.2f} %, "
               f"random {100 * s0.seed_scatter_sigma_max_random:.2f} %.", "",
-              f"Presets chosen on the specimens of kind {', '.join(kinds)} "
-              "(|mean error| + s.e. within the tolerance on every kind, all runs quasi-static "
-              "for accurate and balanced, the largest speed-up); "
+              f"Presets chosen on the specimens of kind {', '.join(kinds)}: each the cheapest "
+              "setting that keeps its promise (|mean error| + s.e. of sigma_max within the "
+              "tolerance, all runs quasi-static for accurate and balanced, at least 3x "
+              "(balanced) or 10x (fast) cheaper than accurate's setting on the same kind) on "
+              "every kind, else on the first kind it can; the kinds it does not keep it on are "
+              "refused (`ctdem simulate --preset` exits 2 on such a disc); "
               f"D = {D150_MM:g} mm: particle-steps x (150/{d_ct:g})^3 at the median throughput "
               f"{rate:.3g} particle-steps/s (an extrapolation, not a run).", "",
-              "| preset | setting | dem keys | error bound sigma_max | mean error ± s.e. | "
-              f"speed-up vs reference | wall CT D{d_ct:g} (s) | extrapolated wall "
-              f"D = {D150_MM:g} mm (s) |", "|" + "---|" * 8]
+              "| preset | setting | dem keys | error bound sigma_max (kinds kept) | "
+              "mean error ± s.e. | speed-up vs reference | refuses | "
+              f"wall CT D{d_ct:g} (s) | extrapolated wall D = {D150_MM:g} mm (s) |",
+              "|" + "---|" * 9]
     for name in ("accurate", "balanced", "fast"):
         c = chosen[name]
+        if c is None:
+            lines.append(f"| {name} | none | - | no setting keeps the promise on any kind | "
+                         "- | - | every disc | - | - |")
+            continue
         w = ct[ct.setting == c["setting"]]
         wall = float(w.wall_s.mean()) if len(w) else math.nan
         # particles ~ D^2 and steps ~ D at the same rate in m/s: particle-steps ~ D^3, at
         # the median throughput of all runs (one thread)
         wall150 = float(w.particle_steps.mean()) * (D150_MM / d_ct) ** 3 / rate
+        refused = "; ".join(f"{k} ({100 * c['kinds'][k]['err_bound']:.1f} %, "
+                            f"{c['kinds'][k]['speedup']:.1f}x)" for k in c["refuses"]) or "-"
         lines.append(f"| {name} | {c['setting']} | `{json.dumps(c['dem'], sort_keys=True)}` | "
                      f"{100 * c['err_bound_sigma_max']:.2f} % | "
                      f"{100 * c['mean_err_sigma_max']:+.2f} ± {100 * c['se_err_sigma_max']:.2f} % | "
-                     f"{c['speedup']:.2f} | {wall:.1f} | {wall150:.3g} |")
-    lines += ["", "fast costs a tenth of accurate or less: "
-              f"{'yes' if chosen['fast_meets_tenth'] else 'no'} "
-              f"(speed-ups {chosen['fast']['speedup']:.2f} and {chosen['accurate']['speedup']:.2f})."]
+                     f"{c['speedup']:.2f} | {refused} | {wall:.1f} | {wall150:.3g} |")
+    fast = chosen["fast"]
+    lines += ["", "fast keeps its promise (10 % at a tenth of accurate's cost) on every kind: "
+              f"{'yes' if chosen['fast_meets_tenth'] else 'no'}"
+              + (f" (speed-up {fast['speedup']:.2f} against accurate's "
+                 f"{chosen['accurate']['speedup']:.2f})." if fast else ".")]
     return "\n".join(lines) + "\n"

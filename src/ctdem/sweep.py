@@ -21,7 +21,10 @@ from __future__ import annotations
 
 import copy
 
+import yaml
+
 from ctdem.config import validate_config
+from ctdem.costs import PRESETS_FILE
 from ctdem.errors import InputError
 from ctdem.specimen.replicates import specimen_names
 
@@ -70,6 +73,7 @@ def point_config(config, point) -> dict:
     result = copy.deepcopy(dict(config))
     if "preset" in point:
         result["dem"]["preset"] = None if point["preset"] == NO_PRESET else point["preset"]
+        _refuse_preset(result["dem"]["preset"])
     if "material" in point:
         name = point["material"]
         overrides = config["sweep"]["material_sets"][name]
@@ -82,6 +86,20 @@ def point_config(config, point) -> dict:
                              error.problem, error.fix) from None
         result["material"] = material
     return result
+
+
+def _refuse_preset(name) -> None:
+    """Refuse a preset that does not keep its promise on CT discs, the workflow's (the
+    trade study's ``refuses`` in presets.yaml, as ``ctdem simulate`` would refuse each run)."""
+    if name is None:
+        return
+    with open(PRESETS_FILE) as fh:
+        preset = (yaml.safe_load(fh)["presets"]).get(name, {})
+    refuses = preset.get("refuses", [])
+    if "all" in refuses or "ct" in refuses:
+        raise InputError(None, "sweep.presets", f"preset {name!r} does not keep its promise "
+                         "on CT discs (src/ctdem/dem/presets.yaml, BENCHMARKS.md trade)",
+                         "sweep the presets it lists as kept on ct, or none")
 
 
 def check_sweep(config, samples, source="config") -> list[dict]:
@@ -105,8 +123,9 @@ def check_sweep(config, samples, source="config") -> list[dict]:
     Raises
     ------
     InputError
-        When samples x specimens x points exceeds ``sweep.max_simulations``, or a material
-        set is not a valid ``material`` section.
+        When samples x specimens x points exceeds ``sweep.max_simulations``, a material
+        set is not a valid ``material`` section, or a preset does not keep its promise on
+        CT discs.
     """
     names = specimen_names(specimen_config(config))
     combos = points(config)

@@ -24,7 +24,7 @@ QUIET = {"control": "velocity", "output_every_steps": 100, "progress_every_steps
 def _rows():
     # setting: (speed-up over the reference, error in sigma_max) on two specimens
     table = {"reference": [(1.0, 0.0), (1.0, 0.0)], "slow": [(1.5, 0.004), (1.6, -0.006)],
-             "mid": [(4.0, 0.02), (3.0, -0.025)], "quick": [(20.0, 0.08), (18.0, 0.05)],
+             "mid": [(6.0, 0.02), (5.0, -0.025)], "quick": [(20.0, 0.08), (18.0, 0.05)],
              "wild": [(60.0, 0.3), (50.0, 0.2)], "repacked": [(30.0, 0.001), (30.0, 0.001)]}
     rows = []
     for setting, runs in table.items():
@@ -38,7 +38,7 @@ def _rows():
 def test_presets_are_the_cheapest_settings_within_their_tolerance():
     chosen = presets.select_presets(_rows())
     assert chosen["accurate"]["setting"] == "slow"  # 0.6 % <= 1 %, 1.55x
-    assert chosen["balanced"]["setting"] == "mid"  # 2.5 % <= 3 %
+    assert chosen["balanced"]["setting"] == "mid"  # 2.5 % <= 3 %, 5.5x >= 3 x 1.55x
     assert chosen["fast"]["setting"] == "quick"  # 8 % <= 10 %; wild (30 %) is out
     assert chosen["fast"]["max_err_sigma_max"] == pytest.approx(0.08)
     # mean 6.5 %, sd 2.12 %, se 1.5 %: bound 8 %
@@ -46,6 +46,7 @@ def test_presets_are_the_cheapest_settings_within_their_tolerance():
     assert chosen["fast"]["err_bound_sigma_max"] == pytest.approx(0.08)
     assert chosen["fast"]["speedup"] == pytest.approx(19.0)
     assert chosen["fast_meets_tenth"]  # 19 >= 10 x 1.55
+    assert all(chosen[n]["refuses"] == [] for n in presets.TOLERANCES)
     # a repacked specimen (d_min) is not a dem preset, however cheap
     assert all(chosen[n]["setting"] != "repacked" for n in presets.TOLERANCES)
 
@@ -56,7 +57,9 @@ def test_accurate_and_balanced_must_be_quasi_static():
         if r["setting"] == "mid":
             r["quasi_static"] = False  # within 3 %, but the guard flagged its inertia
     chosen = presets.select_presets(rows)
-    assert chosen["balanced"]["setting"] == "slow"
+    # slow is quasi-static and within 3 %, but not 3x cheaper than accurate (itself): no
+    # setting keeps balanced's promise, and the preset refuses every disc
+    assert chosen["balanced"] is None
     assert chosen["fast"]["setting"] == "quick"
 
 
@@ -83,6 +86,20 @@ def test_errors_are_judged_per_specimen_kind():
     assert chosen["accurate"]["err_bound_sigma_max"] == pytest.approx(0.006)
 
 
+def test_a_preset_kept_on_one_kind_only_refuses_the_other():
+    rows = _rows()
+    for r in rows:
+        r["kind"] = "ct" if r["specimen"] == "s0" else "random"
+        if r["setting"] == "quick" and r["kind"] == "random":
+            r["err_sigma_max"] = 0.3  # quick is 30 % off on the random discs
+    chosen = presets.select_presets(rows)
+    fast = chosen["fast"]
+    assert fast["setting"] == "quick" and fast["refuses"] == ["random"]
+    assert fast["kinds"]["ct"]["met"] and not fast["kinds"]["random"]["met"]
+    assert fast["kinds"]["random"]["err_bound"] == pytest.approx(0.3)
+    assert not chosen["fast_meets_tenth"]
+
+
 def test_no_setting_within_tolerance_is_an_error():
     rows = [r for r in _rows() if r["setting"] in ("wild",)]
     with pytest.raises(InputError, match="no setting within 1%"):
@@ -103,16 +120,18 @@ def test_shipped_presets_follow_from_the_shipped_table():
     with open(table) as fh:
         rows = []
         for r in csv.DictReader(fh):
-            if r["kind"] not in kinds:
-                continue
             rows.append({"setting": r["setting"], "specimen": r["specimen"],
                          "dem": json.loads(r["dem"]), "selectable": r["selectable"] == "True",
                          "speedup": float(r["speedup"]), "wall_s": float(r["wall_s"]),
                          "quasi_static": r["quasi_static"] == "True", "kind": r["kind"],
                          "err_sigma_max": float(r["err_sigma_max"])})
-    chosen = presets.select_presets(rows)
+    chosen = presets.select_presets(rows, kinds=kinds)
     for name in presets.TOLERANCES:
+        if chosen[name] is None:
+            assert doc["presets"][name]["refuses"] == ["all"]
+            continue
         assert doc["presets"][name]["dem"] == chosen[name]["dem"]
+        assert doc["presets"][name]["refuses"] == chosen[name]["refuses"]
         assert doc["presets"][name]["measured"]["err_bound_sigma_max"] <= presets.TOLERANCES[name]
 
 
@@ -121,9 +140,16 @@ def preset_file(tmp_path, monkeypatch):
     path = tmp_path / "presets.yaml"
     chosen = {n: {"setting": n, "dem": {"dt_safety": s, "velocity_m_s": v}, "speedup": 1.0,
                   "max_err_sigma_max": 0.0, "err_bound_sigma_max": 0.0,
-                  "mean_err_sigma_max": 0.0, "se_err_sigma_max": 0.0, "wall_s_mean": 1.0, "specimens": 1}
+                  "mean_err_sigma_max": 0.0, "se_err_sigma_max": 0.0, "wall_s_mean": 1.0,
+                  "specimens": 1, "refuses": [],
+                  "kinds": {"ct": {"met": True, "err_bound": 0.0, "mean": 0.0, "se": 0.0,
+                                   "speedup": 1.0, "n": 1}}}
               for n, s, v in (("accurate", 0.5, 0.02), ("balanced", 0.8, 0.05),
                               ("fast", 0.95, 0.1))}
+    chosen["fast"]["refuses"] = ["random"]
+    chosen["fast"]["kinds"]["random"] = {"met": False, "err_bound": 0.34, "mean": 0.3,
+                                         "se": 0.04, "speedup": 19.0, "n": 5}
+    chosen["balanced"] = None
     chosen["fast_meets_tenth"] = False
     table = tmp_path / "t.csv"
     table.write_text("x\n")
@@ -165,6 +191,26 @@ def test_cli_preset_sets_the_step_and_rate(preset_file, specimen, tmp_path):
         assert params["dem"]["dt_safety"] == {"accurate": 0.5, "fast": 0.95}[name]
     # dt = safety x critical, the critical step being the same disc's
     assert dts["fast"] / dts["accurate"] == pytest.approx(0.95 / 0.5, rel=0.06)
+
+
+def test_a_preset_refuses_the_kinds_it_does_not_keep_its_promise_on(preset_file):
+    fast = validate_config({"dem": {"preset": "fast"}})
+    presets.refused_kind(fast, "ct")  # kept on the CT discs
+    with pytest.raises(InputError) as info:
+        presets.refused_kind(fast, "random")
+    message = str(info.value)
+    assert "'fast'" in message and "random discs" in message and "34.0 %" in message
+    with pytest.raises(InputError, match="these discs"):
+        presets.refused_kind(validate_config({"dem": {"preset": "balanced"}}), None)
+    presets.refused_kind(validate_config({}), "random")  # no preset: nothing to refuse
+
+
+def test_cli_preset_that_keeps_no_promise_exits_2(preset_file, specimen, tmp_path, capsys):
+    out = tmp_path / "s.h5"
+    assert main(["simulate", str(specimen), "-o", str(out), "--preset", "balanced"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "balanced" in err[0] and "accurate" in err[0]
+    assert not out.exists()
 
 
 def test_cli_unknown_preset_exits_2(specimen, tmp_path, capsys):

@@ -30,8 +30,10 @@ import numba  # noqa: E402
 
 from ctdem.dem.convergence import convergence_attrs, convergence_check  # noqa: E402
 from ctdem.dem.driver import checkpoint_path, run_scene  # noqa: E402
+from ctdem.dem.presets import refused_kind  # noqa: E402
 from ctdem.dem.scene import load_specimen  # noqa: E402
 from ctdem.errors import InputError  # noqa: E402
+from ctdem.formats.hdf5 import read_attrs  # noqa: E402
 from ctdem.formats.outputs import claim_outputs  # noqa: E402
 
 __all__ = ["run"]
@@ -83,6 +85,7 @@ def run(specimen, sim, config, *, resume=False, threads=None, progress=None,
     if config["dem"].get("guard", {}).get("convergence_check"):
         outputs["convergence"] = Path(sim).with_name(Path(sim).stem + ".convergence.json")
     claim_outputs([specimen], outputs)
+    refused_kind(config, read_attrs(specimen).get("mesostructure"))
     scene = load_specimen(specimen, config["material"])
     convergence = None
     if config["dem"].get("guard", {}).get("convergence_check"):

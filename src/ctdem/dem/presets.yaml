@@ -1,13 +1,11 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: e1ae17ec6cba02a0888628323daeb85b620a7f3b381e33119fcbe731a3660aaf
+table_sha256: 1ee822d2be6a99aa9a6ea24a35618d96a4d98073228e19eba33e1142dea2da82
 criteria:
-  accurate: '|mean error sigma_max| + standard error <= 1% on every specimen kind,
-    cheapest, quasi-static'
-  balanced: '|mean error sigma_max| + standard error <= 3% on every specimen kind,
-    cheapest, quasi-static'
-  fast: '|mean error sigma_max| + standard error <= 10% on every specimen kind, cheapest'
-fast_meets_tenth: true
+  accurate: '|mean error sigma_max| + s.e. <= 1%, quasi-static'
+  balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
+  fast: '|mean error sigma_max| + s.e. <= 10%, >= 10x cheaper than accurate'
+fast_meets_tenth: false
 presets:
   accurate:
     setting: reference
@@ -17,43 +15,65 @@ presets:
       dt_safety: 0.5
       mass_scaling: 1.0
       velocity_m_s: 0.0125
+    refuses: []
     measured:
       speedup_vs_reference: 1.0
       err_bound_sigma_max: 0.0
       mean_err_sigma_max: 0.0
       se_err_sigma_max: 0.0
       max_err_sigma_max: 0.0
-      wall_s_mean: 27.82
-      specimens: 5
+      wall_s_mean: 37.02
+      specimens: 10
+      kinds:
+        ct:
+          met: true
+          err_bound: 0.0
+          mean: 0.0
+          se: 0.0
+          speedup: 1.0
+          n: 5
+        random:
+          met: true
+          err_bound: 0.0
+          mean: 0.0
+          se: 0.0
+          speedup: 1.0
+          n: 5
   balanced:
-    setting: default
-    dem:
-      control: velocity
-      damping: 0.08
-      dt_safety: 0.8
-      mass_scaling: 1.0
-      velocity_m_s: 0.05
-    measured:
-      speedup_vs_reference: 5.455
-      err_bound_sigma_max: 0.02606
-      mean_err_sigma_max: 0.01538
-      se_err_sigma_max: 0.01068
-      max_err_sigma_max: 0.0391
-      wall_s_mean: 5.42
-      specimens: 5
+    setting: null
+    dem: {}
+    refuses:
+    - all
   fast:
-    setting: rate_x8_dt_0.95
+    setting: rate_x4_dt_0.95
     dem:
       control: velocity
       damping: 0.08
       dt_safety: 0.95
       mass_scaling: 1.0
-      velocity_m_s: 0.4
+      velocity_m_s: 0.2
+    refuses:
+    - random
     measured:
-      speedup_vs_reference: 19.616
-      err_bound_sigma_max: 0.07454
-      mean_err_sigma_max: 0.05691
-      se_err_sigma_max: 0.01763
-      max_err_sigma_max: 0.09738
-      wall_s_mean: 1.63
-      specimens: 5
+      speedup_vs_reference: 24.524
+      err_bound_sigma_max: 0.0918
+      mean_err_sigma_max: 0.04747
+      se_err_sigma_max: 0.04433
+      max_err_sigma_max: 0.23011
+      wall_s_mean: 2.51
+      specimens: 10
+      kinds:
+        ct:
+          met: true
+          err_bound: 0.0918
+          mean: 0.04747
+          se: 0.04433
+          speedup: 24.22557
+          n: 5
+        random:
+          met: false
+          err_bound: 0.18624
+          mean: 0.16017
+          se: 0.02608
+          speedup: 24.82183
+          n: 5
