@@ -4,9 +4,10 @@ The specimen (a file, or ``lattice-20k``: the 20k lattice disc of solver_through
 loaded with the material of ``--config`` (default: the defaults) under velocity control,
 stepped ``--warm`` steps, then ``--blocks`` blocks of ``--steps`` steps are timed (wall);
 the median block gives ms per step and particle-steps per second.
-``--split`` also times, on one thread, the parts of a step as the step loop calls them,
-from the live state (law with the scatter, damping and leapfrog, rigid clusters), so a
-change to one kernel shows where it lands.
+``--split`` also times, on one thread, the parts of a step from the live state (the law of
+every block with its crossing interactions, then damping and leapfrog of every block, then
+rigid clusters: the step kernel fuses each block's law and integration, the split cannot),
+so a change to one kernel shows where it lands.
 
     python benchmarks/solver_step.py SPECIMEN.h5|lattice-20k [--threads 1] [--config FILE]
         [--warm 1000] [--blocks 5] [--steps 1000] [--split]
@@ -24,8 +25,8 @@ import numba
 import yaml
 
 from ctdem.config import validate_config
-from ctdem.dem._kernels_integrate import integrate_clusters, integrate_gathered
-from ctdem.dem._kernels_law import law_scatter
+from ctdem.dem._kernels_integrate import integrate_block, integrate_clusters
+from ctdem.dem._kernels_law import compute_forces
 from ctdem.dem._kernels_loading import top_velocity
 from ctdem.dem._kernels_step import _reduce_step
 from ctdem.dem.driver import prepare
@@ -43,29 +44,30 @@ from ctdem.dem.synthetic import lattice_disc
 
 
 def split_step(st, nsteps):
-    """Mean seconds per step of the law (with scatter), the integration and the clusters."""
+    """Mean seconds per step of the law (all blocks), the integration and the clusters."""
     p, it, s, sc, prm, c = st.p, st.inter, st.scene, st.sc, st.prm, st.c
+    blocks = [it[k] for k in ("k_start", "x_id", "x_start", "x_k", "x_slot", "in_start")]
+    slots = [it[k] for k in ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq")]
     t_law = t_int = t_cl = 0.0
     for _ in range(nsteps):
         dt = sc[SC_DT]
         step = st.isc[ISC_STEP]
         st.acc[:] = 0.0
-        for name in ("fx", "fy", "tq"):
-            p[name][:] = 0.0
         t0 = time.perf_counter()
-        law_scatter(st.acc.shape[0], it["i"], it["j"], it["state"], it["bond"], it["u0"],
-                    it["kn"], it["ks"], it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"],
-                    it["fsy"], it["cnx"], it["cny"], p["x"], p["y"], p["vx"], p["vy"], p["w"],
-                    s.r, st.bonds["break_step"], st.bonds["break_mode"], dt, step,
-                    prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.acc, p["fx"], p["fy"],
-                    p["tq"])
+        compute_forces(st.nchunk, *blocks, it["i"], it["j"], it["state"], it["bond"], it["u0"],
+                       it["kn"], it["ks"], it["tanphi"], it["an"], it["as_"], it["fn"],
+                       it["fsx"], it["fsy"], it["cnx"], it["cny"], p["x"], p["y"], p["vx"],
+                       p["vy"], p["w"], s.r, st.bonds["break_step"], st.bonds["break_mode"], dt,
+                       step, prm[PRM_BAND_HALF], prm[PRM_YADE_COMPAT] != 0.0, st.acc, *slots,
+                       p["fx"], p["fy"], p["tq"])
         t1 = time.perf_counter()
         v = top_velocity(sc, prm, p["x"], s.cmod_left, s.cmod_right, dt)
         t2 = time.perf_counter()
-        integrate_gathered(st.acc.shape[0], s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"],
-                           p["w"], s.m, s.inertia, p["fx"], p["fy"], p["tq"], p["xref"],
-                           p["yref"], dt, prm[PRM_DAMPING], prm[PRM_BAND_HALF], v,
-                           prm[PRM_YADE_COMPAT] != 0.0, st.acc)
+        for blk in range(st.nchunk):
+            integrate_block(blk, st.nchunk, s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"],
+                            p["w"], s.m, s.inertia, p["fx"], p["fy"], p["tq"], p["xref"],
+                            p["yref"], dt, prm[PRM_DAMPING], prm[PRM_BAND_HALF], v,
+                            prm[PRM_YADE_COMPAT] != 0.0, st.acc)
         t3 = time.perf_counter()
         st.cl_out[:] = 0.0
         if s.n_clusters:
@@ -117,7 +119,7 @@ def main():
           f"(median of {args.blocks} x {args.steps} steps)")
     if args.split:
         law, integ, clusters = split_step(st, args.steps)
-        print(f"one thread, live state: law + scatter {1e3 * law:.3f} ms/step "
+        print(f"one thread, live state: law {1e3 * law:.3f} ms/step "
               f"({1e9 * law / st.inter['i'].size:.1f} ns per interaction), damping + leapfrog "
               f"{1e3 * integ:.3f} ms/step ({1e9 * integ / scene.n:.1f} ns per particle), "
               f"clusters {1e3 * clusters:.3f} ms/step")

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from ctdem.dem._kernels_contacts import build_csr
-from ctdem.dem._kernels_law import law_scatter, law_slots
+from ctdem.dem._kernels_law import compute_forces
+from ctdem.dem.contacts import index_blocks
 from reference import law_step
 
 R = 1e-3
@@ -61,30 +61,27 @@ def _pairs():
                              x=x, y=y, vx=vx, vy=vy, w=w, r=r, b_mode=b_mode)
 
 
-def _kernel(a, scatter=True):
+def _kernel(a, nchunk=1):
+    """The law of one step on ``nchunk`` blocks of particles (forces summed per particle)."""
     a = {k: v.copy() for k, v in a.items()}
     n = a["x"].size
     nc = a["ci"].size
     fn = np.zeros(nc)
     b_step = np.full(a["b_mode"].size, -1, np.int64)
-    acc = np.zeros((1, 16))
-    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
-    common = (a["ci"], a["cj"], a["state"], a["bond"], a["u0"], a["kn"], a["ks"], a["tanphi"],
-              a["an"], a["as_"], fn, a["fsx"], a["fsy"], a["cnx"], a["cny"])
-    part = (a["x"], a["y"], a["vx"], a["vy"], a["w"], a["r"], b_step, a["b_mode"])
-    if scatter:
-        law_scatter(1, *common, *part, DT, 7, np.inf, False, acc, fx, fy, tq)
-    else:
-        start, slot1, slot2 = build_csr(n, a["ci"], a["cj"])
-        slots = [np.full(2 * nc, np.nan) for _ in range(3)]
-        law_slots(1, *common, slot1, slot2, *slots, *part, DT, 7, np.inf, False, acc)
-        for p in range(n):  # the gather of the parallel step: each particle's slots in order
-            for e in range(start[p], start[p + 1]):
-                fx[p] += slots[0][e]
-                fy[p] += slots[1][e]
-                tq[p] += slots[2][e]
+    acc = np.zeros((2 * nchunk, 16))
+    fx, fy, tq = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
+    blocks = {"i": a["ci"], "j": a["cj"]}
+    index_blocks(blocks, n, nchunk)
+    names = ("k_start", "x_id", "x_start", "x_k", "x_slot", "in_start")
+    slots = ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq")
+    compute_forces(nchunk, *(blocks[k] for k in names), a["ci"], a["cj"], a["state"], a["bond"],
+                   a["u0"], a["kn"], a["ks"], a["tanphi"], a["an"], a["as_"], fn, a["fsx"],
+                   a["fsy"], a["cnx"], a["cny"], a["x"], a["y"], a["vx"], a["vy"], a["w"],
+                   a["r"], b_step, a["b_mode"], DT, 7, np.inf, False, acc,
+                   *(blocks[k] for k in slots), fx, fy, tq)
     return dict(fn=fn, fsx=a["fsx"], fsy=a["fsy"], fx=fx, fy=fy, tq=tq, b_mode=a["b_mode"],
-                b_step=b_step, state=a["state"])
+                b_step=b_step, state=a["state"], crossing=blocks["x_k"].size,
+                friction=acc[:, 0].sum(), removed=acc[:, 2:6].sum())
 
 
 def test_every_branch_matches_the_reference_bit_for_bit():
@@ -116,7 +113,7 @@ def test_every_branch_matches_the_reference_bit_for_bit():
     assert got["fn"][k["candidate apart"]] == 0.0 and got["state"][k["candidate apart"]] == 0
 
 
-def test_scatter_equals_law_then_gather_on_a_random_cluster():
+def test_forces_do_not_depend_on_the_blocks_on_a_random_cluster():
     rng = np.random.default_rng(4)
     n = 30
     x = rng.uniform(0, 8 * R, n)
@@ -140,10 +137,16 @@ def test_scatter_equals_law_then_gather_on_a_random_cluster():
     cand = a["state"] == 0  # candidates hold no stored force (as after a rebuild)
     a["fsx"][cand] = 0.0
     a["fsy"][cand] = 0.0
-    s = _kernel(a, scatter=True)
-    g = _kernel(a, scatter=False)
-    for key in s:
-        assert np.array_equal(s[key], g[key]), key
+    s = _kernel(a, nchunk=1)
+    assert s["crossing"] == 0 and s["removed"] > 0.0
+    for nchunk in (2, 5):  # most interactions cross between blocks of 15 and 6 particles
+        g = _kernel(a, nchunk=nchunk)
+        assert g["crossing"] > 0.3 * k
+        for key in ("fn", "fsx", "fsy", "fx", "fy", "tq", "b_mode", "b_step", "state"):
+            assert np.array_equal(s[key], g[key]), key
+        # energies are summed per block: equal to round-off
+        for key in ("friction", "removed"):
+            assert np.isclose(s[key], g[key], rtol=1e-13, atol=0.0), key
     ref = law_step(**a, dt=DT)
     assert ref["active"].sum() >= 10 and (s["b_mode"] > 0).sum() >= 1
     for key in ("fn", "fsx", "fsy"):

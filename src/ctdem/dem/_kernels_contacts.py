@@ -1,4 +1,4 @@
-"""Numba kernels of contact detection: cell grid, pair lists, merge, CSR.
+"""Numba kernels of contact detection: cell grid, pair lists, merge, blocks.
 
 Pairs are ``(i, j)`` with ``i < j``, sorted by the key ``i * n + j``.  Specimen
 particles (``KIND_FREE``, ``KIND_MEMBER``) are binned in a cell grid; loading bodies
@@ -12,7 +12,7 @@ from numba import njit
 
 from ctdem.codes import KIND_TOP
 
-__all__ = ["find_pairs", "merge_lists", "build_csr", "pair_properties"]
+__all__ = ["find_pairs", "merge_lists", "build_blocks", "pair_properties"]
 
 
 @njit(cache=True)
@@ -171,29 +171,68 @@ def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
 
 
 @njit(cache=True)
-def build_csr(n, ci, cj):  # pragma: no cover
-    """Per particle, a slot for each interaction it takes part in, in ascending interaction index.
+def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
+    """The interactions of each block of particles and the ones that cross between blocks.
 
-    Returns ``start`` (N + 1,), the CSR offsets, and ``slot1, slot2`` (one per interaction):
-    the slot of body 1 (``ci[k]``) and of body 2 (``cj[k]``).  The parallel law writes the
-    force and torque each body gets into its slot, so the gather sums a particle's slots in
-    order, reading memory in sequence.
+    Block ``c`` holds the particles ``n c / nchunk`` to ``n (c + 1) / nchunk`` (integer
+    division) and the interactions whose body 1 (``ci``) it holds; an interaction whose body 2
+    lies in a later block is a crossing one (:mod:`ctdem.dem._kernels_law`).
+
+    Parameters
+    ----------
+    n, nchunk : int
+        Particles and blocks.
+    ci, cj : (K,) int64 ndarray
+        The interaction list, sorted by ``ci * n + cj``.
+
+    Returns
+    -------
+    k_start : (nchunk + 1,) int64 ndarray
+        Block ``c``'s interactions are ``k_start[c]`` to ``k_start[c + 1]``.
+    x_id : (K,) int64 ndarray
+        Each interaction's crossing number ``m``, or -1.
+    x_start : (nchunk + 1,) int64 ndarray
+        Block ``c``'s crossing interactions are ``x_start[c]`` to ``x_start[c + 1]``.
+    x_k : (M,) int64 ndarray
+        The interaction of crossing ``m`` (ascending).
+    x_slot : (M,) int64 ndarray
+        Crossing ``m``'s slot in the incoming list of its body 2.
+    in_start : (n + 1,) int64 ndarray
+        CSR offsets of each particle's incoming crossing slots (in ascending ``m``).
     """
-    start = np.zeros(n + 1, dtype=np.int64)
-    for k in range(ci.shape[0]):
-        start[ci[k] + 1] += 1
-        start[cj[k] + 1] += 1
+    nc = ci.shape[0]
+    block = np.empty(n, dtype=np.int64)
+    for c in range(nchunk):
+        for p in range((n * c) // nchunk, (n * (c + 1)) // nchunk):
+            block[p] = c
+    k_start = np.zeros(nchunk + 1, dtype=np.int64)
+    x_start = np.zeros(nchunk + 1, dtype=np.int64)
+    in_start = np.zeros(n + 1, dtype=np.int64)
+    x_id = np.full(nc, -1, dtype=np.int64)
+    ncross = 0
+    for k in range(nc):
+        c = block[ci[k]]
+        k_start[c + 1] += 1
+        if block[cj[k]] != c:
+            x_id[k] = ncross
+            x_start[c + 1] += 1
+            in_start[cj[k] + 1] += 1
+            ncross += 1
+    for c in range(nchunk):
+        k_start[c + 1] += k_start[c]
+        x_start[c + 1] += x_start[c]
     for p in range(n):
-        start[p + 1] += start[p]
-    fill = start[:-1].copy()
-    slot1 = np.empty(ci.shape[0], dtype=np.int64)
-    slot2 = np.empty(ci.shape[0], dtype=np.int64)
-    for k in range(ci.shape[0]):
-        slot1[k] = fill[ci[k]]
-        fill[ci[k]] += 1
-        slot2[k] = fill[cj[k]]
-        fill[cj[k]] += 1
-    return start, slot1, slot2
+        in_start[p + 1] += in_start[p]
+    fill = in_start[:-1].copy()
+    x_k = np.empty(ncross, dtype=np.int64)
+    x_slot = np.empty(ncross, dtype=np.int64)
+    for k in range(nc):
+        m = x_id[k]
+        if m >= 0:
+            x_k[m] = k
+            x_slot[m] = fill[cj[k]]
+            fill[cj[k]] += 1
+    return k_start, x_id, x_start, x_k, x_slot, in_start
 
 
 @njit(cache=True)

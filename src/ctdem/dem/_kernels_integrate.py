@@ -1,15 +1,14 @@
 """Numba kernels of the motion integration (physics-spec.md section 4, 8.8).
 
-Per particle: sum the forces and torques the law wrote into the particle's CSR
-slots (ascending interaction index: a fixed order, so the sums are the same bits for
-any thread count; the parallel step calls :func:`_integrate_chunk` under ``prange``),
-or take the sums the one-thread law made (:func:`integrate_gathered`), then the
-leapfrog of YADE's NewtonIntegrator with local damping
-``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta.  Particle
-kinds (:mod:`ctdem.codes`): ``KIND_FREE``, ``KIND_MEMBER`` (forces gathered only; the cluster
-kernel moves it), ``KIND_TOP`` and ``KIND_BOTTOM``, the loading bodies (prescribed velocity).
+Per particle, from the forces and torques the law summed (:mod:`ctdem.dem._kernels_law`),
+the leapfrog of YADE's NewtonIntegrator with local damping
+``a <- a (1 - lambda sgn(a (v + dt/2 a)))``, ``sgn(0) = 0``, on x, y and theta, one block of
+particles at a time (:func:`integrate_block`: the step calls it for a block as soon as the
+law has summed the block's forces, in the same thread).  Particle kinds
+(:mod:`ctdem.codes`): ``KIND_FREE``, ``KIND_MEMBER`` (forces summed only; the cluster kernel
+moves it), ``KIND_TOP`` and ``KIND_BOTTOM``, the loading bodies (prescribed velocity).
 
-Accumulator columns (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): damping dissipation
+Accumulator columns (``acc[block, col]``, :mod:`ctdem.dem.layout`): damping dissipation
 and kinetic energy (band/rest), external work, P (force of the specimen on the top body,
 +y), the largest squared displacement since the last neighbour-list build, the force of
 the specimen on the bottom body (-y).
@@ -32,7 +31,7 @@ from ctdem.dem.layout import (
     CL_KINETIC_BAND,
 )
 
-__all__ = ["integrate_gathered", "integrate_clusters"]
+__all__ = ["integrate_block", "integrate_clusters"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -47,10 +46,10 @@ def _sgn(v):
 
 
 @njit(cache=True, error_model="numpy")
-def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
-                     x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                     dt, lam, band_half, v_top_new, yade_compat, acc,
-                     gathered=False):  # pragma: no cover
+def integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
+                    dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
+    """Integrate block ``c`` of the particles (``n c / nchunk`` to ``n (c + 1) / nchunk``)
+    from the forces in ``fx, fy, tq``; the block's sums go to ``acc[c]``."""
     n = x.shape[0]
     lo = (n * c) // nchunk
     hi = (n * (c + 1)) // nchunk
@@ -64,21 +63,9 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
     pbot = 0.0
     md = 0.0
     for p in range(lo, hi):
-        if gathered:  # the serial law already summed into fx, fy, tq (same order)
-            sfx = fx[p]
-            sfy = fy[p]
-            stq = tq[p]
-        else:
-            sfx = 0.0
-            sfy = 0.0
-            stq = 0.0
-            for e in range(p_start[p], p_start[p + 1]):  # ascending interaction index
-                sfx += slot_fx[e]
-                sfy += slot_fy[e]
-                stq += slot_tq[e]
-            fx[p] = sfx
-            fy[p] = sfy
-            tq[p] = stq
+        sfx = fx[p]
+        sfy = fy[p]
+        stq = tq[p]
         kd = kind[p]
         band = abs(x[p]) < band_half
         if kd == KIND_FREE:
@@ -146,17 +133,6 @@ def _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
     acc[c, ACC_P_TOP] = ptop
     acc[c, ACC_MAX_DISP2] = md
     acc[c, ACC_P_BOTTOM] = pbot
-
-
-@njit(cache=True, error_model="numpy")
-def integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                       dt, lam, band_half, v_top_new, yade_compat, acc):  # pragma: no cover
-    """Integrate every particle on one thread from forces already in ``fx, fy, tq``."""
-    dummy_i = np.zeros(1, dtype=np.int64)
-    for c in range(nchunk):
-        _integrate_chunk(c, nchunk, kind, dummy_i, fx, fx, fx,
-                         x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                         dt, lam, band_half, v_top_new, yade_compat, acc, True)
 
 
 @njit(cache=True, error_model="numpy")

@@ -1,21 +1,30 @@
 """Numba kernels of the contact law (physics-spec.md sections 2, 3 and 8.6).
 
 One interaction ``k`` joins particles ``ci[k] < cj[k]`` ("body 1" and "body 2" of
-YADE).  Every step each interaction is evaluated by itself: a candidate
-(``state 0``) becomes a real contact when the spheres touch; a real contact
-(``state 1``) gets its geometry, the shear increment, the bonded or frictional
-Mohr-Coulomb law, and writes the force and torque each body gets into that body's slot
-of the particles' CSR lists (``slot1[k]``, ``slot2[k]``: see
-:func:`~ctdem.dem._kernels_contacts.build_csr`).  Every slot has one writer, so the
-parallel loop has no races, and the gather in ``_kernels_integrate`` reads each
-particle's slots in sequence.  On one thread, :func:`law_scatter` adds the forces to the
-particles instead (no slots, no gather), in ascending interaction index, which is the
-gather's order: the same bits.  Energies go to per-chunk accumulators summed
-afterwards in chunk order: the bits do not depend on the number of threads.
+YADE).  Every step each interaction is evaluated by itself (:func:`_law_range`): a candidate
+(``state 0``) becomes a real contact when the spheres touch; a real contact (``state 1``)
+gets its geometry, the shear increment, the bonded or frictional Mohr-Coulomb law, and
+gives the force on body 2 (body 1 gets the opposite) and the two torques.
 
-Accumulator columns written here (``acc[chunk, col]``, :mod:`ctdem.dem.layout`): friction,
-removed in tension, removed in shear and untracked (``yade_compat``), each ``ACC_*_BAND``
-plus the region (0 band, 1 rest).  Break modes of ``b_mode``: :mod:`ctdem.codes`.
+The particles are cut into ``nchunk`` blocks of consecutive indices, and an interaction
+belongs to the block of its body 1 (the list is sorted by ``ci``, so a block's interactions
+are consecutive, from ``k_start[c]``).  Most interactions join two particles of one block;
+the few whose body 2 lies in a later block are listed apart ("crossing": ``x_k``, ``x_id``,
+:func:`~ctdem.dem._kernels_contacts.build_blocks`).  A step evaluates the crossing ones
+first (:func:`law_crossing`: each body's share into a slot of its own), then each block by
+itself (:func:`law_block`): its particles' sums start from their incoming crossing slots,
+and the block's own interactions add straight into the particle sums.  Every particle's
+forces are summed in ascending interaction index whatever the number of threads (a block has
+one writer), so the bits do not depend on the thread count and equal one pass over the whole
+list adding each interaction to both bodies.  A block's forces are complete when
+:func:`law_block` returns, so the step integrates the block at once, while its particles
+are in cache (:mod:`ctdem.dem._kernels_step`).
+
+Energies go to per-block accumulator rows (``acc[row, col]``: block ``c``'s own interactions
+to row ``c``, its crossing ones to row ``nchunk + c``), summed afterwards in row order.
+Columns written here (:mod:`ctdem.dem.layout`): friction, removed in tension, removed in shear
+and untracked (``yade_compat``), each ``ACC_*_BAND`` plus the region (0 band, 1 rest).  Break
+modes of ``b_mode``: :mod:`ctdem.codes`.
 """
 
 import numpy as np
@@ -29,7 +38,7 @@ from ctdem.dem.layout import (
     ACC_UNTRACKED_BAND,
 )
 
-__all__ = ["law_slots", "law_scatter"]
+__all__ = ["law_crossing", "law_block", "compute_forces"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -55,33 +64,33 @@ def _shear_energy_factor(d, rsum, yade_compat):
     return d / rsum
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, f2x, f2y, t1, t2):
-    """Interaction ``k``'s force on body 2 ``(f2x, f2y)``, the opposite on body 1, and the two
-    torques, into the bodies' CSR slots (the gather sums them in ascending ``k``).
-
-    Body 1 gets ``-f2``: ``s + (-f)`` is ``s - f`` bit for bit, so the sums equal the
-    one-thread scatter's ``fx[i] -= f2x``.
-    """
-    s1 = slot1[k]
-    s2 = slot2[k]
-    slot_fx[s1] = -f2x
-    slot_fy[s1] = -f2y
-    slot_tq[s1] = t1
-    slot_fx[s2] = f2x
-    slot_fy[s2] = f2y
-    slot_tq[s2] = t2
-
-
 @njit(cache=True, error_model="numpy")
-def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-               cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r, b_step,
-               b_mode,
-               dt, step, band_half, yade_compat, acc, scatter, fx, fy, tq):  # pragma: no cover
-    nc = ci.shape[0]
-    lo = (nc * c) // nchunk
-    hi = (nc * (c + 1)) // nchunk
-    for k in range(lo, hi):
+def _law_range(crossing, lo, hi, row, k_of, x_id, x_slot, ci, cj, state, bond, u0, kn, ks,
+               tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode, dt,
+               step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy, in_tq,
+               fx, fy, tq):  # pragma: no cover
+    """Evaluate interactions ``lo`` to ``hi``, updating their state; events' energies go to
+    ``acc[row]``.
+
+    ``crossing``: ``lo .. hi`` are crossing numbers ``m`` (interaction ``k_of[m]``), whose
+    shares go to ``out_*[m]`` (body 1) and ``in_*[x_slot[m]]`` (body 2).  Otherwise they are
+    interactions of one block: a crossing one (``x_id[k] >= 0``, evaluated already) adds its
+    ``out_*`` to body 1, any other adds to both bodies' ``fx, fy, tq``.  One loop for both,
+    the per-interaction code written once, with no call inside: the loop is the unit the
+    kernels call.
+    """
+    for t in range(lo, hi):
+        if crossing:
+            k = k_of[t]
+        else:
+            k = t
+            m = x_id[k]
+            if m >= 0:
+                i = ci[k]
+                fx[i] -= out_fx[m]
+                fy[i] -= out_fy[m]
+                tq[i] += out_tq[m]
+                continue
         i = ci[k]
         j = cj[k]
         dx = x[j] - x[i]
@@ -91,169 +100,214 @@ def _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, 
         rj = r[j]
         rsum = ri + rj
         fresh = False
+        touching = True
         if state[k] == 0:
             if rsum * rsum - d2 < 0.0:
-                if not scatter:
-                    _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, 0.0, 0.0, 0.0, 0.0)
-                continue
-            # a new frictional contact (never a bond): fresh, unp = 0
-            state[k] = 1
-            fresh = True
-            bond[k] = -1
-            u0[k] = 0.0
-            an[k] = 0.0
-            as_[k] = 0.0
-            fn[k] = 0.0
-            fsx[k] = 0.0
-            fsy[k] = 0.0
-        d = np.sqrt(d2)
-        inv_d = 1.0 / d
-        nx = dx * inv_d
-        ny = dy * inv_d
-        un = rsum - d
-        fnt = kn[k] * (un - u0[k])
-        if -fnt > an[k]:
-            b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == BREAK_NONE
-            # energy held at the end of the previous step is what the contact loses; the
-            # shear spring holds |Fs|^2 / (2 ks alpha) (see _shear_energy_factor)
-            e_prev = 0.5 * fn[k] * fn[k] / kn[k]
-            if ks[k] > 0.0:
-                e_prev += 0.5 * (fsx[k] * fsx[k] + fsy[k] * fsy[k]) / ks[k] \
-                    * _shear_energy_factor(d, rsum, yade_compat)
-            reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
-            # tensile break of a bond, or a frictional contact pulled apart
-            if intact:
-                b_mode[b] = BREAK_TENSION
-                b_step[b] = step
-                an[k] = 0.0
-                as_[k] = 0.0
-                acc[c, ACC_REMOVED_TENSILE_BAND + reg] += e_prev
+                touching = False  # a candidate apart: no force
             else:
-                acc[c, ACC_FRICTION_BAND + reg] += e_prev
-            remove = yade_compat or un < min(0.0, u0[k])
-            if remove:
-                state[k] = 0
-            fn[k] = 0.0
-            fsx[k] = 0.0
-            fsy[k] = 0.0
-            cnx[k] = nx
-            cny[k] = ny
-            if not scatter:
-                _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, 0.0, 0.0, 0.0, 0.0)
-            continue
-        nforce = fnt
-        # carry the stored shear force into the new tangent plane (first order)
-        sx = fsx[k]
-        sy = fsy[k]
-        if not fresh:
-            s = cnx[k] * ny - cny[k] * nx
-            sx, sy = sx - s * sy, sy + s * sx
-        # shear increment from the relative velocity at the contact (radii, alpha factor)
-        alpha = rsum * inv_d
-        rw = ri * w[i] + rj * w[j]
-        rvx = alpha * (vx[j] - vx[i]) + rw * ny
-        rvy = alpha * (vy[j] - vy[i]) - rw * nx
-        vn = nx * rvx + ny * rvy
-        sx -= ks[k] * ((rvx - vn * nx) * dt)
-        sy -= ks[k] * ((rvy - vn * ny) * dt)
-        cap = as_[k] + fnt * tanphi[k]
-        if cap < 0.0:
-            cap = 0.0
-        fs2 = sx * sx + sy * sy
-        if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
-            b = bond[k]  # read at events only
-            intact = b >= 0 and b_mode[b] == BREAK_NONE
-            fs = np.sqrt(fs2)
-            reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
-            tx = sx
-            ty = sy
-            if intact:
-                b_mode[b] = BREAK_SHEAR
-                b_step[b] = step
+                # a new frictional contact (never a bond): fresh, unp = 0
+                state[k] = 1
+                fresh = True
+                bond[k] = -1
+                u0[k] = 0.0
                 an[k] = 0.0
                 as_[k] = 0.0
-                cap = fnt * tanphi[k]
+                fn[k] = 0.0
+                fsx[k] = 0.0
+                fsy[k] = 0.0
+        f2x = 0.0
+        f2y = 0.0
+        t1 = 0.0
+        t2 = 0.0
+        if touching:
+            d = np.sqrt(d2)
+            inv_d = 1.0 / d
+            nx = dx * inv_d
+            ny = dy * inv_d
+            un = rsum - d
+            fnt = kn[k] * (un - u0[k])
+            if -fnt > an[k]:  # no force this step
+                b = bond[k]  # read at events only
+                intact = b >= 0 and b_mode[b] == BREAK_NONE
+                # energy held at the end of the previous step is what the contact loses; the
+                # shear spring holds |Fs|^2 / (2 ks alpha) (see _shear_energy_factor)
+                e_prev = 0.5 * fn[k] * fn[k] / kn[k]
+                if ks[k] > 0.0:
+                    e_prev += 0.5 * (fsx[k] * fsx[k] + fsy[k] * fsy[k]) / ks[k] \
+                        * _shear_energy_factor(d, rsum, yade_compat)
+                reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
+                # tensile break of a bond, or a frictional contact pulled apart
+                if intact:
+                    b_mode[b] = BREAK_TENSION
+                    b_step[b] = step
+                    an[k] = 0.0
+                    as_[k] = 0.0
+                    acc[row, ACC_REMOVED_TENSILE_BAND + reg] += e_prev
+                else:
+                    acc[row, ACC_FRICTION_BAND + reg] += e_prev
+                remove = yade_compat or un < min(0.0, u0[k])
+                if remove:
+                    state[k] = 0
+                fn[k] = 0.0
+                fsx[k] = 0.0
+                fsy[k] = 0.0
+                cnx[k] = nx
+                cny[k] = ny
+            else:
+                nforce = fnt
+                # carry the stored shear force into the new tangent plane (first order)
+                sx = fsx[k]
+                sy = fsy[k]
+                if not fresh:
+                    s = cnx[k] * ny - cny[k] * nx
+                    sx, sy = sx - s * sy, sy + s * sx
+                # shear increment from the relative velocity at the contact (radii, alpha factor)
+                alpha = rsum * inv_d
+                rw = ri * w[i] + rj * w[j]
+                rvx = alpha * (vx[j] - vx[i]) + rw * ny
+                rvy = alpha * (vy[j] - vy[i]) - rw * nx
+                vn = nx * rvx + ny * rvy
+                sx -= ks[k] * ((rvx - vn * nx) * dt)
+                sy -= ks[k] * ((rvy - vn * ny) * dt)
+                cap = as_[k] + fnt * tanphi[k]
                 if cap < 0.0:
                     cap = 0.0
-            ratio = cap / fs
-            sx = sx * ratio
-            sy = sy * ratio
-            if ks[k] > 0.0:
-                slip = ((tx - sx) / ks[k]) * sx + ((ty - sy) / ks[k]) * sy
-                if slip < 0.0:
-                    slip = 0.0
-                drop = 0.5 * (tx * tx + ty * ty - sx * sx - sy * sy) / ks[k]
-                ef = _shear_energy_factor(d, rsum, yade_compat)
-                slip *= ef
-                drop *= ef
-            else:
-                slip = 0.0
-                drop = 0.0
-            if fnt < 0.0:
-                nforce = 0.0
-            if intact:
-                if fnt < 0.0:
-                    drop += 0.5 * fnt * fnt / kn[k]
-                if yade_compat:
-                    acc[c, ACC_FRICTION_BAND + reg] += slip
-                    acc[c, ACC_UNTRACKED_BAND + reg] += drop - slip
-                else:
-                    acc[c, ACC_REMOVED_SHEAR_BAND + reg] += drop
-            else:
-                acc[c, ACC_FRICTION_BAND + reg] += slip
-        fn[k] = nforce
-        fsx[k] = sx
-        fsy[k] = sy
-        cnx[k] = nx
-        cny[k] = ny
-        # force on body 2; body 1 gets the opposite; torques with arms r - un/2
-        f2x = nforce * nx + sx
-        f2y = nforce * ny + sy
-        a1 = ri - 0.5 * un
-        a2 = rj - 0.5 * un
-        cross1 = nx * (-f2y) - ny * (-f2x)
-        if scatter:
-            # serial only: add to the particles in ascending k, the order of the CSR gather
-            # (a zero contribution never changes a sum that started at +0.0: same bits)
+                fs2 = sx * sx + sy * sy
+                if fs2 > cap * cap:  # |Fs| > cap, both >= 0 (strict)
+                    b = bond[k]  # read at events only
+                    intact = b >= 0 and b_mode[b] == BREAK_NONE
+                    fs = np.sqrt(fs2)
+                    reg = _region(x[i] + (ri - 0.5 * un) * nx, band_half)
+                    tx = sx
+                    ty = sy
+                    if intact:
+                        b_mode[b] = BREAK_SHEAR
+                        b_step[b] = step
+                        an[k] = 0.0
+                        as_[k] = 0.0
+                        cap = fnt * tanphi[k]
+                        if cap < 0.0:
+                            cap = 0.0
+                    ratio = cap / fs
+                    sx = sx * ratio
+                    sy = sy * ratio
+                    if ks[k] > 0.0:
+                        slip = ((tx - sx) / ks[k]) * sx + ((ty - sy) / ks[k]) * sy
+                        if slip < 0.0:
+                            slip = 0.0
+                        drop = 0.5 * (tx * tx + ty * ty - sx * sx - sy * sy) / ks[k]
+                        ef = _shear_energy_factor(d, rsum, yade_compat)
+                        slip *= ef
+                        drop *= ef
+                    else:
+                        slip = 0.0
+                        drop = 0.0
+                    if fnt < 0.0:
+                        nforce = 0.0
+                    if intact:
+                        if fnt < 0.0:
+                            drop += 0.5 * fnt * fnt / kn[k]
+                        if yade_compat:
+                            acc[row, ACC_FRICTION_BAND + reg] += slip
+                            acc[row, ACC_UNTRACKED_BAND + reg] += drop - slip
+                        else:
+                            acc[row, ACC_REMOVED_SHEAR_BAND + reg] += drop
+                    else:
+                        acc[row, ACC_FRICTION_BAND + reg] += slip
+                fn[k] = nforce
+                fsx[k] = sx
+                fsy[k] = sy
+                cnx[k] = nx
+                cny[k] = ny
+                # force on body 2; body 1 gets the opposite; torques with arms r - un/2
+                f2x = nforce * nx + sx
+                f2y = nforce * ny + sy
+                a1 = ri - 0.5 * un
+                a2 = rj - 0.5 * un
+                cross1 = nx * (-f2y) - ny * (-f2x)
+                t1 = a1 * cross1
+                t2 = a2 * cross1
+        if crossing:
+            out_fx[t] = f2x
+            out_fy[t] = f2y
+            out_tq[t] = t1
+            e = x_slot[t]
+            in_fx[e] = f2x
+            in_fy[e] = f2y
+            in_tq[e] = t2
+        else:
+            # a contact without force adds zeros: they never change a sum that started at +0.0
             fx[i] -= f2x
             fy[i] -= f2y
-            tq[i] += a1 * cross1
+            tq[i] += t1
             fx[j] += f2x
             fy[j] += f2y
-            tq[j] += a2 * cross1
-        else:
-            _write_slots(k, slot1, slot2, slot_fx, slot_fy, slot_tq, f2x, f2y, a1 * cross1,
-                         a2 * cross1)
+            tq[j] += t2
 
 
 @njit(cache=True, error_model="numpy")
-def law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
-                dt, step, band_half, yade_compat, acc, fx, fy, tq):  # pragma: no cover
-    """Evaluate every interaction on one thread, adding forces and torques to ``fx, fy, tq``.
+def law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn, ks,
+                 tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
+                 dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy,
+                 in_tq, fx, fy, tq):  # pragma: no cover
+    """Evaluate block ``c``'s interactions whose body 2 lies in a later block.
 
-    ``fx, fy, tq`` must hold zeros on entry.  The per-particle sums follow ascending
-    interaction index, as the gather of :func:`~ctdem.dem._kernels_integrate._integrate_chunk`
-    does, so the bits equal :func:`law_slots` followed by the gather.
+    Crossing ``m`` (interaction ``x_k[m]``) leaves the force on body 2 and body 1's torque in
+    ``out_fx, out_fy, out_tq[m]`` (body 1's block adds them in :func:`law_block`) and body 2's
+    share in its slot ``x_slot[m]`` of ``in_fx, in_fy, in_tq`` (body 2's incoming list).
+    Energies go to ``acc[nchunk + c]``; ``fx, fy, tq`` are not touched.
     """
-    for c in range(nchunk):
-        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                   cnx, cny, ci, cj, fx, fx, fx, x, y, vx, vy, w, r, b_step, b_mode,
-                   dt, step, band_half, yade_compat, acc, True, fx, fy, tq)
+    _law_range(True, x_start[c], x_start[c + 1], nchunk + c, x_k, x_id, x_slot, ci, cj, state,
+               bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+               b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+               in_fx, in_fy, in_tq, fx, fy, tq)
 
 
 @njit(cache=True, error_model="numpy")
-def law_slots(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-              cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r, b_step,
-              b_mode, dt, step, band_half, yade_compat, acc):  # pragma: no cover
-    """Evaluate every interaction, chunk after chunk, writing the CSR slots (one thread).
+def law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
+              tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode, dt,
+              step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy, in_tq,
+              fx, fy, tq):  # pragma: no cover
+    """The forces and torques on block ``c``'s particles, into ``fx, fy, tq``.
 
-    The parallel step runs the same chunks under ``prange``
-    (:func:`~ctdem.dem._kernels_step.advance_parallel`).
+    Each particle's sum starts from its incoming crossing slots, in ascending interaction
+    index (they come before every interaction of its own block, whose body 1 has a larger
+    index than theirs); then the block's interactions add to both bodies in ascending index,
+    a crossing one to body 1 only (from :func:`law_crossing`'s ``out_*``).
+    """
+    n = x.shape[0]
+    for p in range((n * c) // nchunk, (n * (c + 1)) // nchunk):
+        sfx = 0.0
+        sfy = 0.0
+        stq = 0.0
+        for e in range(in_start[p], in_start[p + 1]):
+            sfx += in_fx[e]
+            sfy += in_fy[e]
+            stq += in_tq[e]
+        fx[p] = sfx
+        fy[p] = sfy
+        tq[p] = stq
+    _law_range(False, k_start[c], k_start[c + 1], c, x_id, x_id, x_slot, ci, cj, state, bond,
+               u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+               b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx,
+               in_fy, in_tq, fx, fy, tq)
+
+
+@njit(cache=True, error_model="numpy")
+def compute_forces(nchunk, k_start, x_id, x_start, x_k, x_slot, in_start, ci, cj, state, bond,
+                   u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                   b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
+                   out_tq, in_fx, in_fy, in_tq, fx, fy, tq):  # pragma: no cover
+    """Evaluate every interaction and sum the forces and torques on every particle, on one
+    thread: the law of a step without its integration (tests, ``solver_step.py --split``).
     """
     for c in range(nchunk):
-        _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy,
-                   cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy, w, r,
-                   b_step, b_mode, dt, step, band_half, yade_compat, acc, False, slot_fx,
-                   slot_fy, slot_tq)
+        law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn, ks,
+                     tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+                     b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+                     in_fx, in_fy, in_tq, fx, fy, tq)
+    for c in range(nchunk):
+        law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
+                  tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
+                  dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy,
+                  in_tq, fx, fy, tq)

@@ -2,9 +2,15 @@
 
 Order of a step (YADE's engine order, physics-spec 4.4): contact law on positions
 ``x^n`` and mid-step velocities ``v^{n-1/2}`` -> loading control (top velocity for
-this step) -> gather, damping and leapfrog of free particles and loading bodies ->
-rigid clusters -> ``t += dt``.  The loop returns early when a particle has moved
-more than half the skin since the neighbour list was built.
+this step) -> damping and leapfrog of free particles and loading bodies -> rigid clusters
+-> ``t += dt``.  The loop returns early when a particle has moved more than half the skin
+since the neighbour list was built.
+
+The particles are cut into blocks (:mod:`ctdem.dem._kernels_law`).  A step is two loops over
+the blocks: the interactions that cross between blocks, then each block's own law followed at
+once by the block's integration (its forces are complete then, and its particles in cache).
+The parallel step spreads both loops over threads; both kernels do the same arithmetic in the
+same order, so they give the same bits, and two joins per step are all the threads wait for.
 
 Scalars in ``sc``, ``isc``, parameters in ``prm`` and the accumulators ``acc``, ``cl_out``:
 see :mod:`ctdem.dem.layout`.
@@ -18,8 +24,8 @@ values).  The run loop stops with a one-line error on non-finite values
 
 from numba import njit, prange
 
-from ctdem.dem._kernels_integrate import _integrate_chunk, integrate_clusters, integrate_gathered
-from ctdem.dem._kernels_law import _law_chunk, law_scatter
+from ctdem.dem._kernels_integrate import integrate_block, integrate_clusters
+from ctdem.dem._kernels_law import law_block, law_crossing
 from ctdem.dem._kernels_loading import top_velocity
 from ctdem.dem.layout import (
     ACC_DAMPING_BAND,
@@ -60,14 +66,14 @@ __all__ = ["advance", "advance_parallel"]
 
 @njit(cache=True, error_model="numpy")
 def _reduce_step(sc, acc, cl_out):  # pragma: no cover
-    """Add a step's chunk accumulators to the scalars, in chunk order; return the largest move.
+    """Add a step's block accumulators to the scalars, in row order; return the largest move.
 
-    Summing in chunk order makes the bits independent of the thread count.
+    Summing in row order makes the bits independent of the thread count.
     """
-    nchunk = acc.shape[0]
+    nrow = acc.shape[0]
     for col in range(N_ACC_LAW):
         tot = 0.0
-        for c in range(nchunk):
+        for c in range(nrow):
             tot += acc[c, ACC_FRICTION_BAND + col]
         sc[SC_FRICTION_BAND + col] += tot
     tot_b = 0.0
@@ -78,7 +84,7 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
     pt = 0.0
     pb = 0.0
     md = 0.0
-    for c in range(nchunk):
+    for c in range(nrow):
         tot_b += acc[c, ACC_DAMPING_BAND]
         tot_r += acc[c, ACC_DAMPING_REST]
         ke_b += acc[c, ACC_KINETIC_BAND]
@@ -102,12 +108,13 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
 @njit(cache=True, error_model="numpy")
 def advance(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            p_start, slot1, slot2, slot_fx, slot_fy, slot_tq, b_step, b_mode,
+            k_start, x_id, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
     """Run up to ``nsteps`` steps; return (steps done, 1 if the list must be rebuilt)."""
-    nchunk = acc.shape[0]
+    nchunk = k_start.shape[0] - 1
     lam = prm[PRM_DAMPING]
     band_half = prm[PRM_BAND_HALF]
     yade_compat = prm[PRM_YADE_COMPAT] != 0.0
@@ -117,17 +124,19 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         dt = sc[SC_DT]
         step = isc[ISC_STEP]
         acc[:, :] = 0.0
-        fx[:] = 0.0
-        fy[:] = 0.0
-        tq[:] = 0.0
-        # one thread: the law adds to the particles directly (no per-interaction outputs,
-        # no gather), in the gather's order, so the bits equal the parallel kernels'
-        law_scatter(nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
-                    fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
-                    b_mode, dt, step, band_half, yade_compat, acc, fx, fy, tq)
+        for c in range(nchunk):
+            law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn,
+                         ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                         b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
+                         out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
-        integrate_gathered(nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
-                           xref, yref, dt, lam, band_half, v, yade_compat, acc)
+        for c in range(nchunk):
+            law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
+                      tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+                      b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+                      in_fx, in_fy, in_tq, fx, fy, tq)
+            integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
+                            xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
         if ncl > 0:
             integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm,
@@ -144,12 +153,13 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
 @njit(cache=True, error_model="numpy", parallel=True)
 def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            p_start, slot1, slot2, slot_fx, slot_fy, slot_tq, b_step, b_mode,
+            k_start, x_id, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
-    """:func:`advance` with the chunk loops spread over threads (same bits)."""
-    nchunk = acc.shape[0]
+    """:func:`advance` with the block loops spread over threads (same bits)."""
+    nchunk = k_start.shape[0] - 1
     lam = prm[PRM_DAMPING]
     band_half = prm[PRM_BAND_HALF]
     yade_compat = prm[PRM_YADE_COMPAT] != 0.0
@@ -160,15 +170,18 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
         step = isc[ISC_STEP]
         acc[:, :] = 0.0
         for c in prange(nchunk):
-            _law_chunk(c, nchunk, ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx,
-                       fsy, cnx, cny, slot1, slot2, slot_fx, slot_fy, slot_tq, x, y, vx, vy,
-                       w, r, b_step, b_mode, dt, step, band_half, yade_compat, acc, False,
-                       slot_fx, slot_fy, slot_tq)
+            law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn,
+                         ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                         b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
+                         out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
-            _integrate_chunk(c, nchunk, kind, p_start, slot_fx, slot_fy, slot_tq,
-                             x, y, th, vx, vy, w, m, inertia, fx, fy, tq, xref, yref,
-                             dt, lam, band_half, v, yade_compat, acc)
+            law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
+                      tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+                      b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+                      in_fx, in_fy, in_tq, fx, fy, tq)
+            integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
+                            xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
         if ncl > 0:
             integrate_clusters(m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm,

@@ -137,4 +137,5 @@ def read_checkpoint(path, state, recorder) -> dict:
         recorder.peak_v = float(rec.attrs["peak_v"])
         extra = json.loads(h5.attrs["extra"])
     state.acc = np.zeros_like(state.acc)
+    state.index_blocks()  # derived from the list: what a checkpoint of other code holds differs
     return extra

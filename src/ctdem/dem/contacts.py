@@ -17,10 +17,10 @@ import logging
 import numpy as np
 
 from ctdem.codes import BOND_ITZ, BOND_MATRIX
-from ctdem.dem._kernels_contacts import build_csr, find_pairs, merge_lists, pair_properties
+from ctdem.dem._kernels_contacts import build_blocks, find_pairs, merge_lists, pair_properties
 from ctdem.dem.scene import MAT_AGGREGATE
 
-__all__ = ["make_bonds", "rebuild", "properties"]
+__all__ = ["make_bonds", "rebuild", "index_blocks", "properties"]
 
 log = logging.getLogger(__name__)
 
@@ -112,9 +112,8 @@ def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
     Returns
     -------
     dict of ndarray
-        The merged arrays plus ``p_start, slot1, slot2`` (CSR of each particle's interactions:
-        offsets and the slot of body 1 and body 2 of each) and the per-step, per-slot outputs
-        ``slot_fx, slot_fy, slot_tq`` (force and torque on the slot's particle).
+        The merged arrays (:data:`INTERACTION_FIELDS`, ``i``, ``j``), without the blocks
+        (:func:`index_blocks`).
     """
     ni, nj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, 1.0, float(skin))
     mi, mj, src = merge_lists(scene.n, inter["i"], inter["j"], inter["state"], ni, nj)
@@ -138,7 +137,26 @@ def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
         out["kn"][sel] = kn
         out["ks"][sel] = ks
         out["tanphi"][sel] = tp
-    out["p_start"], out["slot1"], out["slot2"] = build_csr(scene.n, mi, mj)
-    for name in ("slot_fx", "slot_fy", "slot_tq"):
-        out[name] = np.zeros(2 * mi.size)
     return out
+
+
+def index_blocks(inter: dict, n: int, nchunk: int) -> None:
+    """Add to ``inter`` the blocks the step kernels work on, and their crossing slots.
+
+    Parameters
+    ----------
+    inter : dict of ndarray
+        The interaction list (``i, j`` sorted by ``i * n + j``); gets ``k_start, x_id,
+        x_start, x_k, x_slot, in_start`` (:func:`~ctdem.dem._kernels_contacts.build_blocks`)
+        and the per-step outputs of the crossing interactions ``out_fx, out_fy, out_tq`` (for
+        body 1) and ``in_fx, in_fy, in_tq`` (for body 2, in its incoming slots).
+    n : int
+        Particles.
+    nchunk : int
+        Blocks (fixed by the scene, never by the threads: the bits depend on it).
+    """
+    names = ("k_start", "x_id", "x_start", "x_k", "x_slot", "in_start")
+    inter.update(zip(names, build_blocks(n, nchunk, inter["i"], inter["j"])))
+    ncross = inter["x_k"].size
+    for name in ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq"):
+        inter[name] = np.zeros(ncross)

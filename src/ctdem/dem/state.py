@@ -32,15 +32,26 @@ from ctdem.dem.layout import (
     SC_T,
 )
 
-__all__ = ["SimState", "NCHUNK"]
+__all__ = ["SimState", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
 
 log = logging.getLogger(__name__)
 
-#: most work chunks; a scene uses one chunk per CHUNK_PARTICLES particles (a chunk call
-#: costs about a microsecond).  The reductions follow chunk order: the number of chunks
-#: depends on the scene only, never on the threads, so neither do the bits.
+#: most blocks of particles the step kernels work on (:mod:`ctdem.dem._kernels_law`)
 NCHUNK = 64
-CHUNK_PARTICLES = 1024
+#: fewest particles of a block (but a scene has two blocks at the least)
+BLOCK_PARTICLES = 2048
+
+
+def block_count(n: int) -> int:
+    """Blocks of a scene of ``n`` particles: an even number from 2 to :data:`NCHUNK`.
+
+    Even, so that two threads get equal shares; blocks of 2048-4095 particles (fewer only in
+    scenes of under 4096 particles), whose particle and interaction arrays (about 0.5 kB a
+    particle) stay in a core's L2 cache between the law and the integration of the block.
+    The energy sums follow block order: the count depends on the scene only, never on the
+    threads, so neither do the bits.
+    """
+    return 2 * min(NCHUNK // 2, max(1, n // (2 * BLOCK_PARTICLES)))
 
 PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
 CLUSTER_FIELDS = ("cx", "cy", "cth", "cvx", "cvy", "cw")
@@ -84,7 +95,9 @@ class SimState:
         self.isc = np.zeros(N_ISC, dtype=np.int64)
         self.prm = np.zeros(N_PRM)
         self.prm[PRM_BAND_HALF] = math.inf
-        self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), N_ACC))
+        self.nchunk = block_count(n)
+        # rows 0 .. nchunk-1: the blocks' own sums; nchunk ..: their crossing interactions'
+        self.acc = np.zeros((2 * self.nchunk, N_ACC))
         self.cl_out = np.zeros(N_CL)
         self.bearing_zone_bonds = 0  # bonds strengthened (ctdem.dem.bearing.strengthen)
         self.rebuild()
@@ -93,10 +106,15 @@ class SimState:
     def rebuild(self):
         """Rebuild the interaction list at the current positions; reset the displacement ref."""
         self.inter = contacts.rebuild(self.scene, self.p["x"], self.p["y"], self.inter, self.skin)
+        self.index_blocks()
         self.p["xref"][:] = self.p["x"]
         self.p["yref"][:] = self.p["y"]
         self.prm[PRM_SKIN_HALF2] = (0.5 * self.skin) ** 2
         self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
+
+    def index_blocks(self):
+        """(Re)make the blocks of the interaction list (after a rebuild or a checkpoint load)."""
+        contacts.index_blocks(self.inter, self.scene.n, self.nchunk)
 
     # -- stepping -------------------------------------------------------------------------
     @property
@@ -122,8 +140,9 @@ class SimState:
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
             it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],
-            it["cny"], it["p_start"], it["slot1"], it["slot2"], it["slot_fx"], it["slot_fy"],
-            it["slot_tq"],
+            it["cny"], it["k_start"], it["x_id"], it["x_start"], it["x_k"], it["x_slot"],
+            it["in_start"], it["out_fx"], it["out_fy"], it["out_tq"], it["in_fx"], it["in_fy"],
+            it["in_tq"],
             self.bonds["break_step"], self.bonds["break_mode"],
             s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"], p["w"], s.r, s.m, s.inertia,
             p["fx"], p["fy"], p["tq"], p["xref"], p["yref"], s.cmod_left, s.cmod_right,
