@@ -172,7 +172,7 @@ def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
 
 @njit(cache=True)
 def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
-    """The interactions of each block of particles and the ones that cross between blocks.
+    """Each particle's interactions, and the ones that cross between blocks of particles.
 
     Block ``c`` holds the particles ``n c / nchunk`` to ``n (c + 1) / nchunk`` (integer
     division) and the interactions whose body 1 (``ci``) it holds; an interaction whose body 2
@@ -187,10 +187,8 @@ def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
 
     Returns
     -------
-    k_start : (nchunk + 1,) int64 ndarray
-        Block ``c``'s interactions are ``k_start[c]`` to ``k_start[c + 1]``.
-    x_id : (K,) int64 ndarray
-        Each interaction's crossing number ``m``, or -1.
+    p_first : (n + 1,) int64 ndarray
+        Particle ``p``'s interactions as body 1 are ``p_first[p]`` to ``p_first[p + 1]``.
     x_start : (nchunk + 1,) int64 ndarray
         Block ``c``'s crossing interactions are ``x_start[c]`` to ``x_start[c + 1]``.
     x_k : (M,) int64 ndarray
@@ -205,34 +203,33 @@ def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
     for c in range(nchunk):
         for p in range((n * c) // nchunk, (n * (c + 1)) // nchunk):
             block[p] = c
-    k_start = np.zeros(nchunk + 1, dtype=np.int64)
+    p_first = np.zeros(n + 1, dtype=np.int64)
     x_start = np.zeros(nchunk + 1, dtype=np.int64)
     in_start = np.zeros(n + 1, dtype=np.int64)
-    x_id = np.full(nc, -1, dtype=np.int64)
-    ncross = 0
+    crossing = np.zeros(nc, dtype=np.bool_)
     for k in range(nc):
         c = block[ci[k]]
-        k_start[c + 1] += 1
+        p_first[ci[k] + 1] += 1
         if block[cj[k]] != c:
-            x_id[k] = ncross
+            crossing[k] = True
             x_start[c + 1] += 1
             in_start[cj[k] + 1] += 1
-            ncross += 1
     for c in range(nchunk):
-        k_start[c + 1] += k_start[c]
         x_start[c + 1] += x_start[c]
     for p in range(n):
+        p_first[p + 1] += p_first[p]
         in_start[p + 1] += in_start[p]
     fill = in_start[:-1].copy()
-    x_k = np.empty(ncross, dtype=np.int64)
-    x_slot = np.empty(ncross, dtype=np.int64)
+    x_k = np.empty(x_start[nchunk], dtype=np.int64)
+    x_slot = np.empty(x_start[nchunk], dtype=np.int64)
+    m = 0
     for k in range(nc):
-        m = x_id[k]
-        if m >= 0:
+        if crossing[k]:
             x_k[m] = k
             x_slot[m] = fill[cj[k]]
             fill[cj[k]] += 1
-    return k_start, x_id, x_start, x_k, x_slot, in_start
+            m += 1
+    return p_first, x_start, x_k, x_slot, in_start
 
 
 @njit(cache=True)

@@ -108,13 +108,13 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
 @njit(cache=True, error_model="numpy")
 def advance(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            k_start, x_id, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            p_first, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
             in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
     """Run up to ``nsteps`` steps; return (steps done, 1 if the list must be rebuilt)."""
-    nchunk = k_start.shape[0] - 1
+    nchunk = x_start.shape[0] - 1
     lam = prm[PRM_DAMPING]
     band_half = prm[PRM_BAND_HALF]
     yade_compat = prm[PRM_YADE_COMPAT] != 0.0
@@ -125,16 +125,16 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
         step = isc[ISC_STEP]
         acc[:, :] = 0.0
         for c in range(nchunk):
-            law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn,
+            law_crossing(c, nchunk, x_start, x_k, x_slot, ci, cj, state, bond, u0, kn,
                          ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
                          b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
                          out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in range(nchunk):
-            law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
-                      tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
-                      b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
-                      in_fx, in_fy, in_tq, fx, fy, tq)
+            law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0,
+                      kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
+                      out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
             integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                             xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
@@ -153,13 +153,13 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
 @njit(cache=True, error_model="numpy", parallel=True)
 def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            k_start, x_id, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            p_first, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
             in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
             m_start, m_list, lx, ly, cx, cy, cth, cvx, cvy, cw, cm, cinertia):  # pragma: no cover
     """:func:`advance` with the block loops spread over threads (same bits)."""
-    nchunk = k_start.shape[0] - 1
+    nchunk = x_start.shape[0] - 1
     lam = prm[PRM_DAMPING]
     band_half = prm[PRM_BAND_HALF]
     yade_compat = prm[PRM_YADE_COMPAT] != 0.0
@@ -170,16 +170,16 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
         step = isc[ISC_STEP]
         acc[:, :] = 0.0
         for c in prange(nchunk):
-            law_crossing(c, nchunk, x_start, x_k, x_id, x_slot, ci, cj, state, bond, u0, kn,
+            law_crossing(c, nchunk, x_start, x_k, x_slot, ci, cj, state, bond, u0, kn,
                          ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
                          b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
                          out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
-            law_block(c, nchunk, k_start, x_id, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
-                      tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
-                      b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
-                      in_fx, in_fy, in_tq, fx, fy, tq)
+            law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0,
+                      kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
+                      out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
             integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                             xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0

@@ -37,21 +37,26 @@ __all__ = ["SimState", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
 log = logging.getLogger(__name__)
 
 #: most blocks of particles the step kernels work on (:mod:`ctdem.dem._kernels_law`)
-NCHUNK = 64
+NCHUNK = 16
 #: fewest particles of a block (but a scene has two blocks at the least)
-BLOCK_PARTICLES = 2048
+BLOCK_PARTICLES = 4096
 
 
 def block_count(n: int) -> int:
-    """Blocks of a scene of ``n`` particles: an even number from 2 to :data:`NCHUNK`.
+    """Blocks of a scene of ``n`` particles: a power of two from 2 to :data:`NCHUNK`.
 
-    Even, so that two threads get equal shares; blocks of 2048-4095 particles (fewer only in
-    scenes of under 4096 particles), whose particle and interaction arrays (about 0.5 kB a
-    particle) stay in a core's L2 cache between the law and the integration of the block.
-    The energy sums follow block order: the count depends on the scene only, never on the
-    threads, so neither do the bits.
+    A power of two, so that 2, 4, 8 or 16 threads get equal shares; blocks of 4096 to 8191
+    particles (fewer only in scenes of under 8192, more above 131,072 particles): each
+    interaction whose bodies lie in two blocks costs about one more evaluation's time, so
+    blocks are as large as the threads allow (one thread at 170k particles: 64 blocks
+    1.08x slower than 8).  The energy sums follow block order: the count depends on the
+    scene only, never on the threads, so neither do the bits.
     """
-    return 2 * min(NCHUNK // 2, max(1, n // (2 * BLOCK_PARTICLES)))
+    count = 2
+    while count < NCHUNK and n >= 2 * count * BLOCK_PARTICLES:
+        count *= 2
+    return count
+
 
 PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
 CLUSTER_FIELDS = ("cx", "cy", "cth", "cvx", "cvy", "cw")
@@ -140,7 +145,7 @@ class SimState:
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
             it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],
-            it["cny"], it["k_start"], it["x_id"], it["x_start"], it["x_k"], it["x_slot"],
+            it["cny"], it["p_first"], it["x_start"], it["x_k"], it["x_slot"],
             it["in_start"], it["out_fx"], it["out_fy"], it["out_tq"], it["in_fx"], it["in_fy"],
             it["in_tq"],
             self.bonds["break_step"], self.bonds["break_mode"],
