@@ -126,7 +126,8 @@ def prepare(scene, config):
     state.sc[SC_DT] = dt
     log.info("scene: %d particles (%d clusters), %d bonds, dt %.4g s (critical %.4g s), "
              "%s kernels, %d threads", scene.n, scene.n_clusters, state.bonds["i"].size, dt,
-             crit, "parallel" if parallel else "serial", numba.get_num_threads())
+             crit, "parallel (while faster than serial)" if parallel else "serial",
+             numba.get_num_threads())
     return state
 
 

@@ -73,7 +73,7 @@ PRM_SKIN_HALF2 = 7  # (skin / 2)^2: a larger move rebuilds the neighbour list (m
 PRM_YADE_COMPAT = 8  # flag: YADE's energy bookkeeping
 PRM_FIRST_ORDER = 9  # flag: pre-2018 YADE torque damping of clusters
 PRM_CMOD0 = 10  # the gauge's reading at the start (m)
-PRM_PARALLEL = 11  # flag: the parallel step kernel
+PRM_PARALLEL = 11  # flag: the parallel step kernel may run (SimState.kernel_choice picks)
 N_PRM = 16  # slots (the last ones spare)
 
 # -- acc[chunk, col]: a chunk's sums of one step --------------------------------------------

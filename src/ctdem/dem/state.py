@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 
 import numpy as np
 
@@ -32,7 +33,7 @@ from ctdem.dem.layout import (
     SC_T,
 )
 
-__all__ = ["SimState", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
+__all__ = ["SimState", "KernelChoice", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
 
 log = logging.getLogger(__name__)
 
@@ -56,6 +57,76 @@ def block_count(n: int) -> int:
     while count < NCHUNK and n >= 2 * count * BLOCK_PARTICLES:
         count *= 2
     return count
+
+
+#: wall seconds between trials of the step kernel not in use (:class:`KernelChoice`)
+TRIAL_EVERY_S = 20.0
+#: the first trial comes after this many wall seconds (a machine busy from the start)
+FIRST_TRIAL_S = 2.0
+#: kernel calls shorter than this (wall s) are not timed: too short to compare
+MIN_TIMED_S = 0.02
+
+
+class KernelChoice:
+    """Which step kernel each call runs: the parallel one while it is the faster, as measured.
+
+    Both kernels give the same bits, so the choice changes the speed only.  On an idle
+    machine two threads beat one from ``dem.parallel_min_particles`` up (BENCHMARKS.md
+    ## solver); while another job holds the second core, each of the parallel kernel's two
+    joins per step waits for a descheduled thread, and the step is slower than on one thread
+    (1.6x slower at 20k particles with one other busy process on the 2-core VM).  In mode
+    ``"auto"`` the wall time per step of every call is kept, the kernel not in use runs one
+    call every :data:`TRIAL_EVERY_S` (the first after :data:`FIRST_TRIAL_S`), and the faster of
+    the two is used until the next trial; the first call of each kernel (which may compile it)
+    and calls under :data:`MIN_TIMED_S` are not timed.  Mode ``"parallel"`` always runs the
+    parallel kernel where it is allowed (tests, ``solver_throughput.py --kernels parallel``).
+
+    Parameters
+    ----------
+    mode : {"auto", "parallel"}
+    clock : callable
+        Wall clock in s (tests pass their own).
+    """
+
+    def __init__(self, mode="auto", clock=time.monotonic):
+        self.mode = mode
+        self.clock = clock
+        self.parallel = True  # the kernel in use where parallel is allowed
+        self.per_step_s = {True: None, False: None}  # wall s per step of the last timed call
+        self.seen = {True: False, False: False}
+        self.steps = {True: 0, False: 0}  # steps run by each kernel
+        self.next_trial = None
+        self.trial = False
+
+    def pick(self, allowed: bool) -> bool:
+        """Whether the next call runs the parallel kernel (``allowed``: the scene's flag)."""
+        if not allowed:
+            return False
+        if self.mode == "parallel":
+            return True
+        now = self.clock()
+        if self.next_trial is None:
+            self.next_trial = now + FIRST_TRIAL_S
+        self.trial = now >= self.next_trial
+        if self.trial:
+            self.next_trial = now + TRIAL_EVERY_S
+            return not self.parallel
+        return self.parallel
+
+    def record(self, parallel: bool, steps: int, seconds: float) -> None:
+        """Book a call of ``steps`` steps that took ``seconds`` (wall) on the given kernel."""
+        self.steps[parallel] += steps
+        if self.mode != "auto" or steps <= 0:
+            return
+        if not self.seen[parallel] or seconds < MIN_TIMED_S:
+            self.seen[parallel] = True
+            if self.trial:  # nothing learnt: try again at the next call
+                self.next_trial = self.clock()
+            return
+        self.per_step_s[parallel] = seconds / steps
+        other = self.per_step_s[not parallel]
+        if self.trial and other is not None:
+            self.parallel = parallel if self.per_step_s[parallel] < other else not parallel
 
 
 PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
@@ -105,6 +176,7 @@ class SimState:
         self.acc = np.zeros((2 * self.nchunk, N_ACC))
         self.cl_out = np.zeros(N_CL)
         self.bearing_zone_bonds = 0  # bonds strengthened (ctdem.dem.bearing.strengthen)
+        self.kernel_choice = KernelChoice()
         self.rebuild()
 
     # -- neighbour list -------------------------------------------------------------------
@@ -138,9 +210,15 @@ class SimState:
         return float(self.sc[SC_DT])
 
     def advance(self, nsteps: int) -> tuple[int, bool]:
-        """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt)."""
+        """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt).
+
+        The parallel kernel runs where ``prm[PRM_PARALLEL]`` allows it and
+        :attr:`kernel_choice` picks it (:class:`KernelChoice`).
+        """
         p, c, it, s = self.p, self.c, self.inter, self.scene
-        kernel = _advance_parallel if self.prm[PRM_PARALLEL] != 0.0 else _advance_serial
+        parallel = self.kernel_choice.pick(self.prm[PRM_PARALLEL] != 0.0)
+        kernel = _advance_parallel if parallel else _advance_serial
+        start = time.perf_counter()
         done, flag = kernel(
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
@@ -153,6 +231,7 @@ class SimState:
             p["fx"], p["fy"], p["tq"], p["xref"], p["yref"], s.cmod_left, s.cmod_right,
             self.m_start, self.m_list, self.lx, self.ly, c["cx"], c["cy"], c["cth"], c["cvx"],
             c["cvy"], c["cw"], s.cl_m, s.cl_inertia)
+        self.kernel_choice.record(parallel, int(done), time.perf_counter() - start)
         if flag:
             self.rebuild()
         return int(done), bool(flag)
