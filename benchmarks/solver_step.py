@@ -46,7 +46,7 @@ from ctdem.dem.synthetic import lattice_disc
 def split_step(st, nsteps):
     """Mean seconds per step of the law (all blocks), the integration and the clusters."""
     p, it, s, sc, prm, c = st.p, st.inter, st.scene, st.sc, st.prm, st.c
-    blocks = [it[k] for k in ("p_first", "x_start", "x_k", "x_slot", "in_start")]
+    blocks = [it[k] for k in ("p_first", "x_start", "x_k", "x_slot", "in_start", "in_end")]
     slots = [it[k] for k in ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq")]
     t_law = t_int = t_cl = 0.0
     for _ in range(nsteps):

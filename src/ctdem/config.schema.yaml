@@ -867,11 +867,11 @@ properties:
         maximum: 10
         default: 0.1
       parallel_min_particles:
-        description: Scenes with fewer particles run the serial kernels (parallel ones do not pay below).
+        description: Scenes with fewer particles run the serial kernels (they are one block of the step kernels, which threads cannot share); from here up, with more than one thread, the parallel kernels run while they are measured faster than the serial ones (the same bits either way).
         type: integer
         minimum: 0
         maximum: 1000000000
-        default: 4000
+        default: 4096
       preset:
         description: >
           Numerical preset (fast, balanced, accurate; src/ctdem/dem/presets.yaml, chosen by

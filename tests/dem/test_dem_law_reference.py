@@ -72,7 +72,7 @@ def _kernel(a, nchunk=1):
     fx, fy, tq = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     blocks = {"i": a["ci"], "j": a["cj"]}
     index_blocks(blocks, n, nchunk)
-    names = ("p_first", "x_start", "x_k", "x_slot", "in_start")
+    names = ("p_first", "x_start", "x_k", "x_slot", "in_start", "in_end")
     slots = ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq")
     compute_forces(nchunk, *(blocks[k] for k in names), a["ci"], a["cj"], a["state"], a["bond"],
                    a["u0"], a["kn"], a["ks"], a["tanphi"], a["an"], a["as_"], fn, a["fsx"],

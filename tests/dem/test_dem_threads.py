@@ -18,14 +18,14 @@ from ctdem.dem.scene import materials_from_config
 from ctdem.dem.state import FIRST_TRIAL_S, TRIAL_EVERY_S, KernelChoice, block_count
 from ctdem.dem.synthetic import lattice_disc
 
-STEPS = 2500
+STEPS = 3000
 
 
 def _run(threads, parallel):
     numba.set_num_threads(threads)
-    cfg = validate_config({"dem": {"control": "velocity", "velocity_m_s": 0.5,
+    cfg = validate_config({"dem": {"control": "velocity", "velocity_m_s": 1.0,
                                    "parallel_min_particles": 0}})
-    scene = lattice_disc(0.05, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02,
+    scene = lattice_disc(0.075, 0.5e-3, materials_from_config(cfg["material"]), jitter=0.02,
                          clusters=12, seed=5)
     state = prepare(scene, cfg)
     state.prm[PRM_PARALLEL] = float(parallel)

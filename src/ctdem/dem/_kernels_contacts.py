@@ -197,6 +197,9 @@ def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
         Crossing ``m``'s slot in the incoming list of its body 2.
     in_start : (n + 1,) int64 ndarray
         CSR offsets of each particle's incoming crossing slots (in ascending ``m``).
+    in_end : (nchunk,) int64 ndarray
+        One past the last particle of block ``c`` with incoming slots (the block's first
+        particle if none): the rest of the block has none.
     """
     nc = ci.shape[0]
     block = np.empty(n, dtype=np.int64)
@@ -214,9 +217,13 @@ def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
             crossing[k] = True
             x_start[c + 1] += 1
             in_start[cj[k] + 1] += 1
+    in_end = np.empty(nchunk, dtype=np.int64)
     for c in range(nchunk):
         x_start[c + 1] += x_start[c]
+        in_end[c] = (n * c) // nchunk
     for p in range(n):
+        if in_start[p + 1] > 0:
+            in_end[block[p]] = p + 1
         p_first[p + 1] += p_first[p]
         in_start[p + 1] += in_start[p]
     fill = in_start[:-1].copy()
@@ -229,7 +236,7 @@ def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
             x_slot[m] = fill[cj[k]]
             fill[cj[k]] += 1
             m += 1
-    return p_first, x_start, x_k, x_slot, in_start
+    return p_first, x_start, x_k, x_slot, in_start, in_end
 
 
 @njit(cache=True)

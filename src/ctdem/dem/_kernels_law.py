@@ -300,10 +300,10 @@ def law_crossing(c, nchunk, x_start, x_k, x_slot, ci, cj, state, bond, u0, kn, k
 
 
 @njit(cache=True, error_model="numpy")
-def law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
-              tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode, dt,
-              step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy, in_tq,
-              fx, fy, tq):  # pragma: no cover
+def law_block(c, nchunk, p_first, x_start, x_slot, in_start, in_end, ci, cj, state, bond, u0, kn,
+              ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode, dt,
+              step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy, in_tq, fx,
+              fy, tq):  # pragma: no cover
     """The forces and torques on block ``c``'s particles, into ``fx, fy, tq``.
 
     Each particle's sum starts from its incoming crossing slots, in ascending interaction
@@ -314,7 +314,7 @@ def law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond
     n = x.shape[0]
     p_lo = (n * c) // nchunk
     p_hi = (n * (c + 1)) // nchunk
-    for p in range(p_lo, p_hi):
+    for p in range(p_lo, in_end[c]):
         sfx = 0.0
         sfy = 0.0
         stq = 0.0
@@ -325,6 +325,10 @@ def law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond
         fx[p] = sfx
         fy[p] = sfy
         tq[p] = stq
+    for p in range(in_end[c], p_hi):  # no incoming slots
+        fx[p] = 0.0
+        fy[p] = 0.0
+        tq[p] = 0.0
     _law_range(p_lo, p_hi, c, p_first, None, p_hi, x_start[c], x_slot, ci, cj, state, bond,
                u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
                b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx,
@@ -332,7 +336,7 @@ def law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond
 
 
 @njit(cache=True, error_model="numpy")
-def compute_forces(nchunk, p_first, x_start, x_k, x_slot, in_start, ci, cj, state, bond,
+def compute_forces(nchunk, p_first, x_start, x_k, x_slot, in_start, in_end, ci, cj, state, bond,
                    u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
                    b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
                    out_tq, in_fx, in_fy, in_tq, fx, fy, tq):  # pragma: no cover
@@ -345,7 +349,7 @@ def compute_forces(nchunk, p_first, x_start, x_k, x_slot, in_start, ci, cj, stat
                      b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
                      in_fx, in_fy, in_tq, fx, fy, tq)
     for c in range(nchunk):
-        law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0, kn, ks,
-                  tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step, b_mode,
-                  dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx, in_fy,
-                  in_tq, fx, fy, tq)
+        law_block(c, nchunk, p_first, x_start, x_slot, in_start, in_end, ci, cj, state, bond, u0,
+                  kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r, b_step,
+                  b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq, in_fx,
+                  in_fy, in_tq, fx, fy, tq)

@@ -8,7 +8,8 @@ since the neighbour list was built.
 
 The particles are cut into blocks (:mod:`ctdem.dem._kernels_law`).  A step is two loops over
 the blocks: the interactions that cross between blocks, then each block's own law followed at
-once by the block's integration (its forces are complete then, and its particles in cache).
+once by the block's integration (its forces are complete then, and its particles in cache);
+the loading control, which reads positions and time only, runs between the two loops.
 The parallel step spreads both loops over threads; both kernels do the same arithmetic in the
 same order, so they give the same bits, and two joins per step are all the threads wait for.
 
@@ -108,7 +109,7 @@ def _reduce_step(sc, acc, cl_out):  # pragma: no cover
 @njit(cache=True, error_model="numpy")
 def advance(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            p_first, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            p_first, x_start, x_k, x_slot, in_start, in_end, out_fx, out_fy, out_tq, in_fx,
             in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
@@ -131,10 +132,10 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
                          out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in range(nchunk):
-            law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0,
-                      kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
-                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
-                      out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
+            law_block(c, nchunk, p_first, x_start, x_slot, in_start, in_end, ci, cj, state, bond,
+                      u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+                      in_fx, in_fy, in_tq, fx, fy, tq)
             integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                             xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0
@@ -153,7 +154,7 @@ def advance(nsteps, sc, isc, prm, acc, cl_out,
 @njit(cache=True, error_model="numpy", parallel=True)
 def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
             ci, cj, state, bond, u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny,
-            p_first, x_start, x_k, x_slot, in_start, out_fx, out_fy, out_tq, in_fx,
+            p_first, x_start, x_k, x_slot, in_start, in_end, out_fx, out_fy, out_tq, in_fx,
             in_fy, in_tq, b_step, b_mode,
             kind, x, y, th, vx, vy, w, r, m, inertia, fx, fy, tq, xref, yref,
             cmod_left, cmod_right,
@@ -176,10 +177,10 @@ def advance_parallel(nsteps, sc, isc, prm, acc, cl_out,
                          out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
         v = top_velocity(sc, prm, x, cmod_left, cmod_right, dt)
         for c in prange(nchunk):
-            law_block(c, nchunk, p_first, x_start, x_slot, in_start, ci, cj, state, bond, u0,
-                      kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
-                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy,
-                      out_tq, in_fx, in_fy, in_tq, fx, fy, tq)
+            law_block(c, nchunk, p_first, x_start, x_slot, in_start, in_end, ci, cj, state, bond,
+                      u0, kn, ks, tanphi, an, as_, fn, fsx, fsy, cnx, cny, x, y, vx, vy, w, r,
+                      b_step, b_mode, dt, step, band_half, yade_compat, acc, out_fx, out_fy, out_tq,
+                      in_fx, in_fy, in_tq, fx, fy, tq)
             integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq,
                             xref, yref, dt, lam, band_half, v, yade_compat, acc)
         cl_out[:] = 0.0

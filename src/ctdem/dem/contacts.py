@@ -147,7 +147,7 @@ def index_blocks(inter: dict, n: int, nchunk: int) -> None:
     ----------
     inter : dict of ndarray
         The interaction list (``i, j`` sorted by ``i * n + j``); gets ``p_first,
-        x_start, x_k, x_slot, in_start`` (:func:`~ctdem.dem._kernels_contacts.build_blocks`)
+        x_start, x_k, x_slot, in_start, in_end`` (:func:`~ctdem.dem._kernels_contacts.build_blocks`)
         and the per-step outputs of the crossing interactions ``out_fx, out_fy, out_tq`` (for
         body 1) and ``in_fx, in_fy, in_tq`` (for body 2, in its incoming slots).
     n : int
@@ -155,7 +155,7 @@ def index_blocks(inter: dict, n: int, nchunk: int) -> None:
     nchunk : int
         Blocks (fixed by the scene, never by the threads: the bits depend on it).
     """
-    names = ("p_first", "x_start", "x_k", "x_slot", "in_start")
+    names = ("p_first", "x_start", "x_k", "x_slot", "in_start", "in_end")
     inter.update(zip(names, build_blocks(n, nchunk, inter["i"], inter["j"])))
     ncross = inter["x_k"].size
     for name in ("out_fx", "out_fy", "out_tq", "in_fx", "in_fy", "in_tq"):

@@ -39,20 +39,24 @@ log = logging.getLogger(__name__)
 
 #: most blocks of particles the step kernels work on (:mod:`ctdem.dem._kernels_law`)
 NCHUNK = 16
-#: fewest particles of a block (but a scene has two blocks at the least)
+#: scenes of fewer particles are one block; larger ones have blocks of at least half this
 BLOCK_PARTICLES = 4096
 
 
 def block_count(n: int) -> int:
-    """Blocks of a scene of ``n`` particles: a power of two from 2 to :data:`NCHUNK`.
+    """Blocks of a scene of ``n`` particles: 1, or a power of two from 2 to :data:`NCHUNK`.
 
-    A power of two, so that 2, 4, 8 or 16 threads get equal shares; blocks of 4096 to 8191
-    particles (fewer only in scenes of under 8192, more above 131,072 particles): each
-    interaction whose bodies lie in two blocks costs about one more evaluation's time, so
-    blocks are as large as the threads allow (one thread at 170k particles: 64 blocks
-    1.08x slower than 8).  The energy sums follow block order: the count depends on the
-    scene only, never on the threads, so neither do the bits.
+    One block below :data:`BLOCK_PARTICLES` (these scenes run the serial kernels:
+    ``dem.parallel_min_particles``); above, a power of two, so that 2, 4, 8 or 16 threads get
+    equal shares, of blocks of 4096 to 8191 particles (2048 to 8191 under 16,384 particles,
+    more above 131,071).  An interaction whose bodies lie in two blocks costs about one more
+    evaluation, and each block a few calls per step, so blocks are as large as the threads
+    allow (one thread: 64 blocks at 170k particles 1.08x slower than 8; 2 blocks at 1k
+    particles 1.05x slower than one).  The energy sums follow block order: the count depends
+    on the scene only, never on the threads, so neither do the bits.
     """
+    if n < BLOCK_PARTICLES:
+        return 1
     count = 2
     while count < NCHUNK and n >= 2 * count * BLOCK_PARTICLES:
         count *= 2
@@ -224,8 +228,8 @@ class SimState:
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
             it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],
             it["cny"], it["p_first"], it["x_start"], it["x_k"], it["x_slot"],
-            it["in_start"], it["out_fx"], it["out_fy"], it["out_tq"], it["in_fx"], it["in_fy"],
-            it["in_tq"],
+            it["in_start"], it["in_end"], it["out_fx"], it["out_fy"], it["out_tq"], it["in_fx"],
+            it["in_fy"], it["in_tq"],
             self.bonds["break_step"], self.bonds["break_mode"],
             s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"], p["w"], s.r, s.m, s.inertia,
             p["fx"], p["fy"], p["tq"], p["xref"], p["yref"], s.cmod_left, s.cmod_right,
