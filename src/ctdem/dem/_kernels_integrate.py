@@ -53,7 +53,7 @@ def integrate_block(c, nchunk, kind, x, y, th, vx, vy, w, m, inertia, fx, fy, tq
     n = x.shape[0]
     lo = (n * c) // nchunk
     hi = (n * (c + 1)) // nchunk
-    # chunk sums in locals (same order, same bits as summing into acc)
+    # block sums in locals (same order, same bits as summing into acc)
     damp_b = 0.0
     damp_r = 0.0
     ke_b = 0.0

@@ -1,14 +1,16 @@
 """Where each value lives in the solver's packed arrays, defined once.
 
 The step kernel takes its scalars and parameters packed in small float arrays of
-:class:`~ctdem.dem.state.SimState`, and its chunks report through accumulator rows:
+:class:`~ctdem.dem.state.SimState`, and its blocks of particles report through accumulator rows:
 
 - ``sc`` (``SC_*``, :data:`N_SC` slots): time, dt, the top body's speed, the cumulative
   energies (``_BAND`` / ``_REST``: the band ``|x| < band_half`` and the rest), the forces
   on the loading bodies, the largest move since the neighbour list was built, the CMOD;
 - ``isc`` (``ISC_*``, int64): the step count;
 - ``prm`` (``PRM_*``, :data:`N_PRM` slots): the run's parameters;
-- ``acc[chunk, col]`` (``ACC_*``, :data:`N_ACC` columns): one chunk's sums of a step;
+- ``acc[row, col]`` (``ACC_*``, :data:`N_ACC` columns): a block's sums of a step (row ``c``:
+  block ``c``'s particles and own interactions; row ``nchunk + c``: its crossing interactions,
+  :mod:`ctdem.dem._kernels_law`);
 - ``cl_out`` (``CL_*``, :data:`N_CL` slots): the rigid clusters' sums of a step.
 
 A region's column is ``<NAME>_BAND + region`` (``region`` 0 for the band, 1 for the rest).
@@ -76,7 +78,7 @@ PRM_CMOD0 = 10  # the gauge's reading at the start (m)
 PRM_PARALLEL = 11  # flag: the parallel step kernel may run (SimState.kernel_choice picks)
 N_PRM = 16  # slots (the last ones spare)
 
-# -- acc[chunk, col]: a chunk's sums of one step --------------------------------------------
+# -- acc[row, col]: a block's sums of one step --------------------------------------------
 ACC_FRICTION_BAND = 0  # the law's columns, in the order of sc[SC_FRICTION_BAND ..]
 ACC_FRICTION_REST = 1
 ACC_REMOVED_TENSILE_BAND = 2
