@@ -8,13 +8,76 @@ type: object
 additionalProperties: false
 properties:
   sample:
-    description: Path of the sample description YAML (image, pixel size, source, licence).
+    description: >
+      Path of the sample description YAML (image, pixel size, source, licence) that `ctdem
+      report --config` shows on its inputs page; the workflow reads the samples sheet
+      (samples) instead.
     type: string
     default: data/sample/sample.yaml
+  samples:
+    description: >
+      The samples sheet the workflow runs on, relative to its working directory: a TSV with
+      one row per CT slice or slice of a stack (sample, image, pixel_size_mm, source,
+      licence; optional slice, series, pixel_size_is_assumption, note; columns in
+      workflow/schemas/samples.schema.yaml and below). Every sample gets its own
+      results/<sample>/ and report; results/size_effect.csv pools the samples of a series.
+    type: string
+    default: config/samples.tsv
   results_dir:
     description: Folder the workflow writes its results under.
     type: string
     default: results
+
+  sweep:
+    description: >
+      A sweep, diameters x replicates x presets x material sets (ctdem.sweep): each specimen
+      of each sample is cut once and simulated at every point, a combination of a preset and
+      a material set, under results/<sample>/<point>/<specimen>/ with the point named by its
+      values (preset~fast_material~weak, Snakemake's Paramspace), so sweeps never overwrite
+      each other and a rerun skips what is done. Neither presets nor material_sets - no
+      points: the configured dem and material, under results/<sample>/<specimen>/.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      diameters_mm:
+        description: Disc diameters of the sweep; null - specimen.diameters_mm.
+        type: [array, "null"]
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: null
+      replicates:
+        description: Replicates per diameter (one integer, or one per diameter), as specimen.replicates; null - specimen.replicates.
+        type: [integer, array, "null"]
+        minimum: 1
+        items: {type: integer, minimum: 1}
+        default: null
+      presets:
+        description: >
+          The numerical presets swept (dem.preset; none - the configured dem keys); null -
+          not swept.
+        type: [array, "null"]
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [none, fast, balanced, accurate]}
+        default: null
+      material_sets:
+        description: >
+          The material sets swept, by name (letters, digits, _ . -): each a mapping of
+          material keys over the configured material ({} - the material as configured),
+          e.g. {paper: {}, weak-itz: {itz_T_MPa: 10}}; null - not swept.
+        type: [object, "null"]
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+        additionalProperties: {type: object}
+        default: null
+      max_simulations:
+        description: >
+          Largest number of simulations, samples x specimens x points; a larger sweep is
+          refused before anything runs (a typo in a list must not flood a cluster).
+        type: integer
+        minimum: 1
+        default: 1000
 
   segment:
     description: Stage 1, CT slice to phase map (ctdem.segment).
@@ -1067,3 +1130,123 @@ properties:
         minimum: 50
         maximum: 600
         default: 150
+
+  calibrate:
+    description: >
+      ctdem calibrate (ctdem.calibrate), not part of the default workflow (target
+      `calibrate`): virtual uniaxial tension and compression tests of a rectangle of the
+      study's meso-structure, and the micro-parameters (material.matrix_E_GPa, nu,
+      matrix_T_MPa, matrix_C_MPa; the ITZ keeps its ratios) that meet the targets, searched
+      from the material section's values.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      source:
+        description: >
+          The rectangle tested. assembly - cut from the assembly.h5 of ctdem pack (the
+          meso-structure, grading and out-of-plane length L of the study's discs); random -
+          packed with pack.random's mesostructure (seed pack.seed); lattice - a regular
+          triangular lattice of lattice_diameter_mm spheres (closed-form constants).
+        type: string
+        enum: [assembly, random, lattice]
+        default: assembly
+      targets:
+        description: The macroscopic values to meet; null - not a target. At least one.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          E_GPa:
+            description: Young's modulus (the compression test's gauge, 10-50 % of its peak).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 1000
+            default: null
+          nu:
+            description: Poisson's ratio (the same fit; a triangular lattice reaches 0 to 1/3).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: null
+          f_t_MPa:
+            description: Uniaxial tensile strength (peak stress of the tension test).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: null
+          f_c_MPa:
+            description: Uniaxial compressive strength (peak stress of the compression test).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: null
+      parameters:
+        description: >
+          The material keys to move, each with its target (matrix_E_GPa for E_GPa, nu for nu,
+          matrix_T_MPa for f_t_MPa, matrix_C_MPa for f_c_MPa); with one strength target and
+          both matrix_T_MPa and matrix_C_MPa they scale together. null - the targets' own,
+          T and C together for a single strength target.
+        type: [array, "null"]
+        uniqueItems: true
+        minItems: 1
+        items:
+          type: string
+          enum: [matrix_E_GPa, nu, matrix_T_MPa, matrix_C_MPa]
+        default: null
+      width_mm:
+        description: Width of the test rectangle (at least 8 mean sphere diameters).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 12.0
+      height_mm:
+        description: >
+          Height of the test rectangle, between the platens (at least 4 widths: the grips,
+          one width deep at each end, must not pass the gauge at a quarter of the height).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 48.0
+      center_mm:
+        description: Centre [x_mm, y_mm] of the rectangle in the assembly; null - the field's centre.
+        type: [array, "null"]
+        items: {type: number, minimum: -10000, maximum: 10000}
+        minItems: 2
+        maxItems: 2
+        default: null
+      lattice_diameter_mm:
+        description: Sphere diameter of the lattice source (its L as well).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+      tolerance:
+        description: Largest relative misfit |measured / target - 1| accepted for every target.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.01
+      max_iterations:
+        description: Most virtual-test sets (parameter sets tried, one log line each) before giving up.
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 12
+      steps_to_peak:
+        description: >
+          Time steps to each test's strain scale (T/E_c in tension, 2 C/E_c in compression);
+          more is slower and closer to quasi-static (on a 12 x 48 mm cut of the sample's
+          assembly E is 7.0 GPa at 60,000 and 120,000 steps, 6.5 at 10,000).
+        type: integer
+        minimum: 100
+        maximum: 10000000
+        default: 60000
+
+  calibration:
+    description: >
+      The record a calibration.yaml carries beside its material section (ctdem
+      calibrate; docs/file-formats.md), taken as it is so that the file can be given as
+      --configfile / --config; read by no stage.
+    type: [object, "null"]
+    default: null

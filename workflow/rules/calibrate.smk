@@ -1,0 +1,36 @@
+# ctdem calibrate: the micro-parameters whose virtual tests meet calibrate.targets, from the
+# sample's assembly (calibrate.source: assembly), a random packing or a lattice.
+# Not in the default target: `snakemake -j2 calibrate` (every sample of the sheet); then give
+# the file to the study, `snakemake -j2 --configfile results/<sample>/calibrate/calibration.yaml`.
+
+CALIBRATE_INPUT = (
+    {"assembly": f"{RESULTS}/assembly.h5"}
+    if config["calibrate"]["source"] == "assembly"
+    else {}
+)
+
+
+rule calibrate_sample:
+    input:
+        **CALIBRATE_INPUT,
+    output:
+        calibration=f"{RESULTS}/calibrate/calibration.yaml",
+    log:
+        "logs/calibrate/{sample}.log",
+    params:
+        config={
+            key: config[key] for key in ("calibrate", "material", "dem", "pack")
+        },
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["calibrate"].mem_mb,
+        runtime=stage_runtime_min("calibrate"),
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/calibrate.py"
+
+
+rule calibrate:
+    input:
+        [f"{RESULTS_DIR}/{sample}/calibrate/calibration.yaml" for sample in SAMPLES],
