@@ -1,4 +1,4 @@
-"""Numba kernels of contact detection: cell grid, pair lists, merge, CSR.
+"""Numba kernels of contact detection: cell grid, pair lists, merge, blocks.
 
 Pairs are ``(i, j)`` with ``i < j``, sorted by the key ``i * n + j``.  Specimen
 particles (``KIND_FREE``, ``KIND_MEMBER``) are binned in a cell grid; loading bodies
@@ -12,7 +12,7 @@ from numba import njit
 
 from ctdem.codes import KIND_TOP
 
-__all__ = ["find_pairs", "merge_lists", "build_csr", "pair_properties"]
+__all__ = ["find_pairs", "merge_lists", "build_blocks", "pair_properties"]
 
 
 @njit(cache=True)
@@ -171,29 +171,72 @@ def merge_lists(n, old_i, old_j, old_state, new_i, new_j):  # pragma: no cover
 
 
 @njit(cache=True)
-def build_csr(n, ci, cj):  # pragma: no cover
-    """Per particle, a slot for each interaction it takes part in, in ascending interaction index.
+def build_blocks(n, nchunk, ci, cj):  # pragma: no cover
+    """Each particle's interactions, and the ones that cross between blocks of particles.
 
-    Returns ``start`` (N + 1,), the CSR offsets, and ``slot1, slot2`` (one per interaction):
-    the slot of body 1 (``ci[k]``) and of body 2 (``cj[k]``).  The parallel law writes the
-    force and torque each body gets into its slot, so the gather sums a particle's slots in
-    order, reading memory in sequence.
+    Block ``c`` holds the particles ``n c / nchunk`` to ``n (c + 1) / nchunk`` (integer
+    division) and the interactions whose body 1 (``ci``) it holds; an interaction whose body 2
+    lies in a later block is a crossing one (:mod:`ctdem.dem._kernels_law`).
+
+    Parameters
+    ----------
+    n, nchunk : int
+        Particles and blocks.
+    ci, cj : (K,) int64 ndarray
+        The interaction list, sorted by ``ci * n + cj``.
+
+    Returns
+    -------
+    p_first : (n + 1,) int64 ndarray
+        Particle ``p``'s interactions as body 1 are ``p_first[p]`` to ``p_first[p + 1]``.
+    x_start : (nchunk + 1,) int64 ndarray
+        Block ``c``'s crossing interactions are ``x_start[c]`` to ``x_start[c + 1]``.
+    x_k : (M,) int64 ndarray
+        The interaction of crossing ``m`` (ascending).
+    x_slot : (M,) int64 ndarray
+        Crossing ``m``'s slot in the incoming list of its body 2.
+    in_start : (n + 1,) int64 ndarray
+        CSR offsets of each particle's incoming crossing slots (in ascending ``m``).
+    in_end : (nchunk,) int64 ndarray
+        One past the last particle of block ``c`` with incoming slots (the block's first
+        particle if none): the rest of the block has none.
     """
-    start = np.zeros(n + 1, dtype=np.int64)
-    for k in range(ci.shape[0]):
-        start[ci[k] + 1] += 1
-        start[cj[k] + 1] += 1
+    nc = ci.shape[0]
+    block = np.empty(n, dtype=np.int64)
+    for c in range(nchunk):
+        for p in range((n * c) // nchunk, (n * (c + 1)) // nchunk):
+            block[p] = c
+    p_first = np.zeros(n + 1, dtype=np.int64)
+    x_start = np.zeros(nchunk + 1, dtype=np.int64)
+    in_start = np.zeros(n + 1, dtype=np.int64)
+    crossing = np.zeros(nc, dtype=np.bool_)
+    for k in range(nc):
+        c = block[ci[k]]
+        p_first[ci[k] + 1] += 1
+        if block[cj[k]] != c:
+            crossing[k] = True
+            x_start[c + 1] += 1
+            in_start[cj[k] + 1] += 1
+    in_end = np.empty(nchunk, dtype=np.int64)
+    for c in range(nchunk):
+        x_start[c + 1] += x_start[c]
+        in_end[c] = (n * c) // nchunk
     for p in range(n):
-        start[p + 1] += start[p]
-    fill = start[:-1].copy()
-    slot1 = np.empty(ci.shape[0], dtype=np.int64)
-    slot2 = np.empty(ci.shape[0], dtype=np.int64)
-    for k in range(ci.shape[0]):
-        slot1[k] = fill[ci[k]]
-        fill[ci[k]] += 1
-        slot2[k] = fill[cj[k]]
-        fill[cj[k]] += 1
-    return start, slot1, slot2
+        if in_start[p + 1] > 0:
+            in_end[block[p]] = p + 1
+        p_first[p + 1] += p_first[p]
+        in_start[p + 1] += in_start[p]
+    fill = in_start[:-1].copy()
+    x_k = np.empty(x_start[nchunk], dtype=np.int64)
+    x_slot = np.empty(x_start[nchunk], dtype=np.int64)
+    m = 0
+    for k in range(nc):
+        if crossing[k]:
+            x_k[m] = k
+            x_slot[m] = fill[cj[k]]
+            fill[cj[k]] += 1
+            m += 1
+    return p_first, x_start, x_k, x_slot, in_start, in_end
 
 
 @njit(cache=True)

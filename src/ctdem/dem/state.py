@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 
 import numpy as np
 
@@ -32,15 +33,105 @@ from ctdem.dem.layout import (
     SC_T,
 )
 
-__all__ = ["SimState", "NCHUNK"]
+__all__ = ["SimState", "KernelChoice", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
 
 log = logging.getLogger(__name__)
 
-#: most work chunks; a scene uses one chunk per CHUNK_PARTICLES particles (a chunk call
-#: costs about a microsecond).  The reductions follow chunk order: the number of chunks
-#: depends on the scene only, never on the threads, so neither do the bits.
-NCHUNK = 64
-CHUNK_PARTICLES = 1024
+#: most blocks of particles the step kernels work on (:mod:`ctdem.dem._kernels_law`)
+NCHUNK = 16
+#: scenes of fewer particles are one block; larger ones have blocks of at least half this
+BLOCK_PARTICLES = 4096
+
+
+def block_count(n: int) -> int:
+    """Blocks of a scene of ``n`` particles: 1, or a power of two from 2 to :data:`NCHUNK`.
+
+    One block below :data:`BLOCK_PARTICLES` (these scenes run the serial kernels:
+    ``dem.parallel_min_particles``); above, a power of two, so that 2, 4, 8 or 16 threads get
+    equal shares, of blocks of 4096 to 8191 particles (2048 to 8191 under 16,384 particles,
+    more above 131,071).  An interaction whose bodies lie in two blocks costs about one more
+    evaluation, and each block a few calls per step, so blocks are as large as the threads
+    allow (one thread: 64 blocks at 170k particles 1.08x slower than 8; 2 blocks at 1k
+    particles 1.05x slower than one).  The energy sums follow block order: the count depends
+    on the scene only, never on the threads, so neither do the bits.
+    """
+    if n < BLOCK_PARTICLES:
+        return 1
+    count = 2
+    while count < NCHUNK and n >= 2 * count * BLOCK_PARTICLES:
+        count *= 2
+    return count
+
+
+#: wall seconds between trials of the step kernel not in use (:class:`KernelChoice`)
+TRIAL_EVERY_S = 20.0
+#: the first trial comes after this many wall seconds (a machine busy from the start)
+FIRST_TRIAL_S = 2.0
+#: kernel calls shorter than this (wall s) are not timed: too short to compare
+MIN_TIMED_S = 0.02
+
+
+class KernelChoice:
+    """Which step kernel each call runs: the parallel one while it is the faster, as measured.
+
+    Both kernels give the same bits, so the choice changes the speed only.  On an idle
+    machine two threads beat one from ``dem.parallel_min_particles`` up (BENCHMARKS.md
+    ## solver); while another job holds the second core, each of the parallel kernel's two
+    joins per step waits for a descheduled thread, and the step is slower than on one thread
+    (1.6x slower at 20k particles with one other busy process on the 2-core VM).  In mode
+    ``"auto"`` the wall time per step of every call is kept, the kernel not in use runs one
+    call every :data:`TRIAL_EVERY_S` (the first after :data:`FIRST_TRIAL_S`), and the faster of
+    the two is used until the next trial; the first call of each kernel (which may compile it)
+    and calls under :data:`MIN_TIMED_S` are not timed.  Mode ``"parallel"`` always runs the
+    parallel kernel where it is allowed (tests, ``solver_throughput.py --kernels parallel``).
+
+    Parameters
+    ----------
+    mode : {"auto", "parallel"}
+    clock : callable
+        Wall clock in s (tests pass their own).
+    """
+
+    def __init__(self, mode="auto", clock=time.monotonic):
+        self.mode = mode
+        self.clock = clock
+        self.parallel = True  # the kernel in use where parallel is allowed
+        self.per_step_s = {True: None, False: None}  # wall s per step of the last timed call
+        self.seen = {True: False, False: False}
+        self.steps = {True: 0, False: 0}  # steps run by each kernel
+        self.next_trial = None
+        self.trial = False
+
+    def pick(self, allowed: bool) -> bool:
+        """Whether the next call runs the parallel kernel (``allowed``: the scene's flag)."""
+        if not allowed:
+            return False
+        if self.mode == "parallel":
+            return True
+        now = self.clock()
+        if self.next_trial is None:
+            self.next_trial = now + FIRST_TRIAL_S
+        self.trial = now >= self.next_trial
+        if self.trial:
+            self.next_trial = now + TRIAL_EVERY_S
+            return not self.parallel
+        return self.parallel
+
+    def record(self, parallel: bool, steps: int, seconds: float) -> None:
+        """Book a call of ``steps`` steps that took ``seconds`` (wall) on the given kernel."""
+        self.steps[parallel] += steps
+        if self.mode != "auto" or steps <= 0:
+            return
+        if not self.seen[parallel] or seconds < MIN_TIMED_S:
+            self.seen[parallel] = True
+            if self.trial:  # nothing learnt: try again at the next call
+                self.next_trial = self.clock()
+            return
+        self.per_step_s[parallel] = seconds / steps
+        other = self.per_step_s[not parallel]
+        if self.trial and other is not None:
+            self.parallel = parallel if self.per_step_s[parallel] < other else not parallel
+
 
 PARTICLE_FIELDS = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tq", "xref", "yref")
 CLUSTER_FIELDS = ("cx", "cy", "cth", "cvx", "cvy", "cw")
@@ -84,19 +175,27 @@ class SimState:
         self.isc = np.zeros(N_ISC, dtype=np.int64)
         self.prm = np.zeros(N_PRM)
         self.prm[PRM_BAND_HALF] = math.inf
-        self.acc = np.zeros((min(NCHUNK, max(1, scene.n // CHUNK_PARTICLES)), N_ACC))
+        self.nchunk = block_count(n)
+        # rows 0 .. nchunk-1: the blocks' own sums; nchunk ..: their crossing interactions'
+        self.acc = np.zeros((2 * self.nchunk, N_ACC))
         self.cl_out = np.zeros(N_CL)
         self.bearing_zone_bonds = 0  # bonds strengthened (ctdem.dem.bearing.strengthen)
+        self.kernel_choice = KernelChoice()
         self.rebuild()
 
     # -- neighbour list -------------------------------------------------------------------
     def rebuild(self):
         """Rebuild the interaction list at the current positions; reset the displacement ref."""
         self.inter = contacts.rebuild(self.scene, self.p["x"], self.p["y"], self.inter, self.skin)
+        self.index_blocks()
         self.p["xref"][:] = self.p["x"]
         self.p["yref"][:] = self.p["y"]
         self.prm[PRM_SKIN_HALF2] = (0.5 * self.skin) ** 2
         self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
+
+    def index_blocks(self):
+        """(Re)make the blocks of the interaction list (after a rebuild or a checkpoint load)."""
+        contacts.index_blocks(self.inter, self.scene.n, self.nchunk)
 
     # -- stepping -------------------------------------------------------------------------
     @property
@@ -115,20 +214,28 @@ class SimState:
         return float(self.sc[SC_DT])
 
     def advance(self, nsteps: int) -> tuple[int, bool]:
-        """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt)."""
+        """Run up to ``nsteps`` steps; return (steps done, whether the list was rebuilt).
+
+        The parallel kernel runs where ``prm[PRM_PARALLEL]`` allows it and
+        :attr:`kernel_choice` picks it (:class:`KernelChoice`).
+        """
         p, c, it, s = self.p, self.c, self.inter, self.scene
-        kernel = _advance_parallel if self.prm[PRM_PARALLEL] != 0.0 else _advance_serial
+        parallel = self.kernel_choice.pick(self.prm[PRM_PARALLEL] != 0.0)
+        kernel = _advance_parallel if parallel else _advance_serial
+        start = time.perf_counter()
         done, flag = kernel(
             int(nsteps), self.sc, self.isc, self.prm, self.acc, self.cl_out,
             it["i"], it["j"], it["state"], it["bond"], it["u0"], it["kn"], it["ks"],
             it["tanphi"], it["an"], it["as_"], it["fn"], it["fsx"], it["fsy"], it["cnx"],
-            it["cny"], it["p_start"], it["slot1"], it["slot2"], it["slot_fx"], it["slot_fy"],
-            it["slot_tq"],
+            it["cny"], it["p_first"], it["x_start"], it["x_k"], it["x_slot"],
+            it["in_start"], it["in_end"], it["out_fx"], it["out_fy"], it["out_tq"], it["in_fx"],
+            it["in_fy"], it["in_tq"],
             self.bonds["break_step"], self.bonds["break_mode"],
             s.kind, p["x"], p["y"], p["th"], p["vx"], p["vy"], p["w"], s.r, s.m, s.inertia,
             p["fx"], p["fy"], p["tq"], p["xref"], p["yref"], s.cmod_left, s.cmod_right,
             self.m_start, self.m_list, self.lx, self.ly, c["cx"], c["cy"], c["cth"], c["cvx"],
             c["cvy"], c["cw"], s.cl_m, s.cl_inertia)
+        self.kernel_choice.record(parallel, int(done), time.perf_counter() - start)
         if flag:
             self.rebuild()
         return int(done), bool(flag)
