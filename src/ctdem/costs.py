@@ -70,7 +70,8 @@ DT_CRITICAL_FACTOR = 0.75
 #: measured on D45_a060_s0) times this, for the estimated particle count.
 MEMORY_MARGIN = 1.25
 #: Threads of a simulate job whose scene runs the parallel kernels (dem.parallel_min_particles
-#: and more): 2 threads measured 1.45x (20k) and 1.7x (170k) one; more are not measured.
+#: and more): 2 threads measured 1.6-1.9x (20k) and 1.9-2.0x (170k) one on an idle machine
+#: (BENCHMARKS.md, solver); more are not measured.
 PARALLEL_THREADS = 2
 #: The solver's step bound (ctdem.dem.guard.END_OVER_PEAK and each control's
 #: peak_strain_factor and rate key in ctdem.dem.controls.CONTROLS; a test checks they agree).
