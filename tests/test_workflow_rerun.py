@@ -25,8 +25,12 @@ import yaml
 from h5_helpers import datasets
 
 ROOT = Path(__file__).resolve().parents[1]
+#: a quarter of the default CMOD rate, so that the simulation lasts a few seconds on any CPU
+#: (at 2 mm/s it took 0.8 s on a fast VM, less than one checkpoint interval) and the kill can
+#: land between its first wall-time checkpoint and the end
+TINY_DEM = {"checkpoint_every_s": 0.25, "cmod_rate_m_s": 0.0005}
 TINY = {"samples": "config/samples.tsv", "specimen": {"diameters_mm": [20], "replicates": 1},
-        "dem": {"checkpoint_every_s": 1.0}}
+        "dem": TINY_DEM}
 #: metrics that are wall-clock times or paths, not results
 VOLATILE = {"wall_s", "sim_file", "sim_sha256"}
 
@@ -114,7 +118,7 @@ def test_kill_9_at_any_point_then_rerun_gives_the_clean_bits(tmp_path):
 def test_a_changed_setting_reruns_cleanly(tmp_path):
     results = tmp_path / "results"
     _finish(_command(results, _config(tmp_path, "a.yaml")))
-    damped = _config(tmp_path, "b.yaml", dem={"checkpoint_every_s": 1.0, "damping": 0.1})
+    damped = _config(tmp_path, "b.yaml", dem={**TINY_DEM, "damping": 0.1})
     _finish(_command(results, damped))
     run = results / "mortar" / "D20"
     assert list(run.glob("sim.ckpt.set-aside-*.h5")), "the old checkpoint was not set aside"
