@@ -19,10 +19,12 @@ Recorded every ``record_every`` steps (each row with how it is measured):
 - ``strain_axial``: the gauge's strain, ``(mean uy(upper band) - mean uy(lower band)) /
   (their initial distance)``, bands of the spheres whose centre lies within half a mean
   diameter of a quarter and three quarters of the height (away from the clamped ends);
-- ``strain_lateral``: ``(mean ux(right side) - mean ux(left side)) / (initial distance)``,
-  the side spheres being those within 0.75 mean diameters of the left / right edge between
-  the bands, with the sign that makes it positive when the specimen bulges in compression
-  or narrows in tension (so Poisson's ratio is its slope against ``strain_axial``);
+- ``strain_lateral``: the least-squares slope of ux against the initial x over every
+  sphere of the gauge section (between the bands), with the sign that makes it positive
+  when the specimen bulges in compression or narrows in tension (so Poisson's ratio is its
+  slope against ``strain_axial``): a grain a few millimetres across that turns as a rigid
+  body at an edge moves a few spheres of the section, where it moved the mean of an edge
+  row (0.45-1.38 on three strips of the sample's assembly, BENCHMARKS.md calibrate);
 - ``strain_platen``: the platens' displacement over their initial distance;
 - ``broken_bonds``.
 
@@ -52,7 +54,7 @@ MODES = {"compression": 1.0, "tension": -1.0}
 
 
 def _gauge(rect):
-    """Particle ids of the gauge: lower and upper bands, left and right sides."""
+    """Particle ids of the gauge: lower and upper bands, and the section between them."""
     s = rect.scene
     spec = s.kind < KIND_TOP
     d = 2.0 * float(np.mean(s.r[spec]))
@@ -61,10 +63,8 @@ def _gauge(rect):
     ids = np.flatnonzero(spec)
     lower = ids[np.abs(s.y[ids] - (y0 + 0.25 * h)) <= 0.5 * d]
     upper = ids[np.abs(s.y[ids] - (y0 + 0.75 * h)) <= 0.5 * d]
-    mid = ids[(s.y[ids] >= y0 + 0.25 * h) & (s.y[ids] <= y0 + 0.75 * h)]
-    left = mid[s.x[mid] <= s.x[mid].min() + 0.75 * d]
-    right = mid[s.x[mid] >= s.x[mid].max() - 0.75 * d]
-    return lower, upper, left, right
+    section = ids[(s.y[ids] >= y0 + 0.25 * h) & (s.y[ids] <= y0 + 0.75 * h)]
+    return lower, upper, section
 
 
 def _check_grips(rect, depth_widths):
@@ -154,14 +154,15 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
     state = prepare(rect.scene, {"material": material, "dem": dem})
     grips = _strengthen_grips(state, rect, grip_depth_widths, grip_factor) \
         if grip_factor != 1.0 else 0
-    lower, upper, left, right = _gauge(rect)
-    if min(lower.size, upper.size, left.size, right.size) == 0:
-        raise InputError(rect.source, "gauge", "a gauge band or side holds no sphere",
+    lower, upper, section = _gauge(rect)
+    if min(lower.size, upper.size) == 0 or section.size < 2:
+        raise InputError(rect.source, "gauge", "a gauge band or its section holds no sphere",
                          "use a larger specimen")
     s = state.scene
     x0, y0 = s.x.copy(), s.y.copy()
     gauge_length = float(np.mean(y0[upper]) - np.mean(y0[lower]))
-    gauge_width = float(np.mean(x0[right]) - np.mean(x0[left]))
+    x_centred = x0[section] - np.mean(x0[section])
+    x_moment = float(x_centred @ x_centred)
     h = rect.height_m
     dt = state.dt
     v = MODES[mode] * strain_scale * h / (steps_to_peak * dt)
@@ -187,8 +188,8 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
         rows["stress_Pa"].append(stress)
         rows["strain_axial"].append(-sign * (np.mean(y[upper] - y0[upper])
                                              - np.mean(y[lower] - y0[lower])) / gauge_length)
-        rows["strain_lateral"].append(sign * (np.mean(x[right] - x0[right])
-                                              - np.mean(x[left] - x0[left])) / gauge_width)
+        rows["strain_lateral"].append(sign * float(x_centred @ (x[section] - x0[section]))
+                                      / x_moment)
         rows["strain_platen"].append(-sign * (float(y[s.top[0]]) - top0) / h)
         rows["broken_bonds"].append(broken)
         peak = max(peak, stress)
@@ -204,4 +205,4 @@ def uniaxial(rect, config, mode, *, strain_scale, steps_to_peak=10000, max_strai
             "dt_s": dt, "platen_velocity_m_s": abs(v), "transits_to_scale": transits,
             "grip_bonds": grips, "stop_reason": reason, "width_m": rect.width_m,
             "height_m": h, "thickness_m": s.thickness_m, "gauge_length_m": gauge_length,
-            "gauge_width_m": gauge_width, "bonds": state.bonds}
+            "gauge_width_m": float(np.ptp(x0[section])), "bonds": state.bonds}
