@@ -100,6 +100,14 @@ def test_a_preset_kept_on_one_kind_only_refuses_the_other():
     assert not chosen["fast_meets_tenth"]
 
 
+def test_rows_of_a_kind_not_judged_do_not_count():
+    rows = [dict(r, kind="ct") for r in _rows()]
+    wild = [dict(r, kind="other", err_sigma_max=0.5) for r in _rows() if r["setting"] == "quick"]
+    chosen = presets.select_presets(rows + wild, kinds=["ct"])
+    assert chosen["fast"]["setting"] == "quick"
+    assert chosen["fast"]["max_err_sigma_max"] == pytest.approx(0.08)  # not the 50 % rows
+
+
 def test_no_setting_within_tolerance_is_an_error():
     rows = [r for r in _rows() if r["setting"] in ("wild",)]
     with pytest.raises(InputError, match="no setting within 1%"):

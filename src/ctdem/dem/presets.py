@@ -229,9 +229,8 @@ def select_presets(rows, tolerances=None, kinds=None) -> dict:
         When no setting is within the accurate tolerance on any kind (no reference run).
     """
     tolerances = dict(TOLERANCES, **(tolerances or {}))
-    summary = _summaries(rows)
     kinds = list(kinds or dict.fromkeys(r.get("kind", "all") for r in rows))
-    rows = [r for r in rows if r.get("kind", "all") in kinds]
+    summary = _summaries([r for r in rows if r.get("kind", "all") in kinds])
     out, accurate = {}, None
     for name in ("accurate", "balanced", "fast"):
         tol = tolerances[name]
