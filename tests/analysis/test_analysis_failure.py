@@ -58,9 +58,9 @@ def late_line(mx, my, R):
     return np.where(on_line(mx, my, R), 2, 0)
 
 
-def _run(tmp_path, breaks):
+def _run(tmp_path, breaks, crack_x_mm=0.0):
     sim = tmp_path / "sim.h5"
-    known = make_sim(sim, D_mm=50.0, breaks=breaks)
+    known = make_sim(sim, D_mm=50.0, breaks=breaks, crack_x_mm=crack_x_mm)
     ctdem.analysis.run(sim, tmp_path / "metrics.json", defaults())
     return load_metrics(tmp_path / "metrics.json"), known
 
@@ -103,6 +103,35 @@ def test_loader_damage_beside_a_full_crack_is_mixed_with_the_shares_the_map_impl
     assert f["loader_share_peak"] > failure.LOADER_AREA_SHARE  # the map's premise
     assert f["crack_pole_to_pole"] is True
     assert m["failure_mode"] == "mixed"
+
+
+@pytest.mark.parametrize("crack_x_mm, mode", [(0.0, "central_split"), (3.0, "central_split"),
+                                               (15.0, "mixed"), (-15.0, "mixed")])
+def test_a_disc_that_opens_off_the_loaded_diameter_is_no_central_split(tmp_path, crack_x_mm,
+                                                                       mode):
+    """Bonds broken from pole to pole along x = 0, but the jump of ux across mid-height (the
+    crack that opens) at crack_x_mm: within the strip |x| < 0.25 R = 6.25 mm the split is
+    central, at 0.6 R (the sample's D30 disc at 60 deg opened at 0.64 R) it is not."""
+    m, _ = _run(tmp_path, central_line, crack_x_mm)
+    f = m["failure"]
+    assert f["crack_pole_to_pole"] is True and f["loader_share_peak"] == 0.0
+    assert f["opening_centre_mm"] == pytest.approx(crack_x_mm, abs=0.3)  # a tenth of the grid
+    assert f["opening_central"] is (mode == "central_split")
+    assert m["failure_mode"] == mode
+
+
+def test_an_opening_not_located_leaves_the_broken_bonds_to_decide():
+    """Without a located opening (no end snapshot with ux, or no jump) the rule is that of
+    the broken bonds alone."""
+    R, n = 1.0, 400
+    y = np.linspace(-0.79, 0.79, n)
+    x0, y0 = np.r_[np.zeros(n), np.full(n, 0.01)], np.r_[y, y]
+    args = (x0, y0, np.arange(n), np.arange(n) + n, np.zeros(n, dtype=np.int64), 10, 2 * R)
+    f = failure.classify(*args)
+    assert f["failure_mode"] == "central_split"
+    assert f["failure"]["opening_centre_mm"] is None and f["failure"]["opening_central"] is None
+    assert failure.classify(*args, opening_centre_m=0.5)["failure_mode"] == "mixed"
+    assert failure.classify(*args, opening_centre_m=-0.2)["failure_mode"] == "central_split"
 
 
 def test_the_rod_shares_are_not_a_central_split(tmp_path):

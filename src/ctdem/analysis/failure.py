@@ -12,7 +12,12 @@ where the bonds broke, with positions at each bond's midpoint from the initial c
   compression concentrates;
 - the final crack (bonds broken by the end): it runs *pole to pole* when each of
   :data:`CRACK_BINS` equal bins of y over ``|y| <= 0.8 R`` holds at least one broken bond
-  within ``|x| < 0.25 R``.
+  within ``|x| < 0.25 R``;
+- the crack that opens: the centre of the jump of ux across mid-height at the end of the run
+  (:func:`ctdem.analysis.fpz.fpz_from_jump`, located when the jump is positive and explains
+  the analysis threshold's share of the field).  Broken bonds along the loaded diameter do not
+  make a split by themselves: on the sample's D30 disc at 60 deg they reach every bin while
+  the disc opens along a chord at 0.64 R, around an aggregate (BENCHMARKS.md, failure mode).
 
 Why the loader zones start at 0.8 R: along the loaded diameter the split's own tension
 reaches far towards the poles.  In Hondros's elastic solution for a load spread over a strip
@@ -24,8 +29,9 @@ the peak broke in tension and 0-7 % of them lie beyond 0.8 R (BENCHMARKS.md, fai
 an earlier rule that counted 0.6-0.8 R as the loaders' classified such splits as mixed
 whenever their crack grew a little longer before the peak.
 
-Rules: ``central_split`` when the crack runs pole to pole and the loader zones do not
-dominate the damage up to the peak (their share below :data:`LOADER_AREA_SHARE`, the share
+Rules: ``central_split`` when the crack runs pole to pole, opens within the same strip
+``|x| < 0.25 R`` (or its opening is not located) and the loader zones do not dominate the
+damage up to the peak (their share below :data:`LOADER_AREA_SHARE`, the share
 of the disc's area they cover: no more damage there than a uniform spread would put);
 ``pole_crushing`` when at least :data:`POLE_CRUSHING_SHARE` of that damage sits in the loader
 zones and no pole-to-pole crack forms; ``mixed`` otherwise.  ``unclassified`` when the
@@ -86,7 +92,8 @@ UNCLASSIFIED = "unclassified"
 #: The rule in words (metrics.json's ``failure.rule``, the report's Methods).
 RULE = (f"central_split: the bonds broken by the end reach every one of {CRACK_BINS} bins of y "
         f"over |y| <= {CRACK_HALF_SPAN:g} R within |x| < {CRACK_STRIP_HALF_WIDTH:g} R (a crack "
-        f"from pole to pole) and the loader zones |y| > {LOADER_ZONE_FROM:g} R hold less than "
+        f"from pole to pole), the jump of ux across mid-height at the end opens within the same "
+        f"strip (when it is located) and the loader zones |y| > {LOADER_ZONE_FROM:g} R hold less than "
         f"{LOADER_AREA_SHARE:.3f} (their share of the disc's area) of the bonds broken up to "
         f"the peak; pole_crushing: at least {POLE_CRUSHING_SHARE:g} of those in the loader zones "
         "and no crack from pole to pole; mixed: otherwise")
@@ -121,7 +128,8 @@ def crack_bins_broken(mid_x_m, mid_y_m, radius_m) -> np.ndarray:
     return counts
 
 
-def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m) -> dict:
+def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m, *,
+             opening_centre_m=None) -> dict:
     """The failure mode of one run from its broken bonds (see the module's rules).
 
     Parameters
@@ -136,6 +144,9 @@ def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m) -> d
         Solver step of the peak.
     diameter_m : float
         D, m.
+    opening_centre_m : float, optional
+        x of the crack's opening at mid-height at the end (the centre of the jump of ux), m;
+        None when no opening is located, and then the broken bonds decide alone.
 
     Returns
     -------
@@ -144,7 +155,8 @@ def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m) -> d
         ``broken_end`` (bonds), ``central_share_peak`` and ``loader_share_peak`` (fractions
         of the bonds broken up to the peak; NaN when none broke), ``crack_bins_broken`` (bins
         holding a broken bond), ``crack_bins``, ``crack_pole_to_pole`` (bool),
-        ``crack_strip_half_width_mm`` and ``rule``.
+        ``crack_strip_half_width_mm``, ``opening_centre_mm`` (None when not located),
+        ``opening_central`` (bool, None when not located) and ``rule``.
     """
     x0, y0 = np.asarray(x0_m, dtype=float), np.asarray(y0_m, dtype=float)
     i, j = np.asarray(bond_i, dtype=np.int64), np.asarray(bond_j, dtype=np.int64)
@@ -162,7 +174,9 @@ def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m) -> d
     bins = crack_bins_broken(mx[broken_end], my[broken_end], R)
     pole_to_pole = bool(np.all(bins > 0))
     loaders_dominate = n_peak > 0 and loader_share >= LOADER_AREA_SHARE
-    if pole_to_pole and not loaders_dominate:
+    opening_central = (None if opening_centre_m is None
+                       else bool(abs(opening_centre_m) < CRACK_STRIP_HALF_WIDTH * R))
+    if pole_to_pole and not loaders_dominate and opening_central is not False:
         mode = "central_split"
     elif not pole_to_pole and n_peak > 0 and loader_share >= POLE_CRUSHING_SHARE:
         mode = "pole_crushing"
@@ -174,4 +188,6 @@ def classify(x0_m, y0_m, bond_i, bond_j, break_step, step_peak, diameter_m) -> d
                         "crack_bins_broken": int(np.sum(bins > 0)), "crack_bins": CRACK_BINS,
                         "crack_pole_to_pole": pole_to_pole,
                         "crack_strip_half_width_mm": CRACK_STRIP_HALF_WIDTH * R * 1e3,
-                        "rule": RULE}}
+                        "opening_centre_mm": (None if opening_centre_m is None
+                                              else 1e3 * float(opening_centre_m)),
+                        "opening_central": opening_central, "rule": RULE}}

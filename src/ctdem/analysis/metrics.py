@@ -119,6 +119,26 @@ class Context:
                                  strip_m=self.strip_m, bin_m=opts["fpz_bin_mm"] / 1e3,
                                  threshold=opts["fpz_threshold"])
 
+    @functools.cached_property
+    def end_opening_centre_m(self):
+        """x of the crack's opening at mid-height at the end (m): the centre of the jump of
+        ux fitted as for the FPZ on the ``end`` snapshot; None when no snapshot has ux or
+        no opening is located."""
+        shot, mask, opts = self.sim.snapshots.get("end"), self.mask, self.options
+        if shot is None or "ux" not in shot.data:
+            return None
+        x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
+        jump = fpz.fpz_from_jump(x0[mask], y0[mask], shot.data["ux"][mask], self.diameter_m,
+                                 strip_m=self.strip_m, bin_m=opts["fpz_bin_mm"] / 1e3,
+                                 threshold=opts["fpz_threshold"])
+        return jump["centre_m"] if _located(jump, opts["fpz_threshold"]) else None
+
+
+def _located(jump: dict, threshold: float) -> bool:
+    """Whether a ramp fit (:func:`ctdem.analysis.fpz.fpz_from_jump`) found an opening: a
+    positive jump that explains at least ``threshold`` of the field (at any width)."""
+    return bool(jump["jump_m"] > 0 and jump["explained"] >= threshold)
+
 
 def peak(c: Context) -> dict:
     """D, L, particles, the peak (sigma_max, P_max, v/D, v, CMOD, step) and the end."""
@@ -212,7 +232,7 @@ def failure_mode(c: Context) -> dict:
     if not all(k in b for k in ("i", "j", "break_step")):
         return {"failure_mode": failure.UNCLASSIFIED, "failure": {}}
     return failure.classify(p["x0"], p["y0"], b["i"], b["j"], b["break_step"], c.step_peak,
-                            c.diameter_m)
+                            c.diameter_m, opening_centre_m=c.end_opening_centre_m)
 
 
 def energy_balance(c: Context) -> dict:

@@ -181,7 +181,8 @@ def contacts_table(specs) -> pd.DataFrame:
                "failure_mode": s.failure_mode,
                "central_share_peak_percent": _pct(_get(f, "central_share_peak")),
                "loader_share_peak_percent": _pct(_get(f, "loader_share_peak")),
-               "crack_pole_to_pole": f.get("crack_pole_to_pole")}
+               "crack_pole_to_pole": f.get("crack_pole_to_pole"),
+               "opening_centre_mm": f.get("opening_centre_mm")}
         row.update({f"broken_{k}": v for k, v in (m.get("broken_bonds_by") or {}).items()})
         for when in ("peak", "end"):
             f = m.get(f"forces_{when}") or {}
