@@ -62,9 +62,9 @@ def fit_jump(x, y, u, xc, w):
     return float(coef[3]), coef
 
 
-def _grid_search(x, y, u, centres, widths, base):
-    """Best (sse, xc, w, J) over a grid, vectorised over the centres; ``base`` holds the
-    columns fitted beside the ramp (the uniform part, and another crack's ramp if any)."""
+def _grid_search(x, y, u, centres, widths):
+    """Best (sse, xc, w, J) over a grid, vectorised over the centres."""
+    base = np.column_stack([np.ones_like(x), x, y])
     # Project u and both ramp columns on the orthogonal complement of the uniform part and
     # solve the 2 x 2 normal equations of (J, K) for every centre at once.
     q, _ = np.linalg.qr(base)
@@ -90,28 +90,26 @@ def _grid_search(x, y, u, centres, widths, base):
     return best, uu
 
 
-def _search(x, y, u, diameter_m, half_m, bin_m, other=None):
-    """Coarse-to-fine search of the ramp; returns (sse, xc, w, J), the sse of the columns
-    fitted beside it, and whether the coarse width hit the D/4 bound.  ``other`` is the
-    (xc, w) of a crack already found, fitted beside this one."""
-    base = _design(x, y, *other) if other else _design(x, y, 0.0, 1.0)[:, :3]
+def _search(x, y, u, diameter_m, half_m, bin_m):
+    """Coarse-to-fine search of the ramp; returns (sse, xc, w, J), the uniform part's
+    sse, and whether the coarse width hit the D/4 bound."""
     # Coarse to fine: centres every D/100 and 24 geometric widths, then the bin grid around
     # the best, then a tenth of a bin.
     coarse = max(bin_m, diameter_m / 100.0)
     w_max = 0.25 * diameter_m
     widths = np.unique(np.r_[np.geomspace(bin_m, w_max, 24), w_max])
     (sse, xc, w, jump), total = _grid_search(
-        x, y, u, np.arange(-half_m, half_m + 0.5 * coarse, coarse), widths, base)
+        x, y, u, np.arange(-half_m, half_m + 0.5 * coarse, coarse), widths)
     at_bound = w >= w_max
     k = int(np.searchsorted(widths, w))
     hi_w = widths[min(k + 1, widths.size - 1)]
     (sse, xc, w, jump), _ = _grid_search(
         x, y, u, np.arange(xc - 2 * coarse, xc + 2 * coarse + 0.5 * bin_m, bin_m),
-        np.arange(bin_m, hi_w + 0.5 * bin_m, bin_m), base)
+        np.arange(bin_m, hi_w + 0.5 * bin_m, bin_m))
     fine = bin_m / 10.0
     best, _ = _grid_search(
         x, y, u, np.arange(xc - bin_m, xc + bin_m + 0.5 * fine, fine),
-        np.arange(max(w - bin_m, fine), w + bin_m + 0.5 * fine, fine), base)
+        np.arange(max(w - bin_m, fine), w + bin_m + 0.5 * fine, fine))
     return best, total, at_bound
 
 
