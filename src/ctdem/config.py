@@ -19,7 +19,8 @@ import yaml
 
 from ctdem.errors import InputError
 
-__all__ = ["load_schema", "validate_config", "load_config", "defaults"]
+__all__ = ["load_schema", "validate_config", "load_config", "overlay_config", "defaults",
+           "STUDY_KEYS"]
 
 
 def load_schema() -> dict:
@@ -125,18 +126,70 @@ def load_config(path=None, overrides: Mapping | None = None) -> dict:
     config = {}
     if path is not None:
         path = Path(path)
-        if not path.is_file():
-            raise InputError(path, None, "config file not found", "check the --config path")
-        try:
-            config = yaml.safe_load(path.read_text()) or {}
-        except yaml.YAMLError as exc:
-            raise InputError(path, None, f"not valid YAML ({exc.__class__.__name__})",
-                             "fix the YAML syntax") from None
-        if not isinstance(config, dict):
-            raise InputError(path, None, "top level is not a mapping", "write key: value pairs")
+        config = _read_yaml(path, "check the --config path")
     if overrides:
         config = _merge(config, overrides)
     return validate_config(config, source=path or "config")
+
+
+#: the keys a sample's own configuration (the samples sheet's ``config`` column) may not set:
+#: they are the study's, shared by every sample
+STUDY_KEYS = ("samples", "results_dir", "sweep")
+
+
+def overlay_config(config: Mapping, path) -> dict:
+    """A sample's configuration: ``config`` with the YAML file ``path`` merged over it.
+
+    Parameters
+    ----------
+    config : mapping
+        The study's validated configuration.
+    path : path-like
+        A YAML file of sections (``pack``, ``specimen``, ``material``, ...) whose keys replace
+        the study's; mappings merge key by key, every other value (a list too) is replaced.
+
+    Returns
+    -------
+    dict
+        The merged configuration, validated, with defaults filled.
+
+    Raises
+    ------
+    InputError
+        A missing or unreadable file, a key of :data:`STUDY_KEYS`, or a merged configuration
+        the schema refuses (named by the file).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "random.yaml"
+    >>> _ = path.write_text("specimen: {loading: plates}")
+    >>> overlay_config(defaults(), path)["specimen"]["loading"]
+    'plates'
+    """
+    path = Path(path)
+    overlay = _read_yaml(path, "give the path of a YAML file in the samples sheet's config "
+                               "column, relative to the workflow's working directory")
+    for key in STUDY_KEYS:
+        if key in overlay:
+            raise InputError(path, key, "the study's key in a sample's configuration",
+                             f"set {key} in the study's config; a sample's file holds only "
+                             "the sections that differ for it")
+    return validate_config(_merge(config, overlay), source=path)
+
+
+def _read_yaml(path: Path, missing_fix: str) -> dict:
+    """The mapping of a YAML file; one-line errors for a missing, invalid or non-mapping file."""
+    if not path.is_file():
+        raise InputError(path, None, "config file not found", missing_fix)
+    try:
+        config = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise InputError(path, None, f"not valid YAML ({exc.__class__.__name__})",
+                         "fix the YAML syntax") from None
+    if not isinstance(config, dict):
+        raise InputError(path, None, "top level is not a mapping", "write key: value pairs")
+    return config
 
 
 def _merge(base: Mapping, update: Mapping) -> dict:

@@ -6,7 +6,9 @@ evaluates these while it builds the DAG, before a specimen exists, so a simulati
 estimated from the configuration alone, and simply:
 
 - **particles** of a disc of diameter D: ``SOLID_FRACTION * pi D^2 / 4 * n_A``, with ``n_A``
-  the spheres per unit solid area of ``pack.matrix_grading`` (:func:`spheres_per_solid_area`).
+  the spheres per unit solid area of ``pack.matrix_grading`` (:func:`spheres_per_solid_area`);
+  of a random mesostructure (a samples-sheet row with image ``random``), ``pack.random.grading``
+  and :data:`RANDOM_SOLID_FRACTION`.
   The model is one layer of spheres, so the disc's thickness (``pack.thickness_mm``) does
   not change the count.  Loading bodies, grains (rigid clusters of 1 mm spheres) and voids
   are lumped into :data:`SOLID_FRACTION`, measured on the sample's discs.
@@ -62,6 +64,10 @@ SIMULATE_STARTUP_S = 120.0
 #: and 0.888 on the sample's D = 30, 38, 45 mm discs (1134, 1820, 2569 particles; the
 #: D = 150 mm CT disc of BENCHMARKS.md, 28,359: 0.882), rounded up.
 SOLID_FRACTION = 0.9
+#: The same for a random mesostructure (``ctdem pack --random``, the paper's Sect. 8 grading of
+#: config/paper/random.yaml): 0.912 and 0.931 at D = 74 and 100 mm (10,851 and 20,227
+#: spheres; the paper's 10k and 19k), rounded up.
+RANDOM_SOLID_FRACTION = 0.94
 #: The critical step over ``d_min sqrt(rho / E)``: 0.755-0.786 on the nine sample discs
 #: (critical 1.101e-7 to 1.146e-7 s with d_min 0.35 mm, 2600 kg/m^3, 15 GPa); the smaller
 #: end, so that steps are not underestimated.
@@ -163,7 +169,13 @@ def spheres_per_solid_area(grading) -> float:
                for c in grading)
 
 
-def particles(diameter_mm: float, config) -> float:
+def _grading(config, random):
+    """The grading the spheres are drawn from: ``pack.matrix_grading`` (a CT slice's matrix)
+    or ``pack.random.grading`` (a random mesostructure)."""
+    return config["pack"]["random"]["grading"] if random else config["pack"]["matrix_grading"]
+
+
+def particles(diameter_mm: float, config, *, random: bool = False) -> float:
     """Estimated particles of a disc of ``diameter_mm`` (``SOLID_FRACTION pi D^2/4 n_A``).
 
     Parameters
@@ -171,16 +183,19 @@ def particles(diameter_mm: float, config) -> float:
     diameter_mm : float
     config : dict
         The validated configuration.
+    random : bool
+        A random mesostructure (``pack.random``) instead of a CT slice's packing.
 
     Returns
     -------
     float
     """
     area_m2 = math.pi / 4 * (1e-3 * diameter_mm) ** 2
-    return SOLID_FRACTION * area_m2 * spheres_per_solid_area(config["pack"]["matrix_grading"])
+    fraction = RANDOM_SOLID_FRACTION if random else SOLID_FRACTION
+    return fraction * area_m2 * spheres_per_solid_area(_grading(config, random))
 
 
-def time_step_s(config) -> float:
+def time_step_s(config, *, random: bool = False) -> float:
     """Estimated time step: ``dem.dt_s``, else ``dt_safety DT_CRITICAL_FACTOR d_min
     sqrt(rho mass_scaling / E_max)``.
 
@@ -188,6 +203,8 @@ def time_step_s(config) -> float:
     ----------
     config : dict
         The validated configuration.
+    random : bool
+        d_min from ``pack.random.grading`` instead of ``pack.matrix_grading``.
 
     Returns
     -------
@@ -197,13 +214,13 @@ def time_step_s(config) -> float:
     dem, material = _dem(config), config["material"]
     if dem.get("dt_s"):
         return float(dem["dt_s"])
-    d_min_m = 1e-3 * min(c["d_min_mm"] for c in config["pack"]["matrix_grading"])
+    d_min_m = 1e-3 * min(c["d_min_mm"] for c in _grading(config, random))
     modulus_pa = 1e9 * max(material["matrix_E_GPa"], material["itz_E_GPa"])
     density = material["density_kg_m3"] * dem.get("mass_scaling", 1.0)
     return dem["dt_safety"] * DT_CRITICAL_FACTOR * d_min_m * math.sqrt(density / modulus_pa)
 
 
-def steps(diameter_mm: float, config) -> float:
+def steps(diameter_mm: float, config, *, random: bool = False) -> float:
     """Steps of the test, the solver's bound: ``END_OVER_PEAK peak_strain_factor D T / E /
     (rate dt)``, at most ``dem.max_steps``.
 
@@ -212,6 +229,8 @@ def steps(diameter_mm: float, config) -> float:
     diameter_mm : float
     config : dict
         The validated configuration.
+    random : bool
+        A random mesostructure (its time step, :func:`time_step_s`).
 
     Returns
     -------
@@ -221,16 +240,17 @@ def steps(diameter_mm: float, config) -> float:
     strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
     u_end_m = END_OVER_PEAK * PEAK_STRAIN_FACTOR[dem["control"]] * 1e-3 * diameter_mm * strain
     rate_m_s = dem[RATE_KEY[dem["control"]]]
-    return min(float(dem["max_steps"]), u_end_m / (rate_m_s * time_step_s(config)))
+    return min(float(dem["max_steps"]),
+               u_end_m / (rate_m_s * time_step_s(config, random=random)))
 
 
-def simulate_threads(diameter_mm: float, config) -> int:
+def simulate_threads(diameter_mm: float, config, *, random: bool = False) -> int:
     """1, or :data:`PARALLEL_THREADS` for a scene that runs the parallel kernels."""
-    many = particles(diameter_mm, config) >= _dem(config)["parallel_min_particles"]
+    many = particles(diameter_mm, config, random=random) >= _dem(config)["parallel_min_particles"]
     return PARALLEL_THREADS if many else 1
 
 
-def simulate_mem_mb(diameter_mm: float, config) -> int:
+def simulate_mem_mb(diameter_mm: float, config, *, random: bool = False) -> int:
     """Memory of a simulate job, MB: the solver's prediction times :data:`MEMORY_MARGIN`.
 
     The time series rows are those the solver predicts with (``dem.max_steps /
@@ -238,11 +258,13 @@ def simulate_mem_mb(diameter_mm: float, config) -> int:
     """
     dem = _dem(config)
     rows = min(dem["max_steps"] // dem["output_every_steps"] + 1, 10**6)
-    need = predict_memory_bytes(math.ceil(particles(diameter_mm, config)), n_rows=rows)
+    need = predict_memory_bytes(math.ceil(particles(diameter_mm, config, random=random)),
+                                n_rows=rows)
     return math.ceil(MEMORY_MARGIN * need / 1e6)
 
 
-def simulate_runtime_min(diameter_mm: float, config, attempt: int = 1) -> int:
+def simulate_runtime_min(diameter_mm: float, config, attempt: int = 1, *,
+                         random: bool = False) -> int:
     """Wall time of a simulate job, minutes: ``(SIMULATE_STARTUP_S + RUNTIME_SAFETY
     particles steps / PARTICLE_STEPS_PER_S) attempt / 60``, rounded up.
 
@@ -253,12 +275,15 @@ def simulate_runtime_min(diameter_mm: float, config, attempt: int = 1) -> int:
         The validated configuration.
     attempt : int
         Snakemake's attempt (1, then 2, ... for a job retried after its time limit).
+    random : bool
+        A random mesostructure (:func:`particles`, :func:`steps`).
 
     Returns
     -------
     int
     """
-    work_s = RUNTIME_SAFETY * particles(diameter_mm, config) * steps(diameter_mm, config)
+    work_s = (RUNTIME_SAFETY * particles(diameter_mm, config, random=random)
+              * steps(diameter_mm, config, random=random))
     return math.ceil(attempt * (SIMULATE_STARTUP_S + work_s / PARTICLE_STEPS_PER_S) / 60)
 
 

@@ -20,12 +20,14 @@ properties:
   image:
     description: >
       The CT image (TIFF, PNG, PGM; a TIFF or PGM stack with `slice`), relative to the
-      workflow's working directory (the repository root; `.test` for the test run).
+      workflow's working directory (the repository root; `.test` for the test run); or
+      `random`: no image, the random mesostructure of pack.random (the paper's Sect. 8)
+      packed anew for each specimen, as a disc of its diameter with its pack seed.
     type: string
     minLength: 1
   pixel_size_mm:
-    description: The pixel size, mm.
-    type: number
+    description: The pixel size, mm; empty for `image` random.
+    type: [number, "null"]
     exclusiveMinimum: 0
   source:
     description: Where the image comes from (publication, database, instrument).
@@ -54,6 +56,15 @@ properties:
     description: true when the pixel size is assumed, not stated by the source (the report says so).
     type: boolean
     default: false
+  config:
+    description: >
+      A YAML file of configuration sections that differ for this sample (its loading,
+      material, diameters, ...), merged over the study's config (mappings key by key, other
+      values replaced) and validated; relative to the workflow's working directory. Empty -
+      the study's config alone. Not with a sweep.
+    type: [string, "null"]
+    minLength: 1
+    default: null
   note:
     description: Free text shown with the sample on the report's inputs page.
     type: [string, "null"]

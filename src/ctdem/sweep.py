@@ -28,7 +28,8 @@ from ctdem.costs import PRESETS_FILE
 from ctdem.errors import InputError
 from ctdem.specimen.replicates import specimen_names
 
-__all__ = ["NO_PRESET", "COLUMNS", "specimen_config", "points", "point_config", "check_sweep"]
+__all__ = ["NO_PRESET", "COLUMNS", "specimen_config", "points", "point_config", "check_sweep",
+           "check_sample_configs"]
 
 #: The value of ``sweep.presets`` that simulates the configured ``dem`` keys, no preset.
 NO_PRESET = "none"
@@ -142,3 +143,29 @@ def check_sweep(config, samples, source="config") -> list[dict]:
         return [point_config(config, point) for point in combos]
     except InputError as error:
         raise InputError(source, error.field, error.problem, error.fix) from None
+
+
+def check_sample_configs(config, samples, source="config") -> None:
+    """Refuse a sweep over samples that have their own configuration files.
+
+    Parameters
+    ----------
+    config : dict
+        The validated configuration.
+    samples : dict
+        :func:`ctdem.formats.samples_sheet.read_samples`.
+    source : str
+        Where the configuration came from, for the error message.
+
+    Raises
+    ------
+    InputError
+        When something is swept and a sample names a ``config`` file: a point's preset and
+        material set would then override, or be overridden by, that sample's own sections.
+    """
+    own = [name for name, sample in samples.items() if sample["config"]]
+    if points(config) and own:
+        raise InputError(source, "sweep", f"a sweep, yet sample {own[0]} has its own config "
+                         "file (samples sheet, config column)",
+                         "sweep a samples sheet without config files, or run without a sweep")
+

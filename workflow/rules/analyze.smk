@@ -11,7 +11,7 @@ rule analyze:
     log:
         "logs/analyze/{sample}_{name}.log",
     params:
-        config={"analysis": config["analysis"]},
+        config=lambda wildcards: {"analysis": sample_config(wildcards)["analysis"]},
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["analyze"].mem_mb,
@@ -33,5 +33,5 @@ use rule analyze as analyze_point with:
 
 
 FINAL_TARGETS["analyze"] = [
-    f"{folder}/{name}/metrics.json" for _, _, folder in run_dirs() for name in SPECIMENS
+    path for _, _, path in run_specimen_files("metrics.json")
 ]

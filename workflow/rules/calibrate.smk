@@ -1,25 +1,22 @@
 # ctdem calibrate: the micro-parameters whose virtual tests meet calibrate.targets, from the
-# sample's assembly (calibrate.source: assembly), a random packing or a lattice.
+# sample's assembly (calibrate.source: assembly; of a random mesostructure, its first
+# specimen's disc), a random packing or a lattice, with the sample's own configuration.
 # Not in the default target: `snakemake -j2 calibrate` (every sample of the sheet); then give
 # the file to the study, `snakemake -j2 --configfile results/<sample>/calibrate/calibration.yaml`.
 
-CALIBRATE_INPUT = (
-    {"assembly": f"{RESULTS}/assembly.h5"}
-    if config["calibrate"]["source"] == "assembly"
-    else {}
-)
 
 
 rule calibrate_sample:
     input:
-        **CALIBRATE_INPUT,
+        unpack(calibrate_input),
     output:
         calibration=f"{RESULTS}/calibrate/calibration.yaml",
     log:
         "logs/calibrate/{sample}.log",
     params:
-        config={
-            key: config[key] for key in ("calibrate", "material", "dem", "pack")
+        config=lambda wildcards: {
+            key: sample_config(wildcards)[key]
+            for key in ("calibrate", "material", "dem", "pack")
         },
     threads: 1
     resources:

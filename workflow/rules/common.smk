@@ -32,12 +32,27 @@ config.update(checked(lambda: ctdem.config.validate_config(config, source=CONFIG
 # every row of the samples sheet: results/<sample>/..., each with its own report
 SAMPLES = checked(lambda: read_samples(config["samples"]))
 checked(lambda: check_per_image_keys(SAMPLES, config["segment"], CONFIG_SOURCE))
-# the specimens (sweep.diameters_mm x .replicates, else specimen's), cut once per sample
-SPECIMEN_CONFIG = ctdem.sweep.specimen_config(config)
-SPECIMENS = checked(lambda: specimen_names(SPECIMEN_CONFIG))
 # the sweep's points (presets x material sets), each simulated under results/<sample>/<point>/
 # named by its values (Paramspace); none without a sweep: results/<sample>/<specimen>/
 POINT_CONFIGS = checked(lambda: ctdem.sweep.check_sweep(config, len(SAMPLES), CONFIG_SOURCE))
+checked(lambda: ctdem.sweep.check_sample_configs(config, SAMPLES, CONFIG_SOURCE))
+
+
+def _sample_config(sample):
+    """The configuration of ``sample``: the study's, with the sample's own file (the samples
+    sheet's config column) merged over it."""
+    own = SAMPLES[sample]["config"]
+    return checked(lambda: ctdem.config.overlay_config(config, own)) if own else config
+
+
+SAMPLE_CONFIG = {sample: _sample_config(sample) for sample in SAMPLES}
+# each sample's specimens (sweep.diameters_mm x .replicates, else specimen's), cut once
+SPECIMEN_CONFIG = {
+    sample: ctdem.sweep.specimen_config(SAMPLE_CONFIG[sample]) for sample in SAMPLES
+}
+SPECIMENS = {
+    sample: checked(lambda: specimen_names(SPECIMEN_CONFIG[sample])) for sample in SAMPLES
+}
 if POINT_CONFIGS:
     import pandas as pd  # only for a sweep: the default run's DAG is built without it
 
@@ -63,6 +78,7 @@ wildcard_constraints:
     point=_alternatives(POINT_CONFIG),
     name=NAME_PATTERN,
     seed=r"\d+",
+    diameter=r"\d+(\.\d+)?",
 
 
 # What a user asks for, by stage: the metrics (analyze.smk) and the reports (report.smk) add
@@ -91,14 +107,25 @@ def run_dirs():
 def run_files(wildcards, filename):
     """``filename`` of every specimen of the run ``wildcards`` names (sample, point)."""
     folder = run_folder(wildcards.sample, wildcards.get("point"))
-    return [f"{folder}/{name}/{filename}" for name in SPECIMENS]
+    return [f"{folder}/{name}/{filename}" for name in SPECIMENS[wildcards.sample]]
+
+
+def run_specimen_files(filename):
+    """``filename`` of every specimen of every run: ``(sample, point, path)`` each."""
+    return [(sample, point, f"{folder}/{name}/{filename}")
+            for sample, point, folder in run_dirs() for name in SPECIMENS[sample]]
 
 
 def run_config(wildcards):
     """The configuration a job of the run ``wildcards`` names is made with: its point's
-    (preset, material set), else the configured one."""
+    (preset, material set), else its sample's."""
     point = wildcards.get("point")
-    return POINT_CONFIG[point] if point else config
+    return POINT_CONFIG[point] if point else SAMPLE_CONFIG[wildcards.sample]
+
+
+def sample_config(wildcards):
+    """The configuration of the sample ``wildcards.sample`` (:func:`_sample_config`)."""
+    return SAMPLE_CONFIG[wildcards.sample]
 
 
 def sample_of(wildcards):
@@ -108,17 +135,39 @@ def sample_of(wildcards):
 
 def replicate_of(wildcards):
     """What makes the specimen ``wildcards.name`` (ctdem.specimen.replicates.Replicate)."""
-    return find_replicate(SPECIMEN_CONFIG, wildcards.name)
+    return find_replicate(SPECIMEN_CONFIG[wildcards.sample], wildcards.name)
+
+
+def assembly_path(sample, name):
+    """The assembly the specimen ``name`` of ``sample`` is cut from. Of a CT slice:
+    assembly.h5 for pack.seed, assembly_s<seed>.h5 for another seed of
+    specimen.replicate_seeds (made by the rule pack_seed); of a random mesostructure,
+    assembly_D<D>_s<seed>.h5, a disc of the specimen's diameter (the rule pack_random)."""
+    rep = find_replicate(SPECIMEN_CONFIG[sample], name)
+    own = SAMPLE_CONFIG[sample]["pack"]["seed"]
+    seed = own if rep.seed is None else rep.seed
+    folder = run_folder(sample)
+    if SAMPLES[sample]["random"]:
+        return f"{folder}/assembly_D{rep.diameter_mm:g}_s{seed}.h5"
+    if seed == own:
+        return f"{folder}/assembly.h5"
+    return f"{folder}/assembly_s{seed}.h5"
 
 
 def assembly_of(wildcards):
-    """The assembly the specimen ``wildcards.name`` is cut from: assembly.h5 for pack.seed,
-    assembly_s<seed>.h5 for another seed of specimen.replicate_seeds (rule pack_seed)."""
-    seed = replicate_of(wildcards).seed
-    folder = run_folder(wildcards.sample)
-    if seed is None or seed == config["pack"]["seed"]:
-        return f"{folder}/assembly.h5"
-    return f"{folder}/assembly_s{seed}.h5"
+    """:func:`assembly_path` of the specimen ``wildcards`` names."""
+    return assembly_path(wildcards.sample, wildcards.name)
+
+
+def pack_figures_of(wildcards):
+    """The packing figure and grading of the sample ``wildcards.sample``: its assembly's, or
+    for a random mesostructure those of its first specimen's disc (rule pack_random)."""
+    sample = wildcards.sample
+    folder = f"{run_folder(sample)}/pack"
+    if SAMPLES[sample]["random"]:
+        stem = assembly_path(sample, SPECIMENS[sample][0]).rsplit("/", 1)[1][9:-3]
+        folder = f"{folder}/{stem}"  # assembly_<stem>.h5
+    return [f"{folder}/assembly.png", f"{folder}/grading.png"]
 
 
 def diameter_mm(wildcards):
@@ -128,20 +177,39 @@ def diameter_mm(wildcards):
 
 def simulate_threads(wildcards):
     """Threads of the simulation of ``wildcards`` (ctdem.costs)."""
-    return ctdem.costs.simulate_threads(diameter_mm(wildcards), run_config(wildcards))
+    return ctdem.costs.simulate_threads(diameter_mm(wildcards), run_config(wildcards),
+                                        random=SAMPLES[wildcards.sample]["random"])
 
 
 def simulate_mem_mb(wildcards):
     """Memory (MB) of the simulation of ``wildcards`` (ctdem.costs)."""
-    return ctdem.costs.simulate_mem_mb(diameter_mm(wildcards), run_config(wildcards))
+    return ctdem.costs.simulate_mem_mb(diameter_mm(wildcards), run_config(wildcards),
+                                       random=SAMPLES[wildcards.sample]["random"])
 
 
 def simulate_runtime_min(wildcards, attempt):
     """Runtime (minutes) of the simulation of ``wildcards``, times its attempt (ctdem.costs)."""
     return ctdem.costs.simulate_runtime_min(diameter_mm(wildcards), run_config(wildcards),
-                                            attempt)
+                                            attempt, random=SAMPLES[wildcards.sample]["random"])
 
 
 def stage_runtime_min(stage):
     """The runtime (minutes) of a job of ``stage`` (ctdem.costs.STAGES), times its attempt."""
     return lambda wildcards, attempt: attempt * ctdem.costs.STAGES[stage].runtime_min
+
+
+def segment_figures_of(wildcards):
+    """The segmentation overlay and phase fractions of a CT sample (the report's inputs
+    page); none for a random mesostructure, which has no image."""
+    if SAMPLES[wildcards.sample]["random"]:
+        return {}
+    folder = f"{run_folder(wildcards.sample)}/segment"
+    return {"overlay": f"{folder}/overlay.png", "phase_fractions": f"{folder}/phase_fractions.csv"}
+
+
+def calibrate_input(wildcards):
+    """The assembly the rectangle is cut from (calibrate.source: assembly): the sample's, or
+    for a random mesostructure its first specimen's disc; none for the other sources."""
+    if sample_config(wildcards)["calibrate"]["source"] != "assembly":
+        return {}
+    return {"assembly": assembly_path(wildcards.sample, SPECIMENS[wildcards.sample][0])}

@@ -15,13 +15,13 @@ rule cut:
     log:
         "logs/cut/{sample}_{name}.log",
     params:
-        config={
+        config=lambda wildcards: {
             "specimen": {
                 key: value
-                for key, value in config["specimen"].items()
+                for key, value in sample_config(wildcards)["specimen"].items()
                 if key not in REPLICATE_LISTS
             },
-            "pack": {"seed": config["pack"]["seed"]},
+            "pack": {"seed": sample_config(wildcards)["pack"]["seed"]},
         },
         replicate=lambda wildcards: replicate_of(wildcards)._asdict(),
     threads: 1

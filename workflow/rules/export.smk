@@ -10,7 +10,7 @@ rule export:
     log:
         "logs/export/{sample}_{name}.log",
     params:
-        config={"analysis": config["analysis"]},
+        config=lambda wildcards: {"analysis": sample_config(wildcards)["analysis"]},
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["export"].mem_mb,
@@ -32,4 +32,4 @@ use rule export as export_point with:
 
 rule export_all:
     input:
-        [f"{folder}/{name}/vtk" for _, _, folder in run_dirs() for name in SPECIMENS],
+        [path for _, _, path in run_specimen_files("vtk")],

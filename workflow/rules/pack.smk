@@ -12,7 +12,7 @@ rule pack:
     log:
         "logs/pack/{sample}.log",
     params:
-        config={"pack": config["pack"]},
+        config=lambda wildcards: {"pack": sample_config(wildcards)["pack"]},
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["pack"].mem_mb,
@@ -36,7 +36,9 @@ rule pack_seed:
     log:
         "logs/pack/{sample}_s{seed}.log",
     params:
-        config=lambda wildcards: {"pack": dict(config["pack"], seed=int(wildcards.seed))},
+        config=lambda wildcards: {
+            "pack": dict(sample_config(wildcards)["pack"], seed=int(wildcards.seed))
+        },
     threads: 1
     resources:
         mem_mb=ctdem.costs.STAGES["pack"].mem_mb,
@@ -45,3 +47,29 @@ rule pack_seed:
         "../envs/ctdem.yaml"
     script:
         "../scripts/pack.py"
+
+
+rule pack_random:
+    """A disc of the random mesostructure of pack.random (a samples-sheet row with image
+    random), of one specimen's diameter and pack seed: ``ctdem pack --random``."""
+    output:
+        assembly=f"{RESULTS}/assembly_D{{diameter}}_s{{seed}}.h5",
+        figure=f"{RESULTS}/pack/D{{diameter}}_s{{seed}}/assembly.png",
+        grading=f"{RESULTS}/pack/D{{diameter}}_s{{seed}}/grading.png",
+        report=f"{RESULTS}/pack/D{{diameter}}_s{{seed}}/pack_report.json",
+    log:
+        "logs/pack/{sample}_D{diameter}_s{seed}.log",
+    params:
+        config=lambda wildcards: {
+            "pack": dict(sample_config(wildcards)["pack"], seed=int(wildcards.seed))
+        },
+        diameter_mm=lambda wildcards: float(wildcards.diameter),
+    threads: 1
+    resources:
+        mem_mb=ctdem.costs.STAGES["pack"].mem_mb,
+        runtime=stage_runtime_min("pack"),
+    conda:
+        "../envs/ctdem.yaml"
+    script:
+        "../scripts/pack_random.py"
+

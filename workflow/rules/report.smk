@@ -8,12 +8,10 @@ from ctdem.formats.speed_accuracy import pareto_figures
 
 rule report:
     input:
+        unpack(segment_figures_of),
         metrics=lambda wildcards: run_files(wildcards, "metrics.json"),
         sims=lambda wildcards: run_files(wildcards, "sim.h5"),
-        overlay=f"{RESULTS}/segment/overlay.png",
-        assembly=f"{RESULTS}/pack/assembly.png",
-        grading=f"{RESULTS}/pack/grading.png",
-        phase_fractions=f"{RESULTS}/segment/phase_fractions.csv",
+        packing=pack_figures_of,
         experiments=config["report"]["experiments_csv"] or [],
         speed_accuracy=config["report"]["speed_accuracy_csv"] or [],
         speed_figures=pareto_figures(config["report"]["speed_accuracy_csv"]),
@@ -85,9 +83,7 @@ use rule report as report_point with:
 
 rule size_effect:
     input:
-        metrics=[
-            f"{folder}/{name}/metrics.json" for _, _, folder in run_dirs() for name in SPECIMENS
-        ],
+        metrics=[path for _, _, path in run_specimen_files("metrics.json")],
     output:
         table=f"{RESULTS_DIR}/size_effect.csv",
         replicates=f"{RESULTS_DIR}/replicates.csv",
@@ -101,8 +97,7 @@ rule size_effect:
                 "slice": SAMPLES[sample]["slice"],
                 **POINT_VALUES.get(point, {}),
             }
-            for sample, point, _ in run_dirs()
-            for _ in SPECIMENS
+            for sample, point, _ in run_specimen_files("metrics.json")
         ],
         config={"report": config["report"]},
     threads: 1

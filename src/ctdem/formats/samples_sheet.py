@@ -9,7 +9,7 @@ while Snakemake parses the DAG, so only the standard library, :mod:`yaml` and
 :mod:`jsonschema` are imported here.
 
 Bad input (a missing column, a duplicate sample name, a cell that is not of its column's
-type, an image that does not exist) raises :class:`~ctdem.errors.InputError` naming the
+type, an image or a sample's config file that does not exist) raises :class:`~ctdem.errors.InputError` naming the
 sheet, the column and the line.
 """
 
@@ -26,7 +26,11 @@ import yaml
 
 from ctdem.errors import InputError
 
-__all__ = ["PER_IMAGE_KEYS", "load_sheet_schema", "read_samples", "check_per_image_keys"]
+__all__ = ["PER_IMAGE_KEYS", "RANDOM_IMAGE", "load_sheet_schema", "read_samples",
+           "check_per_image_keys"]
+
+#: The ``image`` of a sample without one: the random mesostructure of ``pack.random``.
+RANDOM_IMAGE = "random"
 
 #: ``segment`` keys that name a file drawn on one image (a label image, strokes): they cannot
 #: serve several samples; a trained model (``segment.model``) can.
@@ -120,10 +124,15 @@ def _sample(path, number, header, cells, schema, validator):
         value = _value(path, f"{name} (line {number})", text, schema["properties"][name])
         if value is not None:
             row[name] = value
+    random = row.get("image") == RANDOM_IMAGE
     for name in schema["required"]:
-        if name not in row:
+        if name not in row and not (random and name == "pixel_size_mm"):
             raise InputError(path, f"{name} (line {number})", "empty",
                              "fill in every required column: " + ", ".join(schema["required"]))
+    if random and "pixel_size_mm" in row:
+        raise InputError(path, f"pixel_size_mm (line {number})",
+                         f"given for image {RANDOM_IMAGE} (a packing, no pixels)",
+                         "leave the cell empty")
     for name, spec in schema["properties"].items():
         row.setdefault(name, copy.deepcopy(spec.get("default")))
     errors = sorted(validator.iter_errors(row), key=lambda e: list(e.absolute_path))
@@ -150,8 +159,10 @@ def read_samples(path, root=".") -> dict:
     dict of str to dict
         Per sample name, in the sheet's order, its description: ``name``, ``image`` (as
         written), ``slice``, ``series`` (the sample's name when the cell is empty),
-        ``pixel_size_mm``, ``pixel_size_is_assumption``, ``source``, ``licence`` and, where
-        the row has one, ``note``.
+        ``pixel_size_mm`` (None for a random mesostructure), ``pixel_size_is_assumption``,
+        ``source``, ``licence``, ``random`` (whether ``image`` is :data:`RANDOM_IMAGE`),
+        ``config`` (the sample's own configuration file, or None) and, where the row has
+        one, ``note``.
 
     Raises
     ------
@@ -182,12 +193,15 @@ def read_samples(path, root=".") -> dict:
             raise InputError(path, f"sample (line {number})",
                              f"{name!r} already names the sample of line {lines[name]}",
                              "give every row its own sample name")
-        image = Path(root) / row["image"]
-        if not image.is_file():
-            raise InputError(path, f"image (line {number})",
-                             f"{row['image']} not found (relative to {Path(root).resolve()})",
-                             "give the path of an existing image, relative to the "
-                             "workflow's working directory")
+        for column in ("image", "config"):
+            given = row[column]
+            if given is None or (column == "image" and given == RANDOM_IMAGE):
+                continue
+            if not (Path(root) / given).is_file():
+                raise InputError(path, f"{column} (line {number})",
+                                 f"{given} not found (relative to {Path(root).resolve()})",
+                                 f"give the path of an existing {column} file, relative to "
+                                 "the workflow's working directory")
         samples[name], lines[name] = _description(row), number
     return samples
 
@@ -199,7 +213,8 @@ def _description(row) -> dict:
                    "series": row["series"] or row["sample"],
                    "pixel_size_mm": row["pixel_size_mm"],
                    "pixel_size_is_assumption": row["pixel_size_is_assumption"],
-                   "source": row["source"], "licence": row["licence"]}
+                   "source": row["source"], "licence": row["licence"],
+                   "random": row["image"] == RANDOM_IMAGE, "config": row["config"]}
     if row["note"] is not None:
         description["note"] = row["note"]
     return description
