@@ -14,7 +14,7 @@ results_dir: results/paper
 
 segment:
   roi: auto
-  bias_correction: radial
+  bias_correction: none           # the demonstration slice is corrected before it is tiled
   threshold_method: otsu_midpoint
   min_aggregate_diameter_mm: 2.0
   min_void_diameter_mm: 1.0
