@@ -87,3 +87,18 @@ def test_the_step_bound_agrees_with_the_solvers():
     assert costs.PEAK_STRAIN_FACTOR == {n: c.peak_strain_factor for n, c in CONTROLS.items()}
     assert costs.RATE_KEY == {n: c.rate_key for n, c in CONTROLS.items()}
     assert costs.PRESETS_FILE == PRESETS_FILE
+
+
+def test_particles_of_a_random_mesostructure_follow_its_own_grading(tmp_path):
+    """The estimate from pack.random.grading against a packed random disc (paper grading)."""
+    from ctdem.config import load_config
+    from ctdem.pack.random import pack_random
+
+    paper = load_config("config/paper.yaml")
+    estimate = costs.particles(30.0, paper, random=True)
+    packed = pack_random(0.030, paper["pack"], seed=0, source="paper.yaml").n
+    # RANDOM_SOLID_FRACTION is the largest measured fraction (1.04, this disc's) rounded up
+    assert packed <= estimate <= 1.05 * packed
+    d_min = min(c["d_min_mm"] for c in paper["pack"]["random"]["grading"])
+    assert costs.time_step_s(paper, random=True) == pytest.approx(
+        costs.time_step_s(paper) * d_min / 0.35, rel=1e-12)

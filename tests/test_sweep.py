@@ -87,3 +87,12 @@ def test_a_sweep_above_its_limit_is_refused_naming_each_factor():
 def test_the_schema_refuses_a_malformed_sweep_block(sweep):
     with pytest.raises(InputError, match="sweep"):
         _config(**sweep)
+
+
+def test_a_sweep_is_refused_over_samples_with_their_own_config_files():
+    swept = validate_config({"sweep": {"presets": ["fast", "accurate"]}})
+    samples = {"a": {"config": None}, "b": {"config": "config/paper/random.yaml"}}
+    with pytest.raises(InputError, match="sample b has its own config file"):
+        ctdem.sweep.check_sample_configs(swept, samples)
+    ctdem.sweep.check_sample_configs(validate_config({}), samples)  # no sweep: allowed
+    ctdem.sweep.check_sample_configs(swept, {"a": {"config": None}})  # no own file: allowed

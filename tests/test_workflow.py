@@ -336,3 +336,41 @@ def test_rule_simulate_resumes_from_a_checkpoint_snakemake_does_not_delete(tmp_p
     outputs = re.findall(r"output: (.*)", done.stdout)
     assert any(line.endswith("/sim.h5") for line in outputs)
     assert not any("ckpt" in line for line in outputs)
+
+
+@pytest.mark.slow
+def test_a_random_mesostructure_sample_with_its_own_config_runs_to_its_report(tmp_path):
+    """A samples-sheet row with image random and its own config file (the paper study's size
+    series, config/paper.yaml, at D = 20 mm): one disc packed per specimen diameter and pack
+    seed, the sample's own loading and material, its report and the table across samples."""
+    own = _write(tmp_path, {"specimen": {"diameters_mm": [20], "replicates": 2,
+                                         "replicate_seeds": [0, 1], "loading": "plates",
+                                         "cmod_kind": "spheres"},
+                            "material": {"matrix_T_MPa": 40.0, "itz_T_MPa": 36.0}},
+                 name="random.yaml")
+    sheet = tmp_path / "samples.tsv"
+    sheet.write_text("sample\timage\tpixel_size_mm\tconfig\tsource\tlicence\n"
+                     f"rnd\trandom\t\t{own}\tctdem pack --random\tgenerated\n")
+    study = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    configfile = _write(tmp_path, {"samples": str(sheet), "pack": study["pack"],
+                                   "dem": {"control": "velocity", "velocity_m_s": 0.05,
+                                           "stop_fraction": 0.5}})
+    results = tmp_path / "results"
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--directory", str(ROOT),
+                           "--configfile", str(configfile), "--config",
+                           f"results_dir={results}", "--quiet", "rules"],
+                          capture_output=True, text=True, timeout=1500, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-3000:]
+    sample = results / "rnd"
+    assert not (sample / "phases.h5").exists()  # no image: nothing segmented
+    with h5py.File(sample / "assembly_D20_s0.h5") as a, \
+            h5py.File(sample / "assembly_D20_s1.h5") as b:
+        assert not np.array_equal(a["particles/x"][()], b["particles/x"][()])
+    runs = [json.loads((sample / f"D20_a000_s{k}/metrics.json").read_text()) for k in (0, 1)]
+    assert [m["seed"] for m in runs] == [0, 1]
+    assert all(m["sigma_max_MPa"] > 0 for m in runs)
+    with h5py.File(sample / "specimen_D20_a000_s0.h5") as h5:
+        assert h5["loading"].attrs["kind"] == "plates" and h5.attrs["mesostructure"] == "random"
+    assert (sample / "report.pdf").stat().st_size > 10_000
+    pooled = pd.read_csv(results / "size_effect.csv")
+    assert pooled["replicates"].tolist() == [2]

@@ -64,10 +64,11 @@ SIMULATE_STARTUP_S = 120.0
 #: and 0.888 on the sample's D = 30, 38, 45 mm discs (1134, 1820, 2569 particles; the
 #: D = 150 mm CT disc of BENCHMARKS.md, 28,359: 0.882), rounded up.
 SOLID_FRACTION = 0.9
-#: The same for a random mesostructure (``ctdem pack --random``, the paper's Sect. 8 grading of
-#: config/paper/random.yaml): 0.912 and 0.931 at D = 74 and 100 mm (10,851 and 20,227
-#: spheres; the paper's 10k and 19k), rounded up.
-RANDOM_SOLID_FRACTION = 0.94
+#: The same for a random mesostructure (``ctdem pack --random``, the Sect. 8 grading of
+#: config/paper.yaml, seed 0): 1.04, 0.912 and 0.931 at D = 30, 74 and 100 mm (2052, 10,851
+#: and 20,227 spheres; the paper's 10k and 19k at 74 and 100 mm; a small disc holds fewer
+#: large grains, so more spheres), the largest rounded up: an estimate that does not fall short.
+RANDOM_SOLID_FRACTION = 1.05
 #: The critical step over ``d_min sqrt(rho / E)``: 0.755-0.786 on the nine sample discs
 #: (critical 1.101e-7 to 1.146e-7 s with d_min 0.35 mm, 2600 kg/m^3, 15 GPa); the smaller
 #: end, so that steps are not underestimated.

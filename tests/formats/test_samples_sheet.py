@@ -107,3 +107,29 @@ def test_a_label_image_or_strokes_serve_one_sample_only_a_trained_model_serves_m
             check_per_image_keys(samples, {key: "drawn.png"}, source="c.yaml")
         assert (caught.value.path, caught.value.field) == ("c.yaml", f"segment.{key}")
         assert "segment.model" in caught.value.fix
+
+
+def test_a_random_mesostructure_has_no_image_file_nor_pixel_size_and_may_name_its_config(
+        tmp_path):
+    (tmp_path / "random.yaml").write_text("specimen: {loading: plates}\n")
+    path = _sheet(tmp_path, HEADER + "\tconfig",
+                  "rnd\trandom\t\tctdem pack --random\tgenerated\trandom.yaml",
+                  "ct\tscan.tif\t0.1\tlab\tCC0\t")
+    samples = read_samples(path, root=tmp_path)
+    assert samples["rnd"]["random"] is True and samples["rnd"]["pixel_size_mm"] is None
+    assert samples["rnd"]["config"] == "random.yaml"
+    assert samples["ct"]["random"] is False and samples["ct"]["config"] is None
+
+
+@pytest.mark.parametrize("row, field, words", [
+    ("rnd\trandom\t0.2\tpack\tgenerated\t", "pixel_size_mm (line 2)",
+     "given for image random (a packing, no pixels)"),
+    ("a\tscan.tif\t\tlab\tCC0\t", "pixel_size_mm (line 2)", "empty"),
+    ("a\tscan.tif\t0.1\tlab\tCC0\tno/such.yaml", "config (line 2)", "no/such.yaml not found"),
+])
+def test_a_random_row_with_a_pixel_size_or_a_missing_config_file_is_refused(tmp_path, row,
+                                                                             field, words):
+    path = _sheet(tmp_path, HEADER + "\tconfig", row)
+    with pytest.raises(InputError) as caught:
+        read_samples(path, root=tmp_path)
+    assert caught.value.field == field and words in caught.value.problem
