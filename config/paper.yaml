@@ -62,6 +62,9 @@ analysis:
   fpz_state: post80
   fpz_strip_mm: 10.0
 
+report:
+  reference_csv: config/paper/digest.csv   # the paper's numbers against each series' runs
+
 # --- material and dem (stage 4) ---------------------------------------------------------------
 # CT series (Sect. 4): matrix E_c 15 GPa, C 140 MPa, T 25 MPa; ITZ 12 / 112 / 20; nu_c 0.2,
 # mu 18 deg, alpha_d 0.08, rho 2600. (Random series, Sect. 8: config/paper/random.yaml.)

@@ -1111,6 +1111,16 @@ properties:
           simulated size effect; null for none.
         type: [string, "null"]
         default: null
+      reference_csv:
+        description: >
+          Optional CSV of reference numbers to compare the runs with (columns quantity, D_mm,
+          D_to_mm, value, source; quantities of ctdem.report.reference.QUANTITIES, e.g. the
+          paper's in config/paper/digest.csv): a page of the report and tables/reference.csv
+          give each against the mean and 95 % CI of the valid replicates at that D (a drop of
+          sigma_max from D_mm to D_to_mm with a bootstrap CI); rows of diameters the report
+          lacks are left out; null for none.
+        type: [string, "null"]
+        default: null
       speed_accuracy_csv:
         description: >
           Optional CSV of the speed/accuracy study of the numerical knobs (benchmarks/), shown

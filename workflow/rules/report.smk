@@ -13,6 +13,7 @@ rule report:
         sims=lambda wildcards: run_files(wildcards, "sim.h5"),
         packing=pack_figures_of,
         experiments=config["report"]["experiments_csv"] or [],
+        reference=config["report"]["reference_csv"] or [],
         speed_accuracy=config["report"]["speed_accuracy_csv"] or [],
         speed_figures=pareto_figures(config["report"]["speed_accuracy_csv"]),
     output:

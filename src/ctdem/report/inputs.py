@@ -21,8 +21,10 @@ from ctdem.analysis.completeness import completeness
 from ctdem.config import load_sample
 from ctdem.errors import InputError
 from ctdem.formats.metrics import load_metrics
+from ctdem.formats.reference import read_reference
 from ctdem.formats.sim import load_sim
 from ctdem.formats.speed_accuracy import pareto_figures
+from ctdem.report.reference import DROP, QUANTITIES
 from ctdem.report.sizeeffect import fit_replicates
 
 __all__ = ["DEFAULT_FIT_MODES", "Specimen", "ReportData", "load_inputs", "load_specimens",
@@ -135,6 +137,9 @@ class ReportData:
         (:attr:`Specimen.fitted`); None below two diameters.
     experiments : pandas.DataFrame or None
         Measured strengths (``D_mm``, ``sigma_MPa``), when ``report.experiments_csv`` is set.
+    reference : pandas.DataFrame or None
+        Reference numbers to compare with (:func:`ctdem.formats.reference.read_reference`),
+        when ``report.reference_csv`` is set.
     speed : pandas.DataFrame or None
         The speed/accuracy table, when ``report.speed_accuracy_csv`` is set.
     speed_figures : list of Path
@@ -148,6 +153,7 @@ class ReportData:
     sample: dict
     fit: object
     experiments: pd.DataFrame | None
+    reference: pd.DataFrame | None
     speed: pd.DataFrame | None
     speed_figures: list
     extra_figures: list
@@ -204,6 +210,9 @@ def load_inputs(metrics_paths, config, *, sims=None, extra_figures=(), input_tab
     experiments = None
     if options.get("experiments_csv"):
         experiments = read_experiments(options["experiments_csv"])
+    reference = None
+    if options.get("reference_csv"):
+        reference = read_reference(options["reference_csv"], QUANTITIES, DROP)
     speed = None
     if options.get("speed_accuracy_csv"):
         speed = read_table(options["speed_accuracy_csv"], "report.speed_accuracy_csv")
@@ -212,7 +221,7 @@ def load_inputs(metrics_paths, config, *, sims=None, extra_figures=(), input_tab
         sample = _sample_description(config)
     return ReportData(specs=specs, config=config, sample=sample,
                       fit=fit_specimens(specs, options["size_effect_model"]),
-                      experiments=experiments, speed=speed,
+                      experiments=experiments, reference=reference, speed=speed,
                       speed_figures=pareto_figures(options.get("speed_accuracy_csv")),
                       extra_figures=list(extra_figures), input_tables=list(input_tables))
 

@@ -356,6 +356,22 @@ narrower than a t interval (it uses no t quantile): read it as a lower bound of 
 """
 
 
+def reference_lines(table: pd.DataFrame) -> list[str]:
+    """The reference page: each reference number against the valid replicates' mean and
+    95 % interval, their ratio and whether they agree within 15 %."""
+    lines = ["Each reference number (report.reference_csv) against the mean and Student t 95 % "
+             "interval of the",
+             "valid replicates (complete, of an accepted failure mode) at its diameter; a drop "
+             "is 100 (1 - mean(D_to) / mean(D)),",
+             "its interval a percentile bootstrap over the replicates of both. agrees: the mean "
+             "within 15 % of the reference.", ""]
+    shown = table.assign(D=[f"{a:g}" if not np.isfinite(b) else f"{a:g}->{b:g}"
+                            for a, b in zip(table["D_mm"], table["D_to_mm"])])
+    shown = shown[["quantity", "unit", "D", "reference", "n", "mean", "ci_low", "ci_high",
+                   "ratio", "agrees"]]
+    return lines + shown.to_string(index=False, float_format=lambda v: f"{v:.4g}").splitlines()
+
+
 def image_page(pdf, path, caption):
     """A page holding the image ``path`` (landscape when wide) and its caption."""
     image = mpimg.imread(path)
@@ -403,6 +419,9 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
         with PdfPages(tmp_pdf) as pdf:
             summary_page(pdf, report, tables, title)
             replicates_page(pdf, report, tables)
+            if "reference" in tables:
+                text_pages(pdf, "Against the reference (report.reference_csv)",
+                           reference_lines(tables["reference"]))
             text_pages(pdf, "Inputs", input_lines(tables["inputs"], report.input_tables))
             text_pages(pdf, "Methods", METHODS.splitlines())
             text_pages(pdf, "Speed and accuracy of the runs",

@@ -14,6 +14,7 @@ from importlib import metadata
 import pandas as pd
 
 from ctdem.analysis.strength import nominal_stress
+from ctdem.report.reference import reference_table
 from ctdem.report.statistics import summarize
 
 __all__ = ["report_tables", "size_effect_table", "size_effect_statistics_table", "fitted_specimens",
@@ -52,8 +53,8 @@ def report_tables(report) -> dict:
     -------
     dict of str to pandas.DataFrame
         ``size_effect_statistics``, ``size_effect``, ``size_effect_fit``, ``energy``,
-        ``contacts``, ``numerics``, ``inputs``, ``speed_accuracy`` (when the report has
-        that table), then ``curves_<label>`` per specimen.
+        ``contacts``, ``numerics``, ``inputs``, ``reference`` and ``speed_accuracy`` (when
+        the report has them), then ``curves_<label>`` per specimen.
     """
     specs = report.specs
     tables = {"size_effect_statistics": size_effect_statistics_table(specs),
@@ -62,6 +63,8 @@ def report_tables(report) -> dict:
               "energy": energy_table(specs), "contacts": contacts_table(specs),
               "numerics": numerics_table(specs),
               "inputs": inputs_table(report.sample, report.config, specs)}
+    if report.reference is not None:
+        tables["reference"] = reference_table(specs, report.reference)
     if report.speed is not None:
         tables["speed_accuracy"] = report.speed
     for spec in specs:
