@@ -5,6 +5,13 @@ particles (``KIND_FREE``, ``KIND_MEMBER``) are binned in a cell grid; loading bo
 (``KIND_TOP``, ``KIND_BOTTOM``: the larger codes of :mod:`ctdem.codes`; few and possibly
 huge) are tested against every specimen particle.  Members of
 one cluster never interact, nor do two loading bodies.
+
+The grid's cell is sized by the median specimen radius, not the largest, and each pair is
+sought from its larger particle (the higher index between equal radii): a particle of
+radius r looks ``int((2 f r + pad) / h) + 1`` cells around its own, which holds every
+partner no larger than itself.  On a sample disc (radii within a factor of 6) that is the
+one ring of a grid sized by the largest radius; on the paper's random mesostructure (0.05
+to 6 mm) a cell of the largest radius held some 250 fines, which every fine searched.
 """
 
 import numpy as np
@@ -35,7 +42,6 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
     """
     n = x.shape[0]
     spec = np.zeros(n, dtype=np.bool_)
-    rmax = 0.0
     xmin = np.inf
     ymin = np.inf
     xmax = -np.inf
@@ -43,12 +49,15 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
     for p in range(n):
         if kind[p] < KIND_TOP:  # a specimen particle
             spec[p] = True
-            rmax = max(rmax, r[p])
             xmin = min(xmin, x[p])
             ymin = min(ymin, y[p])
             xmax = max(xmax, x[p])
             ymax = max(ymax, y[p])
-    h = max(factor * 2.0 * rmax + pad, 1e-12)
+    n_spec = max(int(spec.sum()), 1)
+    r_cell = np.median(r[spec]) if spec.any() else 0.0
+    # at most about 4 cells per particle, however far fragments fly
+    h = max(factor * 2.0 * r_cell + pad,
+            np.sqrt(max(xmax - xmin, 0.0) * max(ymax - ymin, 0.0) / (4.0 * n_spec)), 1e-12)
     if xmin > xmax:
         xmin = 0.0
         xmax = 0.0
@@ -82,20 +91,23 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
             if spec[p]:
                 cx = int((x[p] - xmin) / h)
                 cy = int((y[p] - ymin) / h)
-                for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-                    for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                reach = int((factor * 2.0 * r[p] + pad) / h) + 1
+                for gy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
+                    for gx in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
                         q = gy * ncx + gx
                         for e in range(count[q], count[q + 1]):
                             o = members[e]
-                            if o <= p or not _may_interact(p, o, kind, cluster):
+                            # each pair once, from its larger particle
+                            if r[o] > r[p] or (r[o] == r[p] and o <= p) \
+                                    or not _may_interact(p, o, kind, cluster):
                                 continue
                             dx = x[o] - x[p]
                             dy = y[o] - y[p]
                             lim = factor * (r[p] + r[o]) + pad
                             if dx * dx + dy * dy <= lim * lim:
                                 if rep == 1:
-                                    out_i[npair] = p
-                                    out_j[npair] = o
+                                    out_i[npair] = min(p, o)
+                                    out_j[npair] = max(p, o)
                                 npair += 1
             else:
                 for o in range(n):
