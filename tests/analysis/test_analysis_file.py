@@ -126,3 +126,17 @@ def test_missing_optional_groups_give_nan_not_a_crash(sims, tmp_path):
     assert math.isnan(m["fpz_width_mm"]) and m["energy_shares_peak"] == {}
     assert m["sigma_max_MPa"] == pytest.approx(sims[0]["sigma_max_MPa"])
     assert json.loads((tmp_path / "m.json").read_text())["fpz_width_mm"] is None
+
+
+@pytest.mark.parametrize("verdict", [True, False, None])
+def test_the_guards_quasi_static_verdict_is_carried_into_the_metrics(tmp_path, verdict):
+    sim = tmp_path / "sim.h5"
+    make_sim(sim)
+    if verdict is not None:
+        with h5py.File(sim, "a") as h5:
+            h5.attrs["quasi_static"] = verdict
+            h5.attrs["kinetic_share_loading"] = 0.072
+    metrics = ctdem.analysis.run(sim, tmp_path / "metrics.json", defaults())
+    assert metrics["quasi_static"] is verdict
+    share = metrics["kinetic_share_loading"]
+    assert share == 0.072 if verdict is not None else math.isnan(share)

@@ -14,7 +14,7 @@ from ctdem.analysis.failure import MODES, UNCLASSIFIED  # noqa: E402
 from ctdem.config import defaults  # noqa: E402
 from ctdem.formats.sim import load_sim  # noqa: E402
 from ctdem.report.figures import make_figures  # noqa: E402
-from ctdem.report.inputs import Specimen, load_inputs  # noqa: E402
+from ctdem.report.inputs import Specimen, _left_out_text, load_inputs  # noqa: E402
 from simfactory import analysed_specimens, loader_clusters, make_sim  # noqa: E402
 
 MARK = "D100 (pole_crushing)"
@@ -124,3 +124,15 @@ def test_incomplete_and_off_mode_marks_combine_and_old_files_are_classified(tmp_
     old = {k: v for k, v in metrics.items() if k not in ("failure_mode", "failure")}
     assert Specimen("D50", old, load_sim(tmp_path / "sim.h5")).failure_mode == "pole_crushing"
     assert Specimen("D50", old).failure_mode == UNCLASSIFIED
+
+
+def test_a_run_that_is_not_quasi_static_is_marked_and_left_out_of_the_fit():
+    dynamic = Specimen("D100", {"D_mm": 100.0, "complete": True, "failure_mode": "central_split",
+                                "quasi_static": False, "kinetic_share_loading": 0.072})
+    steady = Specimen("D50", {"D_mm": 50.0, "complete": True, "failure_mode": "central_split",
+                              "quasi_static": True})
+    older = Specimen("D75", {"D_mm": 75.0, "complete": True, "failure_mode": "central_split"})
+    assert not dynamic.fitted and dynamic.mark == "(not quasi-static)"
+    assert steady.fitted and older.fitted  # a file without the verdict is not refused
+    assert "left out as not quasi-static" in _left_out_text([steady, dynamic])
+    assert "D100 (kinetic energy 7.2 % of W)" in _left_out_text([steady, dynamic])

@@ -302,10 +302,15 @@ def crack_displacements(c: Context) -> dict:
 
 
 def numerics(c: Context) -> dict:
-    """Wall time, particle steps, time step, steps, control and loading of the run, and its
-    bearing zones (strengthened bonds under the loaders: 0 mm, factor 1, 0 bonds when off)."""
+    """Wall time, particle steps, time step, steps, control and loading of the run, whether
+    it was quasi-static (the solver's guard, :func:`ctdem.dem.guard.annotate`: None for a
+    file without the verdict), and its bearing zones (strengthened bonds under the loaders:
+    0 mm, factor 1, 0 bonds when off)."""
     attrs = c.sim.attrs
     return {
+        "quasi_static": bool(attrs["quasi_static"]) if "quasi_static" in attrs else None,
+        "kinetic_share_loading": float(attrs.get("kinetic_share_loading", math.nan)),
+        "inertial_number_peak": float(attrs.get("inertial_number_peak", math.nan)),
         "wall_s": float(attrs.get("wall_s", math.nan)),
         "particle_steps": float(attrs.get("particle_steps", math.nan)),
         "dt_s": float(attrs.get("dt", math.nan)),

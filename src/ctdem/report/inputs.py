@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 import dataclasses
 import logging
+import math
 from pathlib import Path
 
 import numpy as np
@@ -100,17 +101,27 @@ class Specimen:
         return self.failure_mode in self.fit_modes
 
     @property
+    def quasi_static(self) -> bool:
+        """Whether the run was quasi-static by the solver's guard (metrics.json's
+        ``quasi_static``; a file without the verdict counts as quasi-static)."""
+        return self.metrics.get("quasi_static") is not False
+
+    @property
     def fitted(self) -> bool:
-        """Whether the size-effect fit takes it: complete, and of an accepted failure mode."""
-        return self.complete and self.mode_accepted
+        """Whether the size-effect fit takes it: complete, of an accepted failure mode, and
+        quasi-static."""
+        return self.complete and self.mode_accepted and self.quasi_static
 
     @property
     def mark(self) -> str:
         """``"(incomplete: max_steps)"`` for an incomplete run, ``"(pole_crushing)"`` for one of
-        a failure mode the fit does not take, both for both; else empty."""
+        a failure mode the fit does not take, ``"(not quasi-static)"``, each that applies;
+        else empty."""
         marks = [] if self.complete else [f"(incomplete: {self.completeness['stop_reason']})"]
         if not self.mode_accepted:
             marks.append(f"({self.failure_mode})")
+        if not self.quasi_static:
+            marks.append("(not quasi-static)")
         return " ".join(marks)
 
     @property
@@ -386,6 +397,14 @@ def _left_out_text(specs):
                      f"{', '.join(specs[0].fit_modes)}, report.fit_failure_modes; a disc that "
                      f"does not split from the centre does not measure the tensile strength): "
                      f"{names}")
+    dynamic = [s for s in specs if not s.quasi_static]
+    if dynamic:
+        names = ", ".join(f"{s.label} (kinetic energy "
+                          f"{100 * s.metrics.get('kinetic_share_loading', math.nan):.1f} % of W)"
+                          for s in dynamic)
+        parts.append(f"{len(dynamic)} {of} left out as not quasi-static (the solver's guard: "
+                     "inertial number above dem.guard.max_inertial_number or kinetic energy "
+                     "above 1 % of the external work along the rising branch): " + names)
     return "; ".join(parts)
 
 

@@ -73,10 +73,11 @@ def report_tables(report) -> dict:
 
 
 def _run_end(spec) -> dict:
-    """The ``complete``, ``stop_reason`` and ``failure_mode`` columns of a specimen's row."""
+    """The ``complete``, ``stop_reason``, ``failure_mode`` and ``quasi_static`` columns of a
+    specimen's row."""
     verdict = spec.completeness
     return {"complete": verdict["complete"], "stop_reason": verdict["stop_reason"],
-            "failure_mode": spec.failure_mode}
+            "failure_mode": spec.failure_mode, "quasi_static": spec.quasi_static}
 
 
 def size_effect_table(specs) -> pd.DataFrame:
