@@ -453,3 +453,17 @@ def test_largest_specimen_that_fits_and_refusal_above(tmp_path):
         run_scene(scene, cfg, tmp_path / "sim.h5")
     # the machine's own limit: the largest disc is known before any run
     assert guard.largest_particles(available_bytes()) > 0
+
+
+def test_the_bedding_in_below_half_the_peak_load_does_not_count():
+    """The loading bodies bed in at low load (the paper's random D74 disc: E_k / W 10-21 %
+    below 0.3 P_max, 0.2-2 % above 0.5 P_max): only the rows from guard.LOADED_FROM P_max up
+    to the peak are judged, and inertia there still is."""
+    cfg = _cfg(velocity_m_s=0.05)
+    scene = _disc(cfg)
+    info = guard.before_run(scene, cfg)
+    bedding = np.where(np.linspace(0.0, 100.0, 21) < 100.0 * guard.LOADED_FROM, 0.2, 2e-3)
+    attrs = guard.annotate(*_series(bedding), info, scene, cfg)
+    assert attrs["kinetic_share_loading"] == pytest.approx(2e-3) and attrs["quasi_static"]
+    late = np.where(np.linspace(0.0, 100.0, 21) < 100.0 * guard.LOADED_FROM, 2e-3, 0.05)
+    assert not guard.annotate(*_series(late), info, scene, cfg)["quasi_static"]

@@ -51,11 +51,16 @@ END_OVER_PEAK = 3.0
 #: The rate guard aims at this fraction of dem.max_steps less (room for the estimate).
 RATE_GUARD_MARGIN = 1.25
 #: Kinetic energy above this share of the external work along the rising branch (median of
-#: the output rows up to the peak): not quasi-static.  The row of the peak itself is not a
-#: measure of the loading: a brittle disc releases a burst of kinetic energy as bonds break
-#: (2.5 % of W at the peak row of a reference run at 0.0125 m/s whose rising branch held
-#: 0.03 %, benchmarks/trade).
+#: the output rows from LOADED_FROM P_max up to the peak): not quasi-static.  The row of the
+#: peak itself is not a measure of the loading: a brittle disc releases a burst of kinetic
+#: energy as bonds break (2.5 % of W at the peak row of a reference run at 0.0125 m/s whose
+#: rising branch held 0.03 %, benchmarks/trade).
 KINETIC_SHARE_LIMIT = 0.01
+#: The rising branch is judged from this share of P_max on: below it the loading bodies bed
+#: in, and a plate meeting the grains that stand out of a rough disc's pole knocks them about
+#: (on the paper's random D = 74 mm disc at 0.05 m/s, E_k / W was 10-21 % while P < 0.3 P_max
+#: and 0.2-2 % from 0.5 P_max to the peak: the bedding, not the loading rate).
+LOADED_FROM = 0.5
 
 
 class GuardInfo(dict):
@@ -265,7 +270,8 @@ def annotate(series, energy, info, scene, config):
 
     ``inertial_number_peak`` is computed from the mean top speed over the rows before the
     peak, ``kinetic_share_loading`` = the median of kinetic energy / W over the rows up to
-    the peak (those with W > 0), ``kinetic_share_peak`` = the same at the peak row;
+    the peak with W > 0 and P >= :data:`LOADED_FROM` P_max (the loaded part of the rising
+    branch), ``kinetic_share_peak`` = the same at the peak row;
     ``quasi_static`` is true when both inertial numbers are within
     ``dem.guard.max_inertial_number`` and ``kinetic_share_loading`` within
     :data:`KINETIC_SHARE_LIMIT`.
@@ -300,7 +306,7 @@ def annotate(series, energy, info, scene, config):
     W = np.asarray(energy["W"], dtype=np.float64)[:ipk + 1]
     ke = np.asarray(energy["kinetic"], dtype=np.float64)[:ipk + 1]
     share = float(ke[-1] / W[-1]) if W.size and W[-1] > 0 else 0.0
-    loading = W > 0
+    loading = (W > 0) & (P[:ipk + 1] >= LOADED_FROM * P[ipk]) if P.size else W > 0
     share_loading = float(np.median(ke[loading] / W[loading])) if loading.any() else 0.0
     i_max = info.get("max_inertial_number", math.inf)
     qs = bool(info.get("quasi_static_nominal", True) and i_peak <= i_max
@@ -312,6 +318,6 @@ def annotate(series, energy, info, scene, config):
              "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
     if not qs:
         log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
-                    "energy %.2g of W along the rising branch (median)", attrs["inertial_number"],
-                    i_peak, i_max, share_loading)
+                    "energy %.2g of W along the rising branch from %.1f P_max (median)", attrs["inertial_number"],
+                    i_peak, i_max, share_loading, LOADED_FROM)
     return attrs
