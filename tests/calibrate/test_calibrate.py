@@ -120,3 +120,26 @@ def test_a_single_strength_target_moves_t_and_c_together():
     assert plan({"f_t_Pa": 3e6}, None) == ["matrix_T_MPa", "matrix_C_MPa"]
     assert plan({"f_t_Pa": 3e6}, ["matrix_T_MPa"]) == ["matrix_T_MPa"]
     assert math.isclose(len(plan({"E_Pa": 1, "nu": 0.2, "f_t_Pa": 1, "f_c_Pa": 1}, None)), 4)
+
+
+def test_a_search_that_reaches_a_parameters_bound_is_not_refused_there():
+    """C alone for an f_c target whose root lies just below C's bound: the search evaluates
+    the bound, exp(log(1e4)), which is one ulp above 1e4 and was refused as out of bounds."""
+    from ctdem.calibrate import search
+
+    hi = search.PARAMETER_BOUNDS["matrix_C_MPa"][1]
+    material = dict(load_config(None)["material"])
+    target = 60e6
+
+    def f_c(m):  # a response that needs C near its bound: f_c = 60 MPa at C = 0.98 hi
+        return target * (m["matrix_C_MPa"] / (0.98 * hi)) ** 0.25
+
+    def run_at(m):
+        res = {"f_c_Pa": f_c(m)}
+        search._rescale(m, res, {"f_c_Pa": target}, ["matrix_C_MPa"], "test")  # bound check
+        return res
+
+    state = {"material": material, "res": {"f_c_Pa": f_c(material)}}
+    search._search_single(state, run_at, "f_c_Pa", target, 0.01, "test")
+    assert f_c(state["material"]) == pytest.approx(target, rel=0.01)
+    assert state["material"]["matrix_C_MPa"] <= hi

@@ -374,6 +374,12 @@ def _search_ratio(state, run_at, targets, tolerance, source):
     state["material"] = _set(m, "matrix_C_MPa", m["matrix_T_MPa"] * math.exp(s))
 
 
+def _exp_within(s, name):
+    """``exp(s)`` kept within the schema's upper bound of ``name``: ``exp(log(b))`` can come
+    out one ulp above ``b``, and a search that evaluates its bound must not be refused there."""
+    return min(math.exp(s), PARAMETER_BOUNDS[name][1])
+
+
 def _search_single(state, run_at, key, target, tolerance, source):
     """log of T (or C) alone for its strength target, the other held."""
     name = TARGET_PARAMETER[key]
@@ -382,7 +388,7 @@ def _search_single(state, run_at, key, target, tolerance, source):
     s1 = s0 - math.log1p(r0)
 
     def residual(s):
-        return run_at(_set(state["material"], name, math.exp(s)))[key] / target - 1.0
+        return run_at(_set(state["material"], name, _exp_within(s, name)))[key] / target - 1.0
 
     def unreachable(seen):
         values = sorted(target * (1.0 + r) / 1e6 for r in seen.values())
@@ -393,4 +399,4 @@ def _search_single(state, run_at, key, target, tolerance, source):
 
     bounds = (math.log(1e-3 * PARAMETER_BOUNDS[name][1]), math.log(PARAMETER_BOUNDS[name][1]))
     s = _solve(residual, s0, r0, s1, bounds, tolerance, unreachable)
-    state["material"] = _set(state["material"], name, math.exp(s))
+    state["material"] = _set(state["material"], name, _exp_within(s, name))
