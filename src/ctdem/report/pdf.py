@@ -360,11 +360,13 @@ def reference_lines(table: pd.DataFrame) -> list[str]:
     """The reference page: each reference number against the valid replicates' mean and
     95 % interval, their ratio and whether they agree within 15 %."""
     lines = ["Each reference number (report.reference_csv) against the mean and Student t 95 % "
-             "interval of the",
-             "valid replicates (complete, of an accepted failure mode) at its diameter; a drop "
-             "is 100 (1 - mean(D_to) / mean(D)),",
+             "interval of the valid",
+             "replicates (complete, of an accepted failure mode, quasi-static) at its diameter; "
+             "a drop is 100 (1 - mean(D_to) / mean(D)),",
              "its interval a percentile bootstrap over the replicates of both. agrees: the mean "
              "within 15 % of the reference.", ""]
+    if table.empty:
+        return lines + ["No reference row is of a diameter of this report."]
     shown = table.assign(D=[f"{a:g}" if not np.isfinite(b) else f"{a:g}->{b:g}"
                             for a, b in zip(table["D_mm"], table["D_to_mm"])])
     shown = shown[["quantity", "unit", "D", "reference", "n", "mean", "ci_low", "ci_high",
