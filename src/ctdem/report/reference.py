@@ -30,8 +30,11 @@ def _get(metrics, *path):
 
 
 #: Each quantity a reference may give: its unit and how it is read from a run's metrics.json.
-#: Strong forces are those above analysis.strong_force_fraction of the largest of their sign
-#: (the paper: 50 %), the ITZ's broken bonds those of its kind in tension and shear by the end.
+#: Strong forces are those above analysis.strong_force_fraction of the largest of their sign,
+#: above-mean forces those above the mean of their sign (the reference paper's shares of
+#: "strong" forces, 31-38 %, are of this size: its figures draw the forces above 50 % of the
+#: largest, of which there are 0.2-1.4 % on ctdem's discs); the ITZ's broken bonds are those of
+#: its kind in tension and shear by the end.
 QUANTITIES = {
     "sigma_max_MPa": ("MPa", lambda m: _get(m, "sigma_max_MPa")),
     "v_over_D_peak_percent": ("%", lambda m: 100.0 * _get(m, "v_over_D_peak")),
@@ -46,6 +49,10 @@ QUANTITIES = {
         "%", lambda m: 100.0 * _get(m, "forces_peak", "strong_compressive_share")),
     "strong_tensile_peak_percent": (
         "%", lambda m: 100.0 * _get(m, "forces_peak", "strong_tensile_share")),
+    "above_mean_compressive_peak_percent": (
+        "%", lambda m: 100.0 * _get(m, "forces_peak", "above_mean_compressive_share")),
+    "above_mean_tensile_peak_percent": (
+        "%", lambda m: 100.0 * _get(m, "forces_peak", "above_mean_tensile_share")),
     "max_compressive_peak_N": ("N", lambda m: _get(m, "forces_peak", "max_compressive_N")),
     "max_tensile_peak_N": ("N", lambda m: _get(m, "forces_peak", "max_tensile_N")),
     "elastic_share_peak_percent": (
