@@ -374,3 +374,19 @@ def test_a_random_mesostructure_sample_with_its_own_config_runs_to_its_report(tm
     assert (sample / "report.pdf").stat().st_size > 10_000
     pooled = pd.read_csv(results / "size_effect.csv")
     assert pooled["replicates"].tolist() == [2]
+
+
+def test_the_paper_study_plans_both_series_with_their_own_specimens(tmp_path):
+    """config/paper.yaml: the CT series (D50, D150 x 3 axes; D50 x 3 at d_min 0.10) segmented
+    from the mirrored slice, and the random size series (4 diameters x 3 pack seeds) packed
+    per disc; a report per series with the paper's numbers beside it."""
+    results = tmp_path / "results"
+    jobs = _dry_run_outputs(results, ROOT / "config/paper.yaml")
+    rules = [rule for rule, _ in jobs]
+    assert (rules.count("segment"), rules.count("pack"), rules.count("pack_random")) == (2, 2, 12)
+    assert (rules.count("cut"), rules.count("simulate"), rules.count("report")) == (21, 21, 3)
+    outputs = {path for _, paths in jobs for path in paths}
+    for path in ("ct/D150_a060_s0/sim.h5", "ct-dmin0.10/D50_a120_s0/sim.h5",
+                 "random/assembly_D290_s2.h5", "random/D74_a000_s1/sim.h5", "random/report.pdf"):
+        assert f"{results}/{path}" in outputs, path
+    assert not any("random/phases.h5" in path for path in outputs)  # no image, no segment
