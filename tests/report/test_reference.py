@@ -85,3 +85,13 @@ def test_a_bad_reference_csv_is_refused_naming_the_file_the_row_and_the_column(t
         read_reference(path, QUANTITIES, DROP)
     assert caught.value.path == str(path) and caught.value.field == field
     assert words in caught.value.problem
+
+
+def test_the_inputs_of_a_random_mesostructure_leave_out_the_segmentation():
+    from ctdem.config import defaults
+    from ctdem.report.tables import inputs_table
+
+    random = inputs_table({"name": "random", "image": "random", "random": True}, defaults(), [])
+    slice_ = inputs_table({"name": "mortar", "image": "a.pgm", "random": False}, defaults(), [])
+    assert "segment" not in set(random["section"]) and "pack" in set(random["section"])
+    assert "segment" in set(slice_["section"])

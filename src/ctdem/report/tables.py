@@ -245,11 +245,13 @@ def _flat(prefix, value, out):
 
 
 def inputs_table(sample: dict | None, config: dict, specs) -> pd.DataFrame:
-    """The inputs as ``section, key, value`` rows: sample, config sections, runs, versions."""
+    """The inputs as ``section, key, value`` rows: sample, config sections (``segment`` only
+    for a sample with an image, not a random mesostructure), runs, versions."""
     rows = []
     for key, value in (sample or {}).items():
         rows.append(("sample", key, " ".join(str(value).split())))
-    for section in ("segment", "pack", "specimen", "material", "dem", "analysis", "report"):
+    sections = ("segment", "pack", "specimen", "material", "dem", "analysis", "report")
+    for section in sections[1:] if (sample or {}).get("random") else sections:
         flat = []
         _flat("", config.get(section, {}), flat)
         rows.extend((section, k, v) for k, v in flat)
