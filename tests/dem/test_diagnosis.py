@@ -38,3 +38,17 @@ def test_a_burst_of_breaks_asks_for_a_smaller_step():
 def test_otherwise_the_step():
     assert residual_advice(_rows(), np.full(30, 5), rate_key="velocity_m_s") == \
         "lower dem.dt_safety"
+
+
+def test_a_disc_the_loaders_lost_is_called_a_failed_test_not_a_fast_one():
+    """The paper's random D74 disc: P rose to 12 N at the first contact, then the plate knocked
+    the disc away (P = 0, kinetic energy 25-57 % of W) while the ledger drifted."""
+    n = 30
+    P = np.concatenate([np.linspace(0, 12.0, 10), np.linspace(12.0, 0, 5), np.zeros(15)])
+    rows = _rows(kinetic=np.linspace(0, 0.25, n))
+    advice = residual_advice(rows, np.zeros(n), rate_key="velocity_m_s", P=P)
+    assert advice.startswith("P has been 0 for the last 5 rows after carrying up to 12 N")
+    assert "lost the specimen" in advice and "25% of W" in advice
+    # still carried at the end: the kinetic share decides, as before
+    assert "too fast" in residual_advice(rows, np.zeros(n), rate_key="velocity_m_s",
+                                         P=np.linspace(0, 12.0, n))

@@ -4,6 +4,10 @@ The run stops when ``|W - sum of energies|`` exceeds ``dem.residual_limit`` of W
 (:func:`ctdem.dem.driver`'s energy check).  The residual has a few known sources, each with
 its own remedy, and each leaves a mark on the ledger over the rows before the stop:
 
+- **the loaders lost the specimen**: P has been 0 over the last rows after it was carried
+  (a rough disc's pole knocked away at the first contact, the disc squeezed out sideways or
+  bouncing: the paper's random D74 disc at 0.05 m/s moved off at 0.17 m/s), and the ledger of
+  the fast free motion drifts; the test failed: seat the loaders or start slower;
 - **not quasi-static**: kinetic energy a large share of W; the loading is too fast for the
   disc (a finer time step does not help): lower the rate or raise the damping;
 - **chattering contacts**: contacts that open and close book their stored energy as
@@ -22,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["residual_advice", "KINETIC_SHARE", "TRACKING", "WINDOW_ROWS"]
+__all__ = ["residual_advice", "KINETIC_SHARE", "TRACKING", "WINDOW_ROWS", "LOST_ROWS"]
 
 #: kinetic energy above this share of W: the loading is too fast for a quasi-static test
 KINETIC_SHARE = 0.05
@@ -30,9 +34,11 @@ KINETIC_SHARE = 0.05
 TRACKING = 0.3
 #: rows before the stop over which the changes are read
 WINDOW_ROWS = 20
+#: P zero over this many rows before the stop, after it was carried: the loaders lost the disc
+LOST_ROWS = 5
 
 
-def residual_advice(energy: dict, broken_bonds, *, rate_key: str) -> str:
+def residual_advice(energy: dict, broken_bonds, *, rate_key: str, P=None) -> str:
     """The likely source of a residual that grew too large, and what to change.
 
     Parameters
@@ -43,6 +49,8 @@ def residual_advice(energy: dict, broken_bonds, *, rate_key: str) -> str:
         Broken bonds at each row.
     rate_key : str
         The config key of the loading rate (``dem.velocity_m_s`` or ``dem.cmod_rate_m_s``).
+    P : sequence of float, optional
+        The force on the top loading body at each row (N).
 
     Returns
     -------
@@ -62,6 +70,11 @@ def residual_advice(energy: dict, broken_bonds, *, rate_key: str) -> str:
     kinetic = np.asarray(energy["kinetic"], float)
     broken = np.asarray(broken_bonds, float)
     start = max(0, w.size - 1 - WINDOW_ROWS)
+    if P is not None and w.size > LOST_ROWS and np.max(P) > 0 and not np.any(P[-LOST_ROWS:]):
+        return (f"P has been 0 for the last {LOST_ROWS} rows after carrying up to "
+                f"{np.max(P):.3g} N (kinetic energy {kinetic[-1] / w[-1]:.0%} of W): the loaders "
+                "lost the specimen (knocked away or squeezed out at the first contact); the test "
+                f"failed: seat the loaders (a smoother pole) or start slower (dem.{rate_key})")
     if w[-1] > 0 and kinetic[-1] > KINETIC_SHARE * w[-1]:
         return (f"the kinetic energy is {kinetic[-1] / w[-1]:.0%} of W: the loading is too "
                 f"fast; lower dem.{rate_key} or raise dem.damping")

@@ -432,7 +432,8 @@ def _loop(run, bar, stop_at_step):
                 run.save()
                 raise InputError(None, "dem", problem + f"; checkpoint {ckpt}",
                                  residual_advice(rec.energy["whole"], rec.rows["broken_bonds"],
-                                                 rate_key=CONTROLS[dem["control"]].rate_key))
+                                                 rate_key=CONTROLS[dem["control"]].rate_key,
+                                                 P=rec.rows["P"]))
             reason = stop_reason(state, rec, row, dem)
             wall = run.wall()
             bar.bar(state, rec, row, wall)
