@@ -143,15 +143,22 @@ def assembly_path(sample, name):
     assembly.h5 for pack.seed, assembly_s<seed>.h5 for another seed of
     specimen.replicate_seeds (made by the rule pack_seed); of a random mesostructure,
     assembly_D<D>_s<seed>.h5, a disc of the specimen's diameter (the rule pack_random)."""
-    rep = find_replicate(SPECIMEN_CONFIG[sample], name)
-    own = SAMPLE_CONFIG[sample]["pack"]["seed"]
-    seed = own if rep.seed is None else rep.seed
     folder = run_folder(sample)
     if SAMPLES[sample]["random"]:
-        return f"{folder}/assembly_D{rep.diameter_mm:g}_s{seed}.h5"
-    if seed == own:
+        return f"{folder}/assembly_{random_disc(sample, name)}.h5"
+    own = SAMPLE_CONFIG[sample]["pack"]["seed"]
+    seed = find_replicate(SPECIMEN_CONFIG[sample], name).seed
+    if seed is None or seed == own:
         return f"{folder}/assembly.h5"
     return f"{folder}/assembly_s{seed}.h5"
+
+
+def random_disc(sample, name):
+    """``D<D>_s<seed>``: the random disc the specimen ``name`` of ``sample`` is cut from, its
+    diameter and pack seed (rule pack_random's wildcards)."""
+    rep = find_replicate(SPECIMEN_CONFIG[sample], name)
+    seed = SAMPLE_CONFIG[sample]["pack"]["seed"] if rep.seed is None else rep.seed
+    return f"D{rep.diameter_mm:g}_s{seed}"
 
 
 def assembly_of(wildcards):
@@ -165,8 +172,7 @@ def pack_figures_of(wildcards):
     sample = wildcards.sample
     folder = f"{run_folder(sample)}/pack"
     if SAMPLES[sample]["random"]:
-        stem = assembly_path(sample, SPECIMENS[sample][0]).rsplit("/", 1)[1][9:-3]
-        folder = f"{folder}/{stem}"  # assembly_<stem>.h5
+        folder = f"{folder}/{random_disc(sample, SPECIMENS[sample][0])}"
     return [f"{folder}/assembly.png", f"{folder}/grading.png"]
 
 

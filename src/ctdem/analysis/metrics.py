@@ -68,6 +68,7 @@ class Context:
         self.step_peak = int(self.series["step"][self.ipk])
         self.mask = sim.specimen_mask
         self.strip_m = options["fpz_strip_mm"] / 1e3
+        self._jumps = {}  # jump_at's fits, by state
 
     def state_index(self, name: str):
         """Series index and snapshot of a named state (snapshot None when not stored;
@@ -103,35 +104,44 @@ class Context:
         """The snapshot of ``analysis.fpz_state``, or None."""
         return self.sim.snapshots.get(self.options["fpz_state"])
 
+    def jump_at(self, state):
+        """The jump of ux across mid-height at snapshot ``state`` (m,
+        :func:`ctdem.analysis.fpz.fpz_from_jump` with the analysis options), fitted once per
+        state; None when that snapshot has no ux."""
+        if state not in self._jumps:
+            shot, mask, opts = self.sim.snapshots.get(state), self.mask, self.options
+            jump = None
+            if shot is not None and "ux" in shot.data:
+                x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
+                jump = fpz.fpz_from_jump(x0[mask], y0[mask], shot.data["ux"][mask],
+                                         self.diameter_m, strip_m=self.strip_m,
+                                         bin_m=opts["fpz_bin_mm"] / 1e3,
+                                         threshold=opts["fpz_threshold"])
+            self._jumps[state] = jump
+        return self._jumps[state]
+
     @functools.cached_property
     def fpz_jump(self) -> dict:
         """The displacement jump across the localized zone at the FPZ state, in m
-        (:func:`ctdem.analysis.fpz.fpz_from_jump`); NaN when that snapshot has no ux."""
-        shot, mask, opts = self.fpz_snapshot, self.mask, self.options
-        if shot is None or "ux" not in shot.data:
+        (:meth:`jump_at`); NaN when that snapshot has no ux."""
+        jump = self.jump_at(self.options["fpz_state"])
+        if jump is None:
             log.warning("%s: no snapshot %r with ux; FPZ width is NaN", self.sim.path,
-                        opts["fpz_state"])
+                        self.options["fpz_state"])
             return {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan,
                     "right_m": math.nan, "jump_m": math.nan, "explained": math.nan,
                     "particles": 0}
-        x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
-        return fpz.fpz_from_jump(x0[mask], y0[mask], shot.data["ux"][mask], self.diameter_m,
-                                 strip_m=self.strip_m, bin_m=opts["fpz_bin_mm"] / 1e3,
-                                 threshold=opts["fpz_threshold"])
+        return jump
 
     @functools.cached_property
     def end_opening_centre_m(self):
         """x of the crack's opening at mid-height at the end (m): the centre of the jump of
-        ux fitted as for the FPZ on the ``end`` snapshot; None when no snapshot has ux or
-        no opening is located."""
-        shot, mask, opts = self.sim.snapshots.get("end"), self.mask, self.options
-        if shot is None or "ux" not in shot.data:
+        ux on the ``end`` snapshot (:meth:`jump_at`); None when no snapshot has ux or no
+        opening is located."""
+        jump = self.jump_at("end")
+        if jump is None or not _located(jump, self.options["fpz_threshold"]):
             return None
-        x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
-        jump = fpz.fpz_from_jump(x0[mask], y0[mask], shot.data["ux"][mask], self.diameter_m,
-                                 strip_m=self.strip_m, bin_m=opts["fpz_bin_mm"] / 1e3,
-                                 threshold=opts["fpz_threshold"])
-        return jump["centre_m"] if _located(jump, opts["fpz_threshold"]) else None
+        return jump["centre_m"]
 
 
 def _located(jump: dict, threshold: float) -> bool:
