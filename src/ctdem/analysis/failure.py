@@ -93,8 +93,8 @@ UNCLASSIFIED = "unclassified"
 RULE = (f"central_split: the bonds broken by the end reach every one of {CRACK_BINS} bins of y "
         f"over |y| <= {CRACK_HALF_SPAN:g} R within |x| < {CRACK_STRIP_HALF_WIDTH:g} R (a crack "
         f"from pole to pole), the jump of ux across mid-height at the end opens within the same "
-        f"strip (when it is located) and the loader zones |y| > {LOADER_ZONE_FROM:g} R hold less than "
-        f"{LOADER_AREA_SHARE:.3f} (their share of the disc's area) of the bonds broken up to "
+        f"strip (when it is located) and the loader zones |y| > {LOADER_ZONE_FROM:g} R hold "
+        f"less than {LOADER_AREA_SHARE:.3f} (their share of the disc's area) of the bonds broken up to "
         f"the peak; pole_crushing: at least {POLE_CRUSHING_SHARE:g} of those in the loader zones "
         "and no crack from pole to pole; mixed: otherwise")
 

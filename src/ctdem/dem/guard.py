@@ -318,6 +318,7 @@ def annotate(series, energy, info, scene, config):
              "memory_predicted_bytes": int(info.get("memory_predicted_bytes", 0))}
     if not qs:
         log.warning("not quasi-static: inertial number %.3g (peak %.3g, limit %.3g), kinetic "
-                    "energy %.2g of W along the rising branch from %.1f P_max (median)", attrs["inertial_number"],
+                    "energy %.2g of W along the rising branch from %.1f P_max (median)",
+                    attrs["inertial_number"],
                     i_peak, i_max, share_loading, LOADED_FROM)
     return attrs

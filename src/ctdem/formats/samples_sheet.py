@@ -9,8 +9,8 @@ while Snakemake parses the DAG, so only the standard library, :mod:`yaml` and
 :mod:`jsonschema` are imported here.
 
 Bad input (a missing column, a duplicate sample name, a cell that is not of its column's
-type, an image or a sample's config file that does not exist) raises :class:`~ctdem.errors.InputError` naming the
-sheet, the column and the line.
+type, an image or a sample's config file that does not exist) raises
+:class:`~ctdem.errors.InputError` naming the sheet, the column and the line.
 """
 
 from __future__ import annotations
