@@ -8,10 +8,10 @@ one cluster never interact, nor do two loading bodies.
 
 The grid's cell is sized by the median specimen radius, not the largest, and each pair is
 sought from its larger particle (the higher index between equal radii): a particle of
-radius r looks ``int((2 f r + pad) / h) + 1`` cells around its own, which holds every
-partner no larger than itself.  On a sample disc (radii within a factor of 6) that is the
-one ring of a grid sized by the largest radius; on the paper's random mesostructure (0.05
-to 6 mm) a cell of the largest radius held some 250 fines, which every fine searched.
+radius r looks ``ceil((2 f r + pad) / h)`` cells around its own, which holds every
+partner no larger than itself.  On equal spheres that is the one ring of a grid sized by
+the largest radius, as before; on the paper's random mesostructure (0.05 to 6 mm) a cell of
+the largest radius held some 250 fines, which every fine searched.
 """
 
 import numpy as np
@@ -91,7 +91,9 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
             if spec[p]:
                 cx = int((x[p] - xmin) / h)
                 cy = int((y[p] - ymin) / h)
-                reach = int((factor * 2.0 * r[p] + pad) / h) + 1
+                # cells within ceil(L / h) hold every partner within L: one ring when
+                # the cell is the pair's own reach (equal radii), as the old grid's
+                reach = max(int(np.ceil((factor * 2.0 * r[p] + pad) / h)), 1)
                 for gy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
                     for gx in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
                         q = gy * ncx + gx
