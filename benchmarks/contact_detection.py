@@ -24,11 +24,14 @@ ROOT = Path(__file__).resolve().parents[1]
 CHILD = r"""
 import hashlib, json, sys, time
 import numpy as np
-from ctdem.config import load_config
+import yaml
+from ctdem.config import validate_config
 from ctdem.dem.scene import load_specimen
 from ctdem.dem._kernels_contacts import find_pairs
 path, config, repeat = sys.argv[1], sys.argv[2], int(sys.argv[3])
-scene = load_specimen(path, load_config(config)["material"])
+# only the material section: the old code's schema may lack keys the config has now
+material = (yaml.safe_load(open(config)) or {}).get("material", {})
+scene = load_specimen(path, validate_config({"material": material})["material"])
 skin = 0.2 * float(np.mean(scene.r[scene.kind < 2]))
 out = {"particles": int(scene.n), "r_min_mm": 1e3 * float(scene.r.min()),
        "r_max_mm": 1e3 * float(scene.r[scene.kind < 2].max())}
