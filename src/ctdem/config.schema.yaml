@@ -738,6 +738,17 @@ properties:
         minimum: 0.5
         maximum: 2.0
         default: null
+      bond_capacity:
+        description: >
+          How a bond's strengths scale with its spheres. radius_squared - tensile T min(R)^2 and
+          shear C min(R)^2, the paper's and YADE's (physics-spec 1): a crack across n bonds of
+          spheres of radius R carries n T R^2, so the strengths of the solid scale with the
+          resolution unless L does too; radius_length - T min(R) L and C min(R) L, L the
+          specimen's out-of-plane length: a crack carries T L per unit of its length whatever
+          the sphere size, so strength in MPa does not move with d_min at a fixed L (not the
+          paper's law: a run with it says so on the report's first page).
+        enum: [radius_squared, radius_length]
+        default: radius_squared
       loading_stiffness_factor:
         description: E of the loading bodies / matrix E; null takes the specimen file's /loading attribute.
         type: [number, "null"]

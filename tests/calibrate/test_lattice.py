@@ -94,6 +94,25 @@ def test_tensile_strength_is_the_bond_capacity(lattice_result):
     assert result["f_t_Pa"] == pytest.approx(strengths["f_t_Pa"], rel=0.03)
 
 
+def test_radius_length_capacity_makes_f_t_independent_of_the_sphere_size():
+    """Under T min(R) L the closed form's f_t is T / 2 (d = 2R apart, one bond each) at any R,
+    and the virtual tension test of a lattice with L = 4 R meets it."""
+    config = _config()
+    config["material"]["bond_capacity"] = "radius_length"
+    m = config["material"]
+    L = 4 * R_M
+    kn_per_r, ks_per_r = m["matrix_E_GPa"] * 1e9, m["nu"] * m["matrix_E_GPa"] * 1e9
+    tanphi = math.tan(math.radians(m["friction_deg"]))
+    T, C = m["matrix_T_MPa"] * 1e6, m["matrix_C_MPa"] * 1e6
+    f_t = [triangular_strengths(kn_per_r * r, ks_per_r * r, T * r * L, C * r * L, tanphi,
+                                2 * r, L)["f_t_Pa"] for r in (0.25e-3, 0.5e-3, 1e-3)]
+    assert f_t == pytest.approx([f_t[0]] * 3, rel=1e-12)
+    rect = lattice_rectangle(0.012, 0.048, R_M, materials_from_config(m), thickness_m=L)
+    result = respond(rect, config, tests=("tension",), steps_to_peak=10000)
+    assert result["tests"]["tension"]["peak_reached"]
+    assert result["f_t_Pa"] == pytest.approx(f_t[1], rel=0.03)
+
+
 def test_result_says_how_each_value_was_measured(lattice_result):
     _, _, result = lattice_result
     how = result["how"]

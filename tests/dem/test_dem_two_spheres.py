@@ -52,13 +52,18 @@ def _pull(state, v, steps, axis="vx"):
     return np.array(fn), np.array(mode)
 
 
-@pytest.mark.parametrize("yade_compat", [False, True])
-def test_tensile_break_exactly_at_T_rmin2(yade_compat):
+@pytest.mark.parametrize("yade_compat, capacity", [(False, "radius_squared"),
+                                                  (True, "radius_squared"),
+                                                  (False, "radius_length")])
+def test_tensile_break_exactly_at_the_bond_capacity(yade_compat, capacity):
+    """T min(R)^2 (the paper's), or T min(R) L (material.bond_capacity radius_length)."""
     r1, r2 = 1e-3, 0.6e-3
-    scene = two_spheres(r1, r2)
+    scene = two_spheres(r1, r2, bond_capacity=capacity)
     state = make_state(scene, dt=1e-8, yade_compat=yade_compat)
-    an = 25e6 * r2 ** 2
+    L = scene.thickness_m
+    an = 25e6 * r2 * (r2 if capacity == "radius_squared" else L)
     assert state.bonds["tensile_strength"][0] == pytest.approx(an, rel=1e-12)
+    assert state.bonds["shear_cohesion"][0] == pytest.approx(an * 140 / 25, rel=1e-12)
     kn = state.bonds["kn"][0]
     dstep = an / kn / 2000  # 2000 steps to the break
     fn, mode = _pull(state, dstep / 1e-8, 3000)

@@ -314,8 +314,9 @@ def crack_displacements(c: Context) -> dict:
 def numerics(c: Context) -> dict:
     """Wall time, particle steps, time step, steps, control and loading of the run, whether
     it was quasi-static (the solver's guard, :func:`ctdem.dem.guard.annotate`: None for a
-    file without the verdict), and its bearing zones (strengthened bonds under the loaders:
-    0 mm, factor 1, 0 bonds when off)."""
+    file without the verdict), its bond capacity rule (material.bond_capacity; a file
+    without it was made under radius_squared) and its bearing zones (strengthened bonds under
+    the loaders: 0 mm, factor 1, 0 bonds when off)."""
     attrs = c.sim.attrs
     return {
         "quasi_static": bool(attrs["quasi_static"]) if "quasi_static" in attrs else None,
@@ -327,6 +328,7 @@ def numerics(c: Context) -> dict:
         "steps": int(c.series["step"][-1]),
         "control": str(attrs.get("control", "")),
         "loading_kind": str(attrs.get("loading_kind", "")),
+        "bond_capacity": str(attrs.get("bond_capacity", "radius_squared")),
         "bearing_zone_mm": 1e3 * float(attrs.get("bearing_zone_m", 0.0)),
         "bearing_zone_factor": float(attrs.get("bearing_zone_factor", 1.0)),
         "bearing_zone_bonds": int(attrs.get("bearing_zone_bonds", 0)),

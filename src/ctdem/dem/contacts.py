@@ -57,7 +57,8 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
     -------
     dict of ndarray
         ``i, j, kind`` (``BOND_MATRIX``, or ``BOND_ITZ``: an aggregate sphere is involved), ``u0``,
-        ``kn, ks``, ``tensile_strength, shear_cohesion``, ``tanphi``, ``break_step``,
+        ``kn, ks``, ``tensile_strength, shear_cohesion`` (N: ``T min(R)^2``, or ``T min(R) L``
+        under ``bond_capacity`` ``radius_length``), ``tanphi``, ``break_step``,
         ``break_mode``.
     """
     bi, bj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, float(tolerance), 0.0)
@@ -66,6 +67,10 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
     bi = np.ascontiguousarray(bi[keep])
     bj = np.ascontiguousarray(bj[keep])
     kn, ks, an, as_, tp = properties(scene, bi, bj)
+    if scene.materials.bond_capacity == "radius_length":
+        length_over_radius = scene.thickness_m / np.minimum(scene.r[bi], scene.r[bj])
+        an = an * length_over_radius
+        as_ = as_ * length_over_radius
     d = np.hypot(x[bj] - x[bi], y[bj] - y[bi])
     u0 = scene.r[bi] + scene.r[bj] - d
     itz = (scene.mat[bi] == MAT_AGGREGATE) | (scene.mat[bj] == MAT_AGGREGATE)

@@ -503,6 +503,7 @@ def _sim(output, state, rec, config, wall, reason):
         "stop_reason": reason or "", "p_max_N": rec.p_max,
         "yade_compat": config["dem"]["yade_compat"],
         "mass_scaling": float(config["dem"].get("mass_scaling", 1.0)),
+        "bond_capacity": scene.materials.bond_capacity,
         "kinetic_energy": "on-step estimate m v(n-1/2).v(n+1/2)/2",
         **scene.made_by,  # what made the specimen: its replicate, angle, seed, centre
         **bearing.sim_attrs(scene, config["material"], state.bearing_zone_bonds),

@@ -34,6 +34,9 @@ class Materials:
 
     ``rule`` 0 = ``pair`` (paper), 1 = ``yade`` (harmonic per material).  Per-material
     arrays are used by the yade rule, ``*_pair`` (3, 3) tables by the pair rule.
+    ``bond_capacity`` is ``material.bond_capacity``: ``radius_squared`` (bond strengths
+    ``T min(R)^2``, ``C min(R)^2``) or ``radius_length`` (``T min(R) L``, ``C min(R) L``;
+    :func:`ctdem.dem.contacts.make_bonds`).
     """
 
     rule: int
@@ -48,6 +51,7 @@ class Materials:
     tanphi_pair: np.ndarray
     density: float
     cohesive: np.ndarray  # bool per material
+    bond_capacity: str = "radius_squared"
 
 
 def materials_from_config(material: dict, stiffness_factor: float = 10.0) -> Materials:
@@ -85,7 +89,8 @@ def materials_from_config(material: dict, stiffness_factor: float = 10.0) -> Mat
         t_mat=np.array([tm, ti, 0.0]), c_mat=np.array([cm, cii, 0.0]),
         e_pair=e_pair, nu_pair=np.full((3, 3), nu), t_pair=t_pair, c_pair=c_pair,
         tanphi_pair=np.full((3, 3), tanphi), density=float(material["density_kg_m3"]),
-        cohesive=np.array([True, True, False]))
+        cohesive=np.array([True, True, False]),
+        bond_capacity=material.get("bond_capacity", "radius_squared"))
 
 
 @dataclasses.dataclass

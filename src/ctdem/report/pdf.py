@@ -168,6 +168,11 @@ def summary_page(pdf, report, tables, title):
                             f"{s.metrics['bearing_zone_factor']:g} x strength" for s in bearing)
         footnotes.append(f"Bearing zones (material.bearing_zone_mm) were on: {flagged}; the "
                          "peak is not the plain material's.")
+    by_length = [s.label for s in report.specs
+                 if s.metrics.get("bond_capacity", "radius_squared") == "radius_length"]
+    if by_length:
+        footnotes.append(f"Bond strengths T min(R) L and C min(R) L (material.bond_capacity "
+                         f"radius_length), not the paper's T min(R)^2: {', '.join(by_length)}.")
     if footnotes:
         fig.text(0.1, 0.465, textwrap.fill(" ".join(footnotes), 110), fontsize=8, va="top",
                  color="C3")
@@ -334,6 +339,12 @@ series). Incomplete runs are flagged in every table (complete = no; * on the fir
 figure ("(incomplete: <reason>)" in legends and titles) and left out of the size-effect fit.
 
 {FAILURE_METHOD}
+
+Bond capacity. A bond breaks in tension at T min(R)^2 and its shear cohesion is C min(R)^2
+(material.bond_capacity radius_squared, the paper's and YADE's law): a crack then crosses
+bonds that carry T R^2 each, about T R / 2 per unit length, so the solid's strength in MPa
+scales with R / L. radius_length (T min(R) L, C min(R) L) makes it T L / 2 whatever R; a run
+with it is named on the first page and its metrics carry bond_capacity.
 
 Bearing zones. material.bearing_zone_mm H (off by default) multiplies by
 material.bearing_zone_factor the tensile strength and cohesion of the bonds with both spheres

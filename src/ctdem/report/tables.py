@@ -213,6 +213,7 @@ def numerics_table(specs) -> pd.DataFrame:
         rows.append({"specimen": s.label, "D_mm": m["D_mm"], **_run_end(s),
                      "particles": m.get("particles"), "control": m.get("control"),
                      "loading": m.get("loading_kind"),
+                     "bond_capacity": m.get("bond_capacity", "radius_squared"),
                      "bearing_zone_mm": _get(m, "bearing_zone_mm", default=0.0),
                      "bearing_zone_bonds": m.get("bearing_zone_bonds", 0),
                      "dt_s": _get(m, "dt_s"), "steps": m.get("steps"), "particle_steps": ps,
