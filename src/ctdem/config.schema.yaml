@@ -357,10 +357,17 @@ properties:
         exclusiveMinimum: 0
         default: 2600
       thickness_mm:
-        description: Out-of-plane length L of the model (sigma = 2P/(pi D L)); null = the mean diameter of the free spheres (with pack.graded, of those in the fine band).
+        description: >
+          Out-of-plane length L of the model (sigma = 2P/(pi D L); under the paper's bond
+          capacity every stress and E scale as 1/L): one fixed length for every resolution, by default the diameter of the paper's
+          aggregate spheres (its L is "one row of aggregate and mortar particles"); a fixed L
+          keeps sigma_max where P_max stays when d_min changes, as the paper found. null - the
+          mean diameter of the free spheres (with pack.graded, of those in the fine band), which
+          moves sigma_max with d_min (BENCHMARKS.md, paper: 2.17 MPa at d_min 0.35 mm, 3.91 at
+          0.10 mm, P_max +8 %).
         type: [number, "null"]
         exclusiveMinimum: 0
-        default: null
+        default: 1.0
       bond_tolerance:
         description: >
           Two spheres count as a contact (coordination, and the hint stored for the solver's

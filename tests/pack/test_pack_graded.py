@@ -215,16 +215,22 @@ def test_config_takes_the_graded_keys_and_rejects_others():
 
 
 def test_thickness_is_the_band_spheres_and_the_cut_moves_the_band_centre(ct_pair, config):
+    """The default L is pack.thickness_mm's fixed 1 mm, graded or not; with it null, L is the
+    mean diameter of the free spheres in the band."""
+    from ctdem.pack.phasemap import default_thickness
     from ctdem.specimen.cut import cut_disc
 
     plain, graded = ct_pair
+    assert plain.thickness == graded.thickness == 1e-3 * config["pack"]["thickness_mm"] == 1e-3
     free = graded.cluster < 0
     in_band = free & (np.abs(graded.x - graded.attrs["graded_band_center_x_m"]) < 4e-3)
-    assert graded.thickness == pytest.approx(2 * graded.r[in_band].mean())
+    graded_L = default_thickness(graded.x, graded.r, graded.cluster, graded.attrs)
+    plain_L = default_thickness(plain.x, plain.r, plain.cluster, plain.attrs)
+    assert graded_L == pytest.approx(2 * graded.r[in_band].mean())
     # the band's spheres are the plain packing's sizes: L within 10 % of the ungraded L,
     # while the mean over every free sphere is far larger (coarse outside)
-    assert graded.thickness == pytest.approx(plain.thickness, rel=0.1)
-    assert 2 * graded.r[free].mean() > 1.15 * plain.thickness
+    assert graded_L == pytest.approx(plain_L, rel=0.1)
+    assert 2 * graded.r[free].mean() > 1.15 * plain_L
     disc = cut_disc(graded, 20e-3, center=(18e-3, 12e-3))
     assert disc.attrs["graded_band_center_x_m"] == pytest.approx(
         graded.attrs["graded_band_center_x_m"] - 18e-3)

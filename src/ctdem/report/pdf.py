@@ -280,11 +280,16 @@ FAILURE_METHOD = textwrap.fill(
 
 METHODS = f"""\
 Strength. sigma = 2 P / (pi D L), P the force on the top loading body, L the out-of-plane
-length (analysis.thickness_mm, else the specimen's thickness_m: by ctdem's convention the mean
-diameter of the packing's free spheres, whose 3-D masses the solver uses). Every stress, and
-E, scales as 1/L: with this L a virtual compression test of the sample's assembly gives
-E = 0.46 E_c (ctdem calibrate; BENCHMARKS.md, calibrate), where the paper reports about 3 E_c.
-The peak is the sample of largest P; v/D and CMOD are read there.
+length (analysis.thickness_mm, else the specimen's thickness_m, pack.thickness_mm: by
+ctdem's convention one fixed length, 1 mm, the diameter of the paper's aggregate spheres,
+whose "one row of aggregate and mortar particles" is its L). The solver's masses are those
+of 3-D spheres and nothing in it depends on L, so under the paper's bond capacity every
+stress and E scale as 1/L. A fixed L keeps sigma_max with P_max when the matrix resolution
+changes, as the paper found from d_min 0.35 to 0.10 mm (ctdem: P_max +8 %); the mean sphere
+diameter, ctdem's earlier L, moved sigma_max by 80 % there. At L = 1 mm a virtual compression
+test of the CT series' assembly gives E = 0.35 E_c (BENCHMARKS.md, paper), where the paper
+reports about 3 E_c: no L meets both that and the paper's 3.5 MPa. The peak is the sample of
+largest P; v/D and CMOD are read there.
 
 Brittleness angle alpha. Least-squares line through the post-peak samples of sigma [MPa]
 against CMOD/D (per mille unless analysis.alpha_cmod_unit says percent) whose stress lies
