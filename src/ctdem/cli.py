@@ -313,8 +313,9 @@ def _add_calibrate(subparsers):
         description="Virtual uniaxial tension and compression tests of a rectangle of the "
                     "meso-structure (cut from ASSEMBLY.h5, or --random, or --lattice); moves "
                     "material.matrix_E_GPa, nu, matrix_T_MPa and matrix_C_MPa (the ITZ at its "
-                    "ratios) from the config's values until E, nu, f_t and f_c meet the "
-                    "targets, one log line per test. Writes CALIBRATION.yaml: a material "
+                    "ratios) from the config's values until E, nu, f_t and f_c (and the splitting "
+                    "strength f_st of the study's own disc) meet the targets, one log line per "
+                    "test. Writes CALIBRATION.yaml: a material "
                     "section a study takes with --configfile / --config, and the record.")
     parser.add_argument("assembly", nargs="?", metavar="ASSEMBLY.h5",
                         help="assembly of ctdem pack (calibrate.source: assembly)")
@@ -324,7 +325,8 @@ def _add_calibrate(subparsers):
     source.add_argument("--lattice", action="store_true",
                         help="a regular triangular lattice (calibrate.source: lattice)")
     for option, key, unit in (("--E-GPa", "E_GPa", "GPa"), ("--nu", "nu", ""),
-                              ("--f-t-MPa", "f_t_MPa", "MPa"), ("--f-c-MPa", "f_c_MPa", "MPa")):
+                              ("--f-t-MPa", "f_t_MPa", "MPa"), ("--f-c-MPa", "f_c_MPa", "MPa"),
+                              ("--f-st-MPa", "f_st_MPa", "MPa")):
         parser.add_argument(option, dest=key, type=float, default=None, metavar=unit or "NU",
                             help=f"target (calibrate.targets.{key})")
     parser.add_argument("--parameters", default=None, metavar="NAMES",
@@ -348,7 +350,8 @@ def _run_calibrate(args):
         given["source"] = "random" if args.random else "lattice"
     elif args.assembly is not None:
         given["source"] = "assembly"
-    targets = {key: getattr(args, key) for key in ("E_GPa", "nu", "f_t_MPa", "f_c_MPa")
+    targets = {key: getattr(args, key) for key in ("E_GPa", "nu", "f_t_MPa", "f_c_MPa",
+                                                   "f_st_MPa")
                if getattr(args, key) is not None}
     if targets:
         given["targets"] = targets

@@ -1209,10 +1209,20 @@ properties:
             exclusiveMinimum: 0
             maximum: 10000
             default: null
+          f_st_MPa:
+            description: >
+              Brazilian splitting strength, sigma_max = 2 P_max / (pi D L) of the study's own
+              disc of disc_diameter_mm (cut as ctdem cut cuts it, with the specimen section's
+              loading, and run under the dem section: ctdem.calibrate.splitting); met by T with
+              C at its ratio, like f_t, so not with f_t_MPa. Not with the lattice source.
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: null
       parameters:
         description: >
           The material keys to move, each with its target (matrix_E_GPa for E_GPa, nu for nu,
-          matrix_T_MPa for f_t_MPa, matrix_C_MPa for f_c_MPa); with one strength target and
+          matrix_T_MPa for f_t_MPa or f_st_MPa, matrix_C_MPa for f_c_MPa); with one strength target and
           both matrix_T_MPa and matrix_C_MPa they scale together. null - the targets' own,
           T and C together for a single strength target.
         type: [array, "null"]
@@ -1242,6 +1252,14 @@ properties:
         items: {type: number, minimum: -10000, maximum: 10000}
         minItems: 2
         maxItems: 2
+        default: null
+      disc_diameter_mm:
+        description: >
+          Diameter of the splitting test's disc (targets.f_st_MPa); null - the smallest of
+          specimen.diameters_mm.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 10000
         default: null
       lattice_diameter_mm:
         description: Sphere diameter of the lattice source (its L as well).

@@ -1,8 +1,8 @@
 """ctdem calibrate: parameters recovered from their own response; bad targets exit 2.
 
-Scenes: a random packing of 414 spheres (10 x 40 mm, 0.6-1.2 mm matrix and 2-3 mm
-aggregates) for the recovery, the 9 x 36 mm triangular lattice of 1 mm spheres (370) for the
-exits; each test set runs in about a second after compile.
+Scenes: the 9 x 36 mm triangular lattice of 1 mm spheres (370) for the recovery of E_c, T and C
+and for the exits, a random packing of 414 spheres (10 x 40 mm, 0.6-1.2 mm matrix and 2-3 mm
+aggregates) for E_c and T; each test set runs in about a second after compile.
 """
 
 import math
@@ -19,32 +19,52 @@ from ctdem.formats.calibration import read_calibration
 
 GRADING = [{"d_min_mm": 0.6, "d_max_mm": 1.2, "percent": 70.0},
            {"d_min_mm": 2.0, "d_max_mm": 3.0, "percent": 30.0}]
-#: the parameter set to recover, C/T = 1.5: in this packing f_c moves with C only when C/T is
-#: low (at the default C/T = 5.6 compression fails by bond tension: f_c changed 0.3 % when C
-#: went from 100 to 168 MPa, so C is not identifiable there)
+#: the parameter set to recover, C/T = 1.5 (at the default C/T = 5.6 the lattice's compression
+#: fails by bond tension too, and f_c does not feel C)
 KNOWN = {"matrix_E_GPa": 20.0, "itz_E_GPa": 16.0, "matrix_T_MPa": 30.0, "itz_T_MPa": 24.0,
          "matrix_C_MPa": 45.0, "itz_C_MPa": 36.0}
 LATTICE = {"source": "lattice", "width_mm": 9.0, "height_mm": 36.0, "steps_to_peak": 5000}
 
 
 def test_a_known_parameter_set_is_recovered_from_its_own_response():
-    """E_c, T and C come back within 3 % from E, f_t and f_c measured at them.
+    """E_c, T and C come back within 3 % from E, f_t and f_c measured at them, on the lattice.
 
-    E_c follows exactly from E (E is proportional to E_c) and T from f_t once C/T is found;
-    C/T is found to the tolerance 0.5 % of f_c/f_t over the sensitivity of f_c to C
-    (measured: E_c and T to 1e-5, C -0.2 %).
+    E_c follows from E (E is proportional to E_c) and T from f_t once C/T is found; on the
+    lattice f_c is a smooth function of C (its first slip), so C/T is found to the tolerance
+    (measured: E_c +0.07 %, T and C to 1e-4, in 5 test sets).
     """
+    base = {"calibrate": LATTICE}
+    known = load_config(None, dict(base, material=KNOWN))
+    rect = specimen_rectangle(known)
+    response = respond(rect, known, steps_to_peak=LATTICE["steps_to_peak"])
+    targets = {key: response[key] for key in ("E_Pa", "f_t_Pa", "f_c_Pa")}
+    start = load_config(None, base)  # E_c 15 GPa, T 25 MPa, C 140 MPa
+    found = calibrate(rect, start, targets, tolerance=0.005,
+                      steps_to_peak=LATTICE["steps_to_peak"])
+    for name, value in KNOWN.items():
+        assert found["material"][name] == pytest.approx(value, rel=0.03), name
+    assert len(found["history"]) <= 12
+    assert all(abs(m) <= 0.005 for m in found["misfit"].values())
+
+
+def test_E_c_and_T_are_recovered_on_a_random_packing():
+    """On a random packing of 414 spheres (10 x 40 mm) E_c and T come back within 3 % from E
+    and f_t: both follow from exact scalings. C is not asked for there: the compression peak
+    of a few hundred spheres is chaotic at the per-cent level (at C/T = 1.5, E_c and T fixed,
+    f_c went from 7.02 to 8.28 MPa between C = 47.0 and 47.4 MPa, and E_c 20.000 against
+    20.005 GPa moved it by 3 %), so no f_c tolerance below that scatter is met reliably."""
     base = {"calibrate": {"source": "random", "width_mm": 10.0, "height_mm": 40.0,
                           "steps_to_peak": 20000}, "pack": {"random": {"grading": GRADING}}}
     known = load_config(None, dict(base, material=KNOWN))
     rect = specimen_rectangle(known)
     response = respond(rect, known, steps_to_peak=20000)
-    targets = {key: response[key] for key in ("E_Pa", "f_t_Pa", "f_c_Pa")}
-    start = load_config(None, base)  # E_c 15 GPa, T 25 MPa, C 140 MPa
+    targets = {key: response[key] for key in ("E_Pa", "f_t_Pa")}
+    start = load_config(None, base)
     found = calibrate(rect, start, targets, tolerance=0.005, steps_to_peak=20000)
-    for name, value in KNOWN.items():
-        assert found["material"][name] == pytest.approx(value, rel=0.03), name
-    assert len(found["history"]) <= 12
+    for name in ("matrix_E_GPa", "itz_E_GPa", "matrix_T_MPa", "itz_T_MPa"):
+        assert found["material"][name] == pytest.approx(KNOWN[name], rel=0.03), name
+    assert found["material"]["matrix_C_MPa"] / found["material"]["matrix_T_MPa"] == \
+        pytest.approx(140.0 / 25.0)  # a single strength target scales C with T
     assert all(abs(m) <= 0.005 for m in found["misfit"].values())
 
 
@@ -136,7 +156,7 @@ def test_a_search_that_reaches_a_parameters_bound_is_not_refused_there():
 
     def run_at(m):
         res = {"f_c_Pa": f_c(m)}
-        search._rescale(m, res, {"f_c_Pa": target}, ["matrix_C_MPa"], "test")  # bound check
+        search._rescale(m, res, {"f_c_Pa": target}, ["matrix_C_MPa"], "test", 0.01)  # bounds
         return res
 
     state = {"material": material, "res": {"f_c_Pa": f_c(material)}}

@@ -5,9 +5,11 @@ meso-structure (:mod:`ctdem.calibrate.source`: cut from ``assembly.h5``, packed 
 or a regular lattice, :mod:`ctdem.calibrate.rectangle`), puts it through uniaxial tension and
 compression tests between clamped, bonded platens (:mod:`ctdem.calibrate.virtual`), measures
 E, nu, f_t and f_c with their strain windows (:mod:`ctdem.calibrate.measure`,
-:mod:`ctdem.calibrate.response`), moves ``E_c``, ``ks/kn``, ``T`` and ``C`` until every
-target of ``calibrate.targets`` is met (:mod:`ctdem.calibrate.search`, scipy's Brent root
-finder where the model's scalings leave a root to find), and writes ``calibration.yaml``
+:mod:`ctdem.calibrate.response`), and for a splitting-strength target runs the study's own
+Brazilian disc (:mod:`ctdem.calibrate.splitting`); it moves ``E_c``, ``ks/kn``, ``T`` and
+``C`` until every target of ``calibrate.targets`` is met (:mod:`ctdem.calibrate.search`,
+scipy's Brent root finder where the model's scalings leave a root to find), and writes
+``calibration.yaml``
 (:mod:`ctdem.formats.calibration`): a ``material`` section a study takes as its config, and
 the record of how it was found.  :mod:`ctdem.calibrate.closedform` holds the triangular
 lattice's closed-form answers the tests are checked against.
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import logging
+import tempfile
 import time
 
 from ctdem.calibrate.closedform import triangular_elastic_constants, triangular_strengths
@@ -25,6 +28,7 @@ from ctdem.calibrate.rectangle import MIN_ACROSS, Rectangle, cut_rectangle, latt
 from ctdem.calibrate.response import respond
 from ctdem.calibrate.search import ITZ_OF, TARGET_CONFIG, calibrate, plan
 from ctdem.calibrate.source import specimen_rectangle
+from ctdem.calibrate.splitting import split, splitting_disc
 from ctdem.calibrate.virtual import uniaxial
 
 __all__ = ["run", "targets_from_config", "calibrate", "respond", "specimen_rectangle",
@@ -88,14 +92,23 @@ def run(assembly, output, config, *, seed=None, source_name="config") -> dict:
     cal = config["calibrate"]
     targets = targets_from_config(cal)
     plan(targets, cal["parameters"], source_name)  # bad targets stop before any packing
-    rect = specimen_rectangle(config, assembly, seed=seed, source_name=source_name)
-    log.info("calibrate: %s, %.4g x %.4g mm, %d particles, L %.4g mm; targets %s", rect.source,
-             1e3 * rect.width_m, 1e3 * rect.height_m, rect.scene.n,
-             1e3 * rect.scene.thickness_m, targets)
-    start = time.perf_counter()
-    result = calibrate(rect, config, targets, parameters=cal["parameters"],
-                       tolerance=cal["tolerance"], max_iterations=cal["max_iterations"],
-                       steps_to_peak=cal["steps_to_peak"], source=source_name)
+    with tempfile.TemporaryDirectory(prefix="ctdem-calibrate-") as workdir:
+        splitting = None
+        if "f_st_Pa" in targets:
+            disc = splitting_disc(config, assembly, workdir, seed=seed, source_name=source_name)
+            log.info("calibrate: splitting test on the %s", disc.source)
+
+            def splitting(config_at, index):
+                return split(disc, config_at, index)
+        rect = specimen_rectangle(config, assembly, seed=seed, source_name=source_name)
+        log.info("calibrate: %s, %.4g x %.4g mm, %d particles, L %.4g mm; targets %s",
+                 rect.source, 1e3 * rect.width_m, 1e3 * rect.height_m, rect.scene.n,
+                 1e3 * rect.scene.thickness_m, targets)
+        start = time.perf_counter()
+        result = calibrate(rect, config, targets, parameters=cal["parameters"],
+                           tolerance=cal["tolerance"], max_iterations=cal["max_iterations"],
+                           steps_to_peak=cal["steps_to_peak"], source=source_name,
+                           splitting=splitting)
     res = result["response"]
     moved = result["parameters"]
     found = {name: result["material"][name] for name in moved}
@@ -110,12 +123,20 @@ def run(assembly, output, config, *, seed=None, source_name="config") -> dict:
         "targets": targets, "tolerance": cal["tolerance"], "parameters": moved,
         "micro_parameters": found,
         "start": {name: config["material"][name] for name in found},
-        "measured": {k: res[k] for k in ("E_Pa", "nu", "f_t_Pa", "f_c_Pa") if k in res},
+        "measured": {k: res[k] for k in ("E_Pa", "nu", "f_t_Pa", "f_c_Pa", "f_st_Pa")
+                     if k in res},
         "misfit": result["misfit"], "how": res["how"],
         "tests": {mode: {k: v for k, v in test.items() if k not in ("mode",)}
                   for mode, test in res["tests"].items()},
         "history": result["history"],
     }
+    if "splitting" in res["tests"]:
+        disc_test = res["tests"]["splitting"]
+        if disc_test["failure_mode"] != "central_split" or not disc_test["quasi_static"]:
+            log.warning("calibrate: the splitting test at the values found is %s%s: its "
+                        "strength is the one the study's runs would measure, not a valid "
+                        "tensile splitting strength", disc_test["failure_mode"],
+                        "" if disc_test["quasi_static"] else ", not quasi-static")
     write_calibration(output, result["material"], record)
     log.info("calibrate: %d tests in %.1f s; %s", len(result["history"]),
              time.perf_counter() - start,

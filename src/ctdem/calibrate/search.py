@@ -2,10 +2,13 @@
 
 Each target has the micro-parameter that moves it (:data:`TARGET_PARAMETER`): E the matrix
 contact modulus ``E_c`` (``material.matrix_E_GPa``), nu the contact ratio ``ks/kn``
-(``material.nu``), f_t the tensile bond strength ``T`` and f_c the shear cohesion ``C``.  The
-ITZ keeps its ratios to the matrix (:data:`ITZ_OF`).  The search uses what the model
-guarantees (:mod:`ctdem.calibrate.response`: each test is similar to itself under a change of
-``E_c`` and under a common scaling of ``T`` and ``C``):
+(``material.nu``), f_t the tensile bond strength ``T`` and f_c the shear cohesion ``C``; the
+splitting strength f_st of a Brazilian disc (:mod:`ctdem.calibrate.splitting`), like f_t,
+``T`` (one of the two at a time).  The ITZ keeps its ratios to the matrix (:data:`ITZ_OF`).
+The search uses what the model guarantees (:mod:`ctdem.calibrate.response`: each uniaxial
+test is similar to itself under a change of ``E_c`` and under a common scaling of ``T`` and
+``C``; the splitting test runs at the study's rate and is not, so its updates are steps
+repeated until the misfit is within the tolerance):
 
 - E is proportional to ``E_c``, and nothing else depends on ``E_c``: after every test
   ``E_c <- E_c E_target / E``, exactly;
@@ -49,7 +52,7 @@ log = logging.getLogger(__name__)
 #: each target (SI, as :func:`ctdem.calibrate.response.respond` names it) and the
 #: ``material`` key that moves it
 TARGET_PARAMETER = {"E_Pa": "matrix_E_GPa", "nu": "nu", "f_t_Pa": "matrix_T_MPa",
-                    "f_c_Pa": "matrix_C_MPa"}
+                    "f_c_Pa": "matrix_C_MPa", "f_st_Pa": "matrix_T_MPa"}
 #: the ITZ value that keeps its ratio to each matrix parameter
 ITZ_OF = {"matrix_E_GPa": "itz_E_GPa", "matrix_T_MPa": "itz_T_MPa",
           "matrix_C_MPa": "itz_C_MPa"}
@@ -63,8 +66,10 @@ PARAMETER_BOUNDS = {"matrix_E_GPa": (0.0, 1000.0), "nu": (0.0, 1.0),
                     "matrix_T_MPa": (0.0, 10000.0), "matrix_C_MPa": (0.0, 10000.0)}
 #: the config's name of each target (``calibrate.targets``) and its factor to SI
 TARGET_CONFIG = {"E_Pa": ("E_GPa", 1e9), "nu": ("nu", 1.0), "f_t_Pa": ("f_t_MPa", 1e6),
-                 "f_c_Pa": ("f_c_MPa", 1e6)}
-_STRENGTHS = ("f_t_Pa", "f_c_Pa")
+                 "f_c_Pa": ("f_c_MPa", 1e6), "f_st_Pa": ("f_st_MPa", 1e6)}
+_STRENGTHS = ("f_t_Pa", "f_c_Pa", "f_st_Pa")
+#: the tensile strengths, each met by T (at most one of them a target)
+_TENSILE = ("f_t_Pa", "f_st_Pa")
 _PAIR = ("matrix_T_MPa", "matrix_C_MPa")
 
 
@@ -89,13 +94,17 @@ def plan(targets: dict, parameters, source="config") -> list:
     Raises
     ------
     InputError
-        No target; a target whose parameter is not listed; a listed parameter that no target
-        moves (``T`` or ``C`` without its target is allowed when its partner's target is
-        given: the two are then scaled together).
+        No target; both tensile targets (f_t and f_st); a target whose parameter is not
+        listed; a listed parameter that no target moves (``T`` or ``C`` without its target
+        is allowed when its partner's target is given: the two are then scaled together).
     """
     if not targets:
         raise InputError(source, "calibrate.targets", "no target given",
-                         "give at least one of E_GPa, nu, f_t_MPa, f_c_MPa")
+                         "give at least one of E_GPa, nu, f_t_MPa, f_c_MPa, f_st_MPa")
+    if set(_TENSILE) <= set(targets):
+        raise InputError(source, "calibrate.targets", "f_t_MPa and f_st_MPa are both given, "
+                         "and T meets either (their ratio is the meso-structure's)",
+                         "give one of them")
     needed = {TARGET_PARAMETER[key] for key in targets}
     if parameters is None:
         chosen = set(needed)
@@ -130,7 +139,7 @@ def _line(index, material, measured, misfit) -> str:
     params = (f"E_c {material['matrix_E_GPa']:.5g} GPa, ks/kn {material['nu']:.4g}, "
               f"T {material['matrix_T_MPa']:.5g} MPa, C {material['matrix_C_MPa']:.5g} MPa")
     units = {"E_Pa": ("E", 1e9, "GPa"), "nu": ("nu", 1.0, ""), "f_t_Pa": ("f_t", 1e6, "MPa"),
-             "f_c_Pa": ("f_c", 1e6, "MPa")}
+             "f_c_Pa": ("f_c", 1e6, "MPa"), "f_st_Pa": ("f_st", 1e6, "MPa")}
     values = ", ".join(f"{units[k][0]} {measured[k] / units[k][1]:.5g}{' ' if units[k][2] else ''}"
                        f"{units[k][2]}" for k in units if k in measured)
     fit = ", ".join(f"{units[k][0]} {100 * v:+.2f} %" for k, v in misfit.items())
@@ -141,17 +150,21 @@ class _Trials:
     """The virtual tests tried: each runs, logs one line and joins the history."""
 
     def __init__(self, rect, config, targets, tolerance, max_iterations, steps_to_peak,
-                 source):
+                 source, splitting=None):
         self.rect, self.config, self.targets = rect, config, targets
         self.tolerance, self.max_iterations = tolerance, max_iterations
         self.steps_to_peak, self.source = steps_to_peak, source
-        self.tests = tuple(mode for mode, key in (("tension", "f_t_Pa"),
-                                                  ("compression", "f_c_Pa"))
-                           if key in targets or (mode == "compression"
-                                                 and {"E_Pa", "nu"} & set(targets)))
+        self.splitting = splitting
+        self.tests = tuple(mode for mode, keys in (("tension", _TENSILE),
+                                                   ("compression", ("f_c_Pa",)))
+                           if set(keys) & set(targets) or (mode == "compression"
+                                                           and {"E_Pa", "nu"} & set(targets)))
         self.history = []
+        self._last = None  # (material, result) of the last test: the solver is deterministic
 
     def __call__(self, material: dict) -> dict:
+        if self._last is not None and self._last[0] == material:
+            return self._last[1]  # the search's last point checked again: the same test
         if len(self.history) >= self.max_iterations:
             worst = max(self.history, key=lambda h: -max(map(abs, h["misfit"].values())))
             raise InputError(self.source, "calibrate.max_iterations", "the calibration did not "
@@ -163,6 +176,13 @@ class _Trials:
                              "tried is in the log")
         config = dict(self.config, material=material)
         res = respond(self.rect, config, tests=self.tests, steps_to_peak=self.steps_to_peak)
+        if "f_st_Pa" in self.targets:
+            disc = self.splitting(config, len(self.history) + 1)
+            res["f_st_Pa"] = disc["f_st_Pa"]
+            res["how"]["f_st_Pa"] = {"test": "splitting", "peak_reached": disc["complete"],
+                                     "failure_mode": disc["failure_mode"],
+                                     "quasi_static": disc["quasi_static"]}
+            res["tests"]["splitting"] = disc
         misfit = {key: res[key] / target - 1.0 for key, target in self.targets.items()}
         entry = {"test": len(self.history) + 1,
                  "parameters": {name: material[name] for name in PARAMETER_BOUNDS},
@@ -172,6 +192,7 @@ class _Trials:
                                    if k in res}}
         self.history.append(entry)
         log.info(_line(entry["test"], material, entry["measured"], misfit))
+        self._last = (dict(material), res)
         return res
 
     def converged(self, res) -> bool:
@@ -179,13 +200,29 @@ class _Trials:
             and all(res["how"][k]["peak_reached"] for k in _STRENGTHS if k in self.targets)
 
 
-def _rescale(material, res, targets, parameters, source) -> dict:
-    """The exact updates: E_c to E's target, T and C together to a strength target."""
+def _tensile_key(targets):
+    """The tensile strength among the targets (f_t or f_st), else None."""
+    return next((k for k in _TENSILE if k in targets), None)
+
+
+def _missed(res, targets, key, tolerance) -> bool:
+    return abs(res[key] / targets[key] - 1.0) > tolerance
+
+
+def _rescale(material, res, targets, parameters, source, tolerance) -> dict:
+    """The updates: E_c to E's target, T and C together to a strength target (exact for the
+    uniaxial tests, a step for the splitting test), each only while its target is missed.
+
+    A met target is left alone: its update would move E_c or T by round-off (1e-4), and the
+    compression peak is chaotic at that level (on the random packing of the recovery test,
+    E_c 20.000 against 20.005 GPa moved f_c by 3 %), which would keep a search for C/T from
+    ever seeing the same f_c twice.
+    """
     out = dict(material)
-    if "E_Pa" in targets:
+    if "E_Pa" in targets and _missed(res, targets, "E_Pa", tolerance):
         out = _set(out, "matrix_E_GPa", out["matrix_E_GPa"] * targets["E_Pa"] / res["E_Pa"])
-    if set(_PAIR) <= set(parameters):
-        key = "f_t_Pa" if "f_t_Pa" in targets else "f_c_Pa"
+    key = _tensile_key(targets) or "f_c_Pa"
+    if set(_PAIR) <= set(parameters) and _missed(res, targets, key, tolerance):
         factor = targets[key] / res[key]
         for name in _PAIR:
             out = _set(out, name, out[name] * factor)
@@ -250,7 +287,7 @@ def _lattice_nu(a):
 
 
 def calibrate(rect, config, targets: dict, *, parameters=None, tolerance=0.01,
-              max_iterations=12, steps_to_peak=10000, source="config") -> dict:
+              max_iterations=12, steps_to_peak=10000, source="config", splitting=None) -> dict:
     """Find the micro-parameters whose virtual tests meet ``targets``.
 
     Parameters
@@ -261,7 +298,7 @@ def calibrate(rect, config, targets: dict, *, parameters=None, tolerance=0.01,
         Validated configuration: ``material`` holds the starting values, ``dem`` the
         numerics of the tests.
     targets : dict
-        SI targets, any of ``E_Pa``, ``nu``, ``f_t_Pa``, ``f_c_Pa``.
+        SI targets, any of ``E_Pa``, ``nu``, ``f_t_Pa``, ``f_c_Pa``, ``f_st_Pa``.
     parameters : list of str, optional
         The parameters to move (:func:`plan`).
     tolerance : float
@@ -272,6 +309,9 @@ def calibrate(rect, config, targets: dict, *, parameters=None, tolerance=0.01,
         Steps to each test's strain scale (:func:`ctdem.calibrate.response.respond`).
     source : str
         The configuration's name, for messages.
+    splitting : callable, optional
+        ``splitting(config, index) -> dict`` runs the splitting test at ``config``'s material
+        (:func:`ctdem.calibrate.splitting.split`); required for an ``f_st_Pa`` target.
 
     Returns
     -------
@@ -293,18 +333,19 @@ def calibrate(rect, config, targets: dict, *, parameters=None, tolerance=0.01,
         if material[name] <= 0:
             raise InputError(source, f"material.{name}", "the start of a calibration must be "
                              "positive", f"give material.{name} > 0")
-    trials = _Trials(rect, config, targets, tolerance, max_iterations, steps_to_peak, source)
+    trials = _Trials(rect, config, targets, tolerance, max_iterations, steps_to_peak, source,
+                     splitting)
     state = {"material": material, "res": trials(material)}
 
     def run_at(material_at):
         res = trials(material_at)
-        state["material"] = _rescale(material_at, res, targets, parameters, source)
+        state["material"] = _rescale(material_at, res, targets, parameters, source, tolerance)
         state["res"] = res
         return res
 
     while not trials.converged(state["res"]):
         state["material"] = _rescale(state["material"], state["res"], targets, parameters,
-                                     source)
+                                     source, tolerance)
         if "nu" in targets:
             _search_nu(state, run_at, targets["nu"], tolerance, source)
         strengths = [k for k in _STRENGTHS if k in targets]
@@ -347,25 +388,28 @@ def _search_nu(state, run_at, nu_target, tolerance, source):
 
 
 def _search_ratio(state, run_at, targets, tolerance, source):
-    """log(C/T) for the target f_c/f_t; T and C scale together to f_t after every test."""
-    wanted = targets["f_c_Pa"] / targets["f_t_Pa"]
+    """log(C/T) for the target f_c over the tensile strength (f_t or f_st); T and C scale
+    together to the tensile target after every test."""
+    tensile = _tensile_key(targets)
+    name = TARGET_CONFIG[tensile][0].removesuffix("_MPa")
+    wanted = targets["f_c_Pa"] / targets[tensile]
     m = state["material"]
     s0 = math.log(m["matrix_C_MPa"] / m["matrix_T_MPa"])
-    ratio0 = state["res"]["f_c_Pa"] / state["res"]["f_t_Pa"]
+    ratio0 = state["res"]["f_c_Pa"] / state["res"][tensile]
     s1 = s0 + math.log(wanted / ratio0)
 
     def residual(s):
         m = state["material"]
         res = run_at(_set(m, "matrix_C_MPa", m["matrix_T_MPa"] * math.exp(s)))
-        return res["f_c_Pa"] / res["f_t_Pa"] / wanted - 1.0
+        return res["f_c_Pa"] / res[tensile] / wanted - 1.0
 
     def unreachable(seen):
         ratios = sorted(wanted * (1.0 + r) for r in seen.values())
-        return InputError(source, "calibrate.targets", f"f_c/f_t = {wanted:.4g} is out of "
-                          f"reach: the specimen's f_c/f_t went from {ratios[0]:.4g} to "
+        return InputError(source, "calibrate.targets", f"f_c/{name} = {wanted:.4g} is out of "
+                          f"reach: the specimen's f_c/{name} went from {ratios[0]:.4g} to "
                           f"{ratios[-1]:.4g} over C/T {math.exp(min(seen)):.3g} to "
                           f"{math.exp(max(seen)):.3g} (searched {CT_RATIO_BOUNDS[0]:g}-"
-                          f"{CT_RATIO_BOUNDS[1]:g})", "give f_t_MPa and f_c_MPa whose "
+                          f"{CT_RATIO_BOUNDS[1]:g})", f"give {name}_MPa and f_c_MPa whose "
                           "ratio lies in that range")
 
     bounds = tuple(math.log(b) for b in CT_RATIO_BOUNDS)

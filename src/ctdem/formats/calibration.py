@@ -29,16 +29,18 @@ RECORD_FIELDS = {
     "inputs": "sha256 of each input file, by path",
     "source": "what the specimen was made from (assembly path, random, lattice)",
     "specimen": "width_m, height_m, thickness_m (L), particles of the test rectangle",
-    "targets": "the targets, SI (E_Pa, nu, f_t_Pa, f_c_Pa)",
+    "targets": "the targets, SI (E_Pa, nu, f_t_Pa, f_c_Pa, f_st_Pa)",
     "tolerance": "largest relative misfit accepted",
     "parameters": "the material keys the calibration moved",
     "micro_parameters": "their values found, with the ITZ values that follow them",
     "start": "the material values the search started from",
-    "measured": "E_Pa, nu, f_t_Pa, f_c_Pa measured at the values found",
+    "measured": "E_Pa, nu, f_t_Pa, f_c_Pa (and f_st_Pa) measured at the values found",
     "misfit": "measured / target - 1 of every target",
     "how": "how each value was measured: test, strain_window or peak_strain, peak_reached",
     "tests": "each virtual test at the values found: dt_s, platen_velocity_m_s, "
-             "transits_to_scale, strain_scale, grip_bonds, window, stop_reason",
+             "transits_to_scale, strain_scale, grip_bonds, window, stop_reason; the "
+             "splitting test's f_st_Pa, P_max_N, diameter_m, thickness_m, particles, "
+             "complete, failure_mode, quasi_static, steps, wall_s",
     "history": "every parameter set tried: parameters, measured, misfit, peaks_reached",
 }
 
