@@ -163,3 +163,28 @@ def test_a_search_that_reaches_a_parameters_bound_is_not_refused_there():
     search._search_single(state, run_at, "f_c_Pa", target, 0.01, "test")
     assert f_c(state["material"]) == pytest.approx(target, rel=0.01)
     assert state["material"]["matrix_C_MPa"] <= hi
+
+
+def test_a_parameter_the_response_barely_feels_is_named(caplog):
+    """f_c proportional to C^0.03 (as f_c on the random packing at C/T 5.6: 0.3 % for C from
+    100 to 168 MPa): the search for C logs that f_c fixes it only loosely; f_c proportional to
+    C^0.5 logs nothing."""
+    from ctdem.calibrate import search
+
+    target = 30e6
+    for exponent, warned in ((0.03, True), (0.5, False)):
+        material = dict(load_config(None)["material"])  # C 140 MPa
+
+        def f_c(m):
+            return target * (m["matrix_C_MPa"] / 100.0) ** exponent  # root at C = 100 MPa
+
+        state = {"material": material, "res": {"f_c_Pa": f_c(material)}}
+        caplog.clear()
+        search._search_single(state, lambda m: {"f_c_Pa": f_c(m)}, "f_c_Pa", target, 0.001,
+                              "test")
+        assert f_c(state["material"]) == pytest.approx(target, rel=0.001)
+        lines = [r.getMessage() for r in caplog.records if "barely feels" in r.getMessage()]
+        assert bool(lines) == warned
+        if warned:
+            assert lines[0].startswith("calibrate: f_c barely feels material.matrix_C_MPa here")
+            assert "elasticity 0.03" in lines[0]

@@ -45,7 +45,7 @@ from ctdem.calibrate.response import respond
 from ctdem.errors import InputError
 
 __all__ = ["calibrate", "plan", "TARGET_PARAMETER", "ITZ_OF", "NU_C_BOUNDS",
-           "CT_RATIO_BOUNDS", "PARAMETER_BOUNDS"]
+           "CT_RATIO_BOUNDS", "PARAMETER_BOUNDS", "UNFELT_ELASTICITY"]
 
 log = logging.getLogger(__name__)
 
@@ -61,6 +61,9 @@ ITZ_OF = {"matrix_E_GPa": "itz_E_GPa", "matrix_T_MPa": "itz_T_MPa",
 NU_C_BOUNDS = (0.01, 1.0)
 #: ``C/T`` searched for an ``f_c/f_t`` target (the paper's 5.6 well inside)
 CT_RATIO_BOUNDS = (0.5, 50.0)
+#: below this ``d log(measured) / d log(parameter)`` a search warns that its target fixes
+#: the parameter only loosely (:func:`_warn_if_unfelt`)
+UNFELT_ELASTICITY = 0.1
 #: the schema's bounds of the parameters (``material`` section)
 PARAMETER_BOUNDS = {"matrix_E_GPa": (0.0, 1000.0), "nu": (0.0, 1.0),
                     "matrix_T_MPa": (0.0, 10000.0), "matrix_C_MPa": (0.0, 10000.0)}
@@ -237,7 +240,8 @@ def _rescale(material, res, targets, parameters, source, tolerance) -> dict:
     return out
 
 
-def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable, *, increasing=True):
+def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable, *, increasing=True,
+           seen=None):
     """Root of ``residual`` from ``x0`` (residual ``r0``) and a first guess ``x1``.
 
     ``residual(x)`` runs a test; a residual within ``tolerance`` counts as zero, and the
@@ -247,9 +251,11 @@ def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable, *, increasing=T
     the bound the sign points to, and ``unreachable(values)`` (the residuals seen, by x) is
     raised when even the bound has the same sign.  The direction comes from the physics, not
     from the two points' values: near a flat stretch the noise of a test (a few per cent on a
-    thousand particles) can make the nearer point the wrong one.
+    thousand particles) can make the nearer point the wrong one.  ``seen``, when given, is
+    filled with the residuals by x (for :func:`_warn_if_unfelt`).
     """
-    seen = {x0: r0}
+    seen = {} if seen is None else seen
+    seen[x0] = r0
 
     def banded(x):
         if x not in seen:
@@ -280,6 +286,25 @@ def _solve(residual, x0, r0, x1, bounds, tolerance, unreachable, *, increasing=T
     if sign(bound) == sign(x1):
         raise unreachable(seen)
     return brentq(banded, x1, bound, xtol=1e-6, rtol=1e-6)
+
+
+def _warn_if_unfelt(seen, measured, parameter):
+    """Warn when a search's points show ``measured`` barely moving with ``parameter``.
+
+    ``seen`` holds relative misfits by the log of the parameter; between the two points
+    farthest apart (at least 10 % apart), an elasticity ``d log(measured) / d log(parameter)``
+    below :data:`UNFELT_ELASTICITY` means the target fixes the parameter only loosely: a
+    test's scatter of a few per cent moves it by tens of per cent.
+    """
+    lo, hi = min(seen), max(seen)
+    if hi - lo < math.log(1.1):
+        return
+    elasticity = (math.log1p(seen[hi]) - math.log1p(seen[lo])) / (hi - lo)
+    if abs(elasticity) < UNFELT_ELASTICITY:
+        log.warning("calibrate: %s barely feels %s here: it moved %+.2f %% while %s went "
+                    "from %.4g to %.4g (elasticity %.3g), so the target fixes %s only loosely",
+                    measured, parameter, 100 * ((1 + seen[hi]) / (1 + seen[lo]) - 1),
+                    parameter, math.exp(lo), math.exp(hi), elasticity, parameter)
 
 
 def _lattice_nu(a):
@@ -413,7 +438,12 @@ def _search_ratio(state, run_at, targets, tolerance, source):
                           "ratio lies in that range")
 
     bounds = tuple(math.log(b) for b in CT_RATIO_BOUNDS)
-    s = _solve(residual, s0, ratio0 / wanted - 1.0, s1, bounds, tolerance, unreachable)
+    seen = {}
+    try:
+        s = _solve(residual, s0, ratio0 / wanted - 1.0, s1, bounds, tolerance, unreachable,
+                   seen=seen)
+    finally:
+        _warn_if_unfelt(seen, f"f_c/{name}", "C/T")
     m = state["material"]
     state["material"] = _set(m, "matrix_C_MPa", m["matrix_T_MPa"] * math.exp(s))
 
@@ -442,5 +472,9 @@ def _search_single(state, run_at, key, target, tolerance, source):
                           f"list both matrix_T_MPa and matrix_C_MPa in calibrate.parameters")
 
     bounds = (math.log(1e-3 * PARAMETER_BOUNDS[name][1]), math.log(PARAMETER_BOUNDS[name][1]))
-    s = _solve(residual, s0, r0, s1, bounds, tolerance, unreachable)
+    seen = {}
+    try:
+        s = _solve(residual, s0, r0, s1, bounds, tolerance, unreachable, seen=seen)
+    finally:
+        _warn_if_unfelt(seen, TARGET_CONFIG[key][0].removesuffix("_MPa"), f"material.{name}")
     state["material"] = _set(state["material"], name, _exp_within(s, name))
