@@ -139,14 +139,17 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
     -------
     dict
         ``width_m``, ``centre_m``, ``left_m``, ``right_m``, ``jump_m``, ``explained``
-        (share of the variance), ``particles`` (in the strip), ``loose`` (left out);
-        NaN width when no jump is found.
+        (share of the variance), ``particles`` (in the strip), ``loose`` (left out),
+        ``located`` (an opening found: a positive jump explaining at least ``threshold``,
+        at any width); NaN width when no jump is found, or when the ramp is as wide as the
+        search allows (a smooth field, not a localized zone).
     """
     x0, y0, ux = (np.asarray(a, dtype=float) for a in (x0, y0, ux))
     half = 0.5 * diameter_m * (1.0 - 2.0 * edge)
     sel = (np.abs(y0) < 0.5 * strip_m) & (np.abs(x0) <= half)
     out = {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan, "right_m": math.nan,
-           "jump_m": math.nan, "explained": math.nan, "particles": int(sel.sum()), "loose": 0}
+           "jump_m": math.nan, "explained": math.nan, "particles": int(sel.sum()), "loose": 0,
+           "located": False}
     if sel.sum() < 8:
         return out
     x, y, u = x0[sel], y0[sel], ux[sel]
@@ -162,10 +165,11 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
             break
         kept = now
     explained = 1.0 - sse / total if total > 0 else 0.0
+    located = bool(jump > 0 and explained >= threshold)
     out.update({"explained": float(explained), "jump_m": jump, "centre_m": xc,
-                "loose": int((~kept).sum())})
+                "loose": int((~kept).sum()), "located": located})
     # A ramp as wide as the search allows is a smooth non-uniform field, not a localized zone.
-    if jump > 0 and explained >= threshold and not at_bound:
+    if located and not at_bound:
         out.update({"width_m": w, "left_m": xc - 0.5 * w, "right_m": xc + 0.5 * w})
     return out
 

@@ -130,7 +130,7 @@ class Context:
                         self.options["fpz_state"])
             return {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan,
                     "right_m": math.nan, "jump_m": math.nan, "explained": math.nan,
-                    "particles": 0}
+                    "particles": 0, "located": False}
         return jump
 
     @functools.cached_property
@@ -139,15 +139,9 @@ class Context:
         ux on the ``end`` snapshot (:meth:`jump_at`); None when no snapshot has ux or no
         opening is located."""
         jump = self.jump_at("end")
-        if jump is None or not _located(jump, self.options["fpz_threshold"]):
+        if jump is None or not jump["located"]:
             return None
         return jump["centre_m"]
-
-
-def _located(jump: dict, threshold: float) -> bool:
-    """Whether a ramp fit (:func:`ctdem.analysis.fpz.fpz_from_jump`) found an opening: a
-    positive jump that explains at least ``threshold`` of the field (at any width)."""
-    return bool(jump["jump_m"] > 0 and jump["explained"] >= threshold)
 
 
 def peak(c: Context) -> dict:
