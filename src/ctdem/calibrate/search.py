@@ -10,12 +10,12 @@ test is similar to itself under a change of ``E_c`` and under a common scaling o
 ``C``; the splitting test runs at the study's rate and is not, so its updates are steps
 repeated until the misfit is within the tolerance):
 
-- E is proportional to ``E_c``, and nothing else depends on ``E_c``: after every test
-  ``E_c <- E_c E_target / E``, exactly;
+- E is proportional to ``E_c``, and nothing else depends on ``E_c``: after every test that
+  misses E, ``E_c <- E_c E_target / E``, exactly;
 - the strengths are proportional to ``T`` and ``C`` scaled together: with both among the
-  parameters, after every test both are scaled by ``f_target / f`` (by f_t's when it is a
-  target, else by f_c's), exactly; what is left is one number, ``C / T``, which sets
-  ``f_c / f_t``;
+  parameters, after every test that misses the tensile target (f_t or f_st; else f_c) both
+  are scaled by ``f_target / f``, exactly for the uniaxial tests; what is left is one
+  number, ``C / T``, which sets ``f_c / f_t``;
 - nu depends on ``ks/kn`` (and on the packing), not on ``E_c`` nor on the strength scale.
 
 What remains is at most two one-dimensional roots, each found by :func:`scipy.optimize.brentq`
@@ -23,9 +23,11 @@ once a first guess has bracketed it: ``ks/kn`` for nu (the first guess from the 
 lattice's ``nu = (1 - a)/(3 + a)`` scaled to the measured value), then ``log(C/T)`` for
 ``f_c/f_t`` (the guess takes f_c proportional to C and f_t to T, as in the lattice).  With
 only one of ``T``, ``C`` among the parameters, its logarithm is the root instead.  A value
-within the tolerance counts as a root, so Brent's method stops there.  Then one more set of
-tests checks every target at the parameters found; the whole repeats until it holds or
-``calibrate.max_iterations`` tests have run.
+within the tolerance counts as a root, so Brent's method stops there.  Then every target is
+checked at the parameters found (no new test when they are the search's last point: the
+solver is deterministic); the whole repeats until it holds or ``calibrate.max_iterations``
+tests have run.  A search whose points show its target barely moving with its parameter
+says so in the log (:data:`UNFELT_ELASTICITY`).
 
 Every test is one parameter set, logged on one line (parameters, measured values, misfit)
 and kept in the history.  A target the model cannot reach (no sign change of the misfit up
