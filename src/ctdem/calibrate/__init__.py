@@ -9,9 +9,8 @@ E, nu, f_t and f_c with their strain windows (:mod:`ctdem.calibrate.measure`,
 Brazilian disc (:mod:`ctdem.calibrate.splitting`); it moves ``E_c``, ``ks/kn``, ``T`` and
 ``C`` until every target of ``calibrate.targets`` is met (:mod:`ctdem.calibrate.search`,
 scipy's Brent root finder where the model's scalings leave a root to find), and writes
-``calibration.yaml``
-(:mod:`ctdem.formats.calibration`): a ``material`` section a study takes as its config, and
-the record of how it was found.  :mod:`ctdem.calibrate.closedform` holds the triangular
+``calibration.yaml`` (:mod:`ctdem.formats.calibration`): a ``material`` section a study takes
+as its config, and the record of how it was found.  :mod:`ctdem.calibrate.closedform` holds the triangular
 lattice's closed-form answers the tests are checked against.
 """
 
