@@ -43,6 +43,9 @@ EXTRA_CAPTIONS = {
 
 PAGE = (8.27, 11.69)  # A4 portrait, inches
 #: the height of one line of the first page's bold sentence, as a fraction of the page
+#: the footnotes under the size-effect table that fit above the fit's heading, and the
+#: height of one line of them (fontsize 8)
+FOOTNOTE_LINES, FOOTNOTE_LINE = 3, 0.0125
 SENTENCE_LINE = 0.017
 
 
@@ -133,21 +136,6 @@ def summary_page(pdf, report, tables, title):
     sentence = textwrap.fill(size_effect_sentence(report.fit, report.fit_note), 95)
     fig.text(0.5, 0.925, sentence, ha="center", va="top", fontsize=10.5, weight="bold")
     below = SENTENCE_LINE * (sentence.count("\n"))  # a longer sentence moves the table down
-    display = statistics_display(tables["size_effect_statistics"])
-    n = display.shape[1] - 1
-    fig.text(0.1, 0.895 - below, "Size effect: the replicates of each diameter (sd with n - 1, "
-             "se = sd / sqrt(n), 95 % CI of the mean: Student t)", fontsize=8.5, weight="bold")
-    ax = fig.add_axes([0.08, 0.475, 0.88, 0.405 - below])
-    ax.axis("off")
-    label_width = 0.3
-    cells = ax.table(cellText=display.values.tolist(), colLabels=["", *display.columns[1:]],
-                     cellLoc="center", bbox=[0.0, 0.0, 1.0, 1.0],
-                     colWidths=[label_width] + [(1.0 - label_width) / n] * n)
-    for (row, col), cell in cells.get_celld().items():
-        if col == 0:
-            cell.set_text_props(ha="left")
-    cells.auto_set_font_size(False)
-    cells.set_fontsize(6.5 if n <= 4 else 5.5)
     footnotes = []
     if report.incomplete:
         flagged = "; ".join(f"{s.label} *: {s.completeness['stop_reason']}"
@@ -171,11 +159,30 @@ def summary_page(pdf, report, tables, title):
     by_length = [s.label for s in report.specs
                  if s.metrics.get("bond_capacity", "radius_squared") == "radius_length"]
     if by_length:
+        which = ("every specimen" if len(by_length) == len(report.specs)
+                 else ", ".join(by_length))
         footnotes.append(f"Bond strengths T min(R) L and C min(R) L (material.bond_capacity "
-                         f"radius_length), not the paper's T min(R)^2: {', '.join(by_length)}.")
+                         f"radius_length), not the paper's T min(R)^2: {which}.")
+    footnote = textwrap.fill(" ".join(footnotes), 110)
+    # past FOOTNOTE_LINES lines the footnotes push the table's bottom up, not into the fit
+    raised = FOOTNOTE_LINE * max(0, footnote.count("\n") + 1 - FOOTNOTE_LINES)
+    display = statistics_display(tables["size_effect_statistics"])
+    n = display.shape[1] - 1
+    fig.text(0.1, 0.895 - below, "Size effect: the replicates of each diameter (sd with n - 1, "
+             "se = sd / sqrt(n), 95 % CI of the mean: Student t)", fontsize=8.5, weight="bold")
+    ax = fig.add_axes([0.08, 0.475 + raised, 0.88, 0.405 - below - raised])
+    ax.axis("off")
+    label_width = 0.3
+    cells = ax.table(cellText=display.values.tolist(), colLabels=["", *display.columns[1:]],
+                     cellLoc="center", bbox=[0.0, 0.0, 1.0, 1.0],
+                     colWidths=[label_width] + [(1.0 - label_width) / n] * n)
+    for (row, col), cell in cells.get_celld().items():
+        if col == 0:
+            cell.set_text_props(ha="left")
+    cells.auto_set_font_size(False)
+    cells.set_fontsize(6.5 if n <= 4 else 5.5)
     if footnotes:
-        fig.text(0.1, 0.465, textwrap.fill(" ".join(footnotes), 110), fontsize=8, va="top",
-                 color="C3")
+        fig.text(0.1, 0.465 + raised, footnote, fontsize=8, va="top", color="C3")
     ax2 = fig.add_axes([0.06, 0.21, 0.9, 0.15])
     fig.text(0.1, 0.415, "Size-effect law sigma_N = B f_t / sqrt(1 + D/D0) + sigma_r",
              fontsize=10, weight="bold")
