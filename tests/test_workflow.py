@@ -193,11 +193,12 @@ def test_a_slurm_dry_run_of_a_200_simulation_sweep_asks_the_cost_models_resource
         runtimes["preset~accurate_material~stiff-itz"]  # stiffer ITZ, smaller time step
 
 
-def _dry_run_outputs(results, configfile):
-    """``(rule, output paths)`` of every job a dry run of ``configfile`` would run."""
+def _dry_run_outputs(results, *configfiles, config=()):
+    """``(rule, output paths)`` of every job a dry run of ``configfiles`` (and ``--config``
+    items ``config``) would run."""
     done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--directory", str(ROOT),
-                           "--configfile", str(configfile), "--config",
-                           f"results_dir={results}"], capture_output=True, text=True,
+                           "--configfile", *map(str, configfiles), "--config",
+                           f"results_dir={results}", *config], capture_output=True, text=True,
                           timeout=300, cwd=ROOT)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     jobs = []
@@ -390,3 +391,21 @@ def test_the_paper_study_plans_both_series_with_their_own_specimens(tmp_path):
                  "random/assembly_D290_s2.h5", "random/D74_a000_s1/sim.h5", "random/report.pdf"):
         assert f"{results}/{path}" in outputs, path
     assert not any("random/phases.h5" in path for path in outputs)  # no image, no segment
+
+
+@pytest.mark.parametrize("configfiles, config, counts", [
+    (("config/paper.yaml",), ("samples=config/paper/resolution.tsv",),
+     {"segment": 4, "pack": 4, "cut": 12, "simulate": 12, "report": 4}),
+    (("config/paper.yaml",), ("samples=config/paper/random-strips.tsv",),
+     {"pack_random": 9, "cut": 9, "simulate": 9, "report": 1}),
+    (("config/paper.yaml", "config/paper/radius-length.yaml"), (),
+     {"segment": 2, "pack_random": 12, "cut": 21, "simulate": 21, "report": 3}),
+])
+def test_the_paper_studys_variants_plan_their_specimens(tmp_path, configfiles, config, counts):
+    """The sheets and overlays beside config/paper.yaml that BENCHMARKS.md's paper sections
+    were run from: four resolutions of the CT series' D50 discs, the random series under
+    strips, and the whole study under bond_capacity radius_length."""
+    rules = [rule for rule, _ in _dry_run_outputs(tmp_path / "results",
+                                                   *(ROOT / f for f in configfiles),
+                                                   config=config)]
+    assert {rule: rules.count(rule) for rule in counts} == counts
