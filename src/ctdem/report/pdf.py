@@ -319,7 +319,10 @@ Energy. Terms of /series/energy (J): W = sum P dv; elastic normal and tangential
 (plastic dissipation D_p); kinetic; numerical damping D_n; removed bonds (tensile, shear);
 residual = W - internal. Shares are fractions of W. Absorbed = internal energy of the band
 |x| < band_width/2 (4 mm by default), released = that of the rest. Figures normalise by
-0.25 pi D^2.
+0.25 pi D^2. Up to the first cracks the split is elastic and set by how narrowly the loaders
+bear: in Michell's solution for loads over two chords b (ctdem.analysis.elastic_disc) the
+4 mm band holds 1.45 (D = 50 mm) and 0.82 (150 mm) of the rest's energy at b = 2.5 mm, 0.40
+and 0.11 at b = D/4.
 
 Bonds and contacts. Bonds broken up to the step of the peak and after it, by kind (matrix:
 matrix-matrix, ITZ: aggregate-matrix) and mode (tension, shear). Coordination number
