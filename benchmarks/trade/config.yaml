@@ -47,6 +47,11 @@ settings:
   mass_x16: {knob: mass_scaling, value: 16, dem: {mass_scaling: 16.0}}
   dmin_0.5: {knob: d_min, value: 0.5, dem: {}, variant: dmin_0.5}
   dmin_0.7: {knob: d_min, value: 0.7, dem: {}, variant: dmin_0.7}
+  # Knobs that change no particle-step (cost ranked by wall time only): the neighbour-list
+  # skin (a rebuild when a particle has moved half of it) and the time series' interval.
+  skin_0.1: {knob: neighbour_list, value: 0.1, dem: {skin_factor: 0.1}}
+  skin_0.4: {knob: neighbour_list, value: 0.4, dem: {skin_factor: 0.4}}
+  output_x5: {knob: output_interval, value: 1000, dem: {output_every_steps: 1000}}
   graded: {knob: graded_resolution, value: 0, dem: {}, variant: graded}
   graded_rate_x4: {knob: combination, value: 0, dem: {velocity_m_s: 0.2}, variant: graded}
   # CMOD control (the pipeline's default loading), judged against the same reference: a

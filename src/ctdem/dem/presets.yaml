@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 1ee822d2be6a99aa9a6ea24a35618d96a4d98073228e19eba33e1142dea2da82
+table_sha256: fc6eff82d3beb973e9fe308d71e8ad5b27549fc920600fbd24c73c20a489d305
 criteria:
   accurate: '|mean error sigma_max| + s.e. <= 1%, quasi-static'
   balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
