@@ -4,7 +4,10 @@ import numpy as np
 import pytest
 
 from ctdem.codes import KIND_BOTTOM, KIND_FREE, KIND_MEMBER, KIND_TOP
-from ctdem.dem._kernels_contacts import find_pairs
+from ctdem.dem._kernels_contacts import find_pairs, pairs_of
+from ctdem.dem.layout import SC_DT
+from ctdem.dem.state import SimState
+from dem_helpers import hex_lattice
 
 
 def _every_pair(x, y, r, kind, cluster, factor, pad):
@@ -57,3 +60,74 @@ def test_a_fragment_far_away_does_not_blow_up_the_grid():
     want = _every_pair(x, y, r, kind, cluster, 1.0, 0.0)
     np.testing.assert_array_equal(got[0], want[0])
     np.testing.assert_array_equal(got[1], want[1])
+
+
+def _cloud(seed, n=1500):
+    """The polydisperse cloud of the test above: clusters and two loading bodies."""
+    rng = np.random.default_rng(seed)
+    r = 1e-3 * np.exp(rng.uniform(np.log(0.05), np.log(6.0), n))
+    x, y = rng.uniform(-0.04, 0.04, (2, n))
+    kind = np.full(n, KIND_FREE, dtype=np.int8)
+    cluster = np.full(n, -1, dtype=np.int64)
+    members = rng.choice(n - 2, 60, replace=False)
+    kind[members], cluster[members] = KIND_MEMBER, np.arange(60) % 6
+    kind[-2], kind[-1] = KIND_TOP, KIND_BOTTOM
+    r[-2], y[-2] = 0.2, 0.24
+    return x, y, r, kind, cluster
+
+
+def test_pairs_of_moved_particles_are_the_test_of_every_pair():
+    x, y, r, kind, cluster = _cloud(4)
+    moved = np.array([3, 40, 41, x.size - 2, x.size - 1, int(np.argmax(r[:-2]))])
+    got = pairs_of(moved, x, y, r, kind, cluster, 2e-5)
+    i, j = _every_pair(x, y, r, kind, cluster, 1.0, 2e-5)
+    mine = np.isin(i, moved) | np.isin(j, moved)
+    assert mine.sum() > 20  # the premise: the moved particles have partners
+    np.testing.assert_array_equal(got[0], i[mine])
+    np.testing.assert_array_equal(got[1], j[mine])
+
+
+def _rattling_patch(local):
+    """An unbonded jittered hexagonal patch, four of its spheres thrown at 5 m/s, at a fixed
+    dt: the list is updated whenever one of them has moved half the skin."""
+    scene = hex_lattice(20, 20, r=1e-3, jitter=0.05, seed=5)
+    state = SimState(scene, bond_tolerance=0.5, skin=2e-4,
+                     local_update_min_particles=0 if local else None)
+    state.sc[SC_DT] = 2e-8
+    rng = np.random.default_rng(6)
+    thrown = rng.choice(scene.n, 4, replace=False)
+    state.p["vx"][thrown], state.p["vy"][thrown] = rng.uniform(-5.0, 5.0, (2, 4))
+    return scene, state
+
+
+def test_local_updates_keep_every_pair_off_the_list_beyond_the_skin():
+    """The invariant that makes a local update safe: a pair not in the list lies farther
+    apart than ri + rj + skin at the reference positions, so it cannot touch yet."""
+    scene, state = _rattling_patch(local=True)
+    updates = 0
+    while state.step < 8000:
+        _, updated = state.advance(8000 - state.step)
+        if not updated:
+            break
+        updates += 1
+        p = state.p
+        i, j = np.triu_indices(scene.n, 1)
+        off = ~np.isin(i * scene.n + j, state.inter["i"] * scene.n + state.inter["j"])
+        gap = np.hypot(p["xref"][j] - p["xref"][i], p["yref"][j] - p["yref"][i]) \
+            - scene.r[i] - scene.r[j]
+        assert np.all(gap[off] > state.skin)
+    assert updates > 10 and state.n_local_updates == updates
+
+
+def test_local_updates_follow_the_same_trajectory_as_full_rebuilds():
+    """At a fixed dt the forces come from the same touching pairs, so the trajectory is the
+    full rebuild's to the last bit (a listed pair that does not touch adds nothing)."""
+    runs = []
+    for local in (False, True):
+        _, state = _rattling_patch(local)
+        state.run(20000)
+        runs.append(state)
+    full, local = runs
+    assert local.n_local_updates > 10 and full.n_local_updates == 0
+    for name in ("x", "y", "vx", "vy", "w"):
+        np.testing.assert_array_equal(local.p[name], full.p[name])

@@ -19,7 +19,7 @@ from numba import njit
 
 from ctdem.codes import KIND_TOP
 
-__all__ = ["find_pairs", "merge_lists", "build_blocks", "pair_properties"]
+__all__ = ["find_pairs", "pairs_of", "merge_lists", "build_blocks", "pair_properties"]
 
 
 @njit(cache=True)
@@ -137,6 +137,45 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
         if ki[e] == ki[e - 1] and kj[e] == kj[e - 1]:
             keep[e] = False
     return ki[keep], kj[keep]
+
+
+@njit(cache=True)
+def pairs_of(moved, x, y, r, kind, cluster, pad):  # pragma: no cover
+    """Pairs of the particles ``moved`` with any other, ``|d| <= ri + rj + pad``.
+
+    Every other particle is tested (``len(moved)`` times ``n`` tests: meant for a few moved
+    particles, a local update of the list); a pair of two moved particles is found once.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        int64 arrays ``i < j``, sorted by ``i * n + j``.
+    """
+    n = x.shape[0]
+    is_moved = np.zeros(n, dtype=np.bool_)
+    for p in moved:
+        is_moved[p] = True
+    out_i = np.empty(0, dtype=np.int64)
+    out_j = np.empty(0, dtype=np.int64)
+    for rep in range(2):
+        npair = 0
+        for p in moved:
+            for o in range(n):
+                if o == p or (is_moved[o] and o < p) or not _may_interact(p, o, kind, cluster):
+                    continue
+                dx = x[o] - x[p]
+                dy = y[o] - y[p]
+                lim = r[p] + r[o] + pad
+                if dx * dx + dy * dy <= lim * lim:
+                    if rep == 1:
+                        out_i[npair] = min(p, o)
+                        out_j[npair] = max(p, o)
+                    npair += 1
+        if rep == 0:
+            out_i = np.empty(npair, dtype=np.int64)
+            out_j = np.empty(npair, dtype=np.int64)
+    order = np.argsort(out_i * n + out_j, kind="mergesort")
+    return out_i[order], out_j[order]
 
 
 @njit(cache=True)

@@ -5,9 +5,14 @@ bond tolerance ``|d| <= f (ri + rj)`` whose materials are both cohesive (loading
 bodies are not) and that is not inside one cluster; each stores ``u0 = un`` and
 starts with ``Fs = 0``.  The interaction list (:func:`rebuild`) holds every real
 contact plus every candidate pair within the skin; a candidate becomes a real,
-fresh, frictional contact in the step the spheres touch.  The list is rebuilt
-only when some particle has moved more than half the skin since the last build,
-so no contact can be missed.
+fresh, frictional contact in the step the spheres touch.  The list is updated
+only when some particle has moved more than half the skin since its reference
+position, so no contact can be missed: every pair not in the list lies farther
+apart than ``ri + rj + skin`` at the reference positions.  The update is a full
+search (:func:`rebuild`, every reference reset) or, for a few moved particles of a
+large scene, a local one (:func:`add_pairs`: only their references reset, their
+pairs with every other particle's reference position added), which keeps that
+invariant at a cost of n per moved particle.
 """
 
 from __future__ import annotations
@@ -17,10 +22,16 @@ import logging
 import numpy as np
 
 from ctdem.codes import BOND_ITZ, BOND_MATRIX
-from ctdem.dem._kernels_contacts import build_blocks, find_pairs, merge_lists, pair_properties
+from ctdem.dem._kernels_contacts import (
+    build_blocks,
+    find_pairs,
+    merge_lists,
+    pair_properties,
+    pairs_of,
+)
 from ctdem.dem.scene import MAT_AGGREGATE
 
-__all__ = ["make_bonds", "rebuild", "index_blocks", "properties"]
+__all__ = ["make_bonds", "rebuild", "add_pairs", "moved_past", "index_blocks", "properties"]
 
 log = logging.getLogger(__name__)
 
@@ -122,6 +133,52 @@ def rebuild(scene, x, y, inter: dict, skin: float) -> dict:
     """
     ni, nj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, 1.0, float(skin))
     mi, mj, src = merge_lists(scene.n, inter["i"], inter["j"], inter["state"], ni, nj)
+    return _merged(scene, inter, mi, mj, src)
+
+
+def moved_past(x, y, xref, yref, skin: float) -> np.ndarray:
+    """Indices of the particles more than half the skin from their reference positions."""
+    return np.flatnonzero((x - xref) ** 2 + (y - yref) ** 2 > (0.5 * skin) ** 2)
+
+
+def add_pairs(scene, inter: dict, moved, xref, yref, skin: float) -> dict:
+    """The list with the pairs of the ``moved`` particles added (a local update).
+
+    Parameters
+    ----------
+    scene : Scene
+    inter : dict of ndarray
+        The current interaction arrays; every row is kept as it is.
+    moved : (M,) int64 ndarray
+        Particles whose reference positions ``xref, yref`` were just reset to their current
+        ones.
+    xref, yref : (N,) ndarray
+        Reference positions of every particle.
+    skin : float
+        The pairs added are those with ``|dref| <= ri + rj + skin`` (m).
+
+    Returns
+    -------
+    dict of ndarray or None
+        The merged arrays, without the blocks (:func:`index_blocks`); None when every pair
+        found is in the list already (a rattler among the same neighbours: nothing to do).
+    """
+    ni, nj = pairs_of(np.asarray(moved, dtype=np.int64), xref, yref, scene.r, scene.kind,
+                      scene.cluster, float(skin))
+    keys = inter["i"] * scene.n + inter["j"]
+    found = ni * scene.n + nj
+    at = np.minimum(np.searchsorted(keys, found), max(keys.size - 1, 0))
+    missing = keys[at] != found if keys.size else np.ones(found.size, dtype=bool)
+    if not missing.any():
+        return None
+    keep = np.ones(inter["i"].size, dtype=inter["state"].dtype)
+    mi, mj, src = merge_lists(scene.n, inter["i"], inter["j"], keep, ni[missing], nj[missing])
+    return _merged(scene, inter, mi, mj, src)
+
+
+def _merged(scene, inter, mi, mj, src):
+    """Interaction arrays of the merged pairs ``mi, mj``: rows of ``inter`` where ``src``
+    points to one, new candidates (with the stiffness they will have) elsewhere."""
     out = {"i": mi, "j": mj}
     old = src >= 0
     for name, (dtype, fill) in INTERACTION_FIELDS.items():

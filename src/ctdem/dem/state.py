@@ -33,7 +33,8 @@ from ctdem.dem.layout import (
     SC_T,
 )
 
-__all__ = ["SimState", "KernelChoice", "NCHUNK", "BLOCK_PARTICLES", "block_count"]
+__all__ = ["SimState", "KernelChoice", "NCHUNK", "BLOCK_PARTICLES", "block_count",
+           "LOCAL_UPDATE_MIN_PARTICLES", "LOCAL_UPDATE_MAX_MOVED", "LOCAL_UPDATE_MAX_GROWTH"]
 
 log = logging.getLogger(__name__)
 
@@ -62,6 +63,17 @@ def block_count(n: int) -> int:
         count *= 2
     return count
 
+
+#: scenes of fewer particles always search the whole disc again: their searches are cheap
+#: (a full search of 170k polydisperse spheres takes about 1 s, of 20k 0.05 s) and their
+#: bits stay those of the full search
+LOCAL_UPDATE_MIN_PARTICLES = 40000
+#: a list update is local while no more particles than this moved past half the skin (each
+#: costs one test against every particle; a full search of 170k polydisperse spheres ~1 s)
+LOCAL_UPDATE_MAX_MOVED = 256
+#: and while the list holds at most this fraction more rows than after the last full rebuild
+#: (a local update keeps the candidates that have since moved apart)
+LOCAL_UPDATE_MAX_GROWTH = 0.05
 
 #: wall seconds between trials of the step kernel not in use (:class:`KernelChoice`)
 TRIAL_EVERY_S = 20.0
@@ -147,12 +159,19 @@ class SimState:
         ``f`` of the bonding rule ``|d| <= f (ri + rj)``.
     skin : float
         Neighbour-list skin in m.
+    local_update_min_particles : int or None
+        From this many particles up, a list update for at most :data:`LOCAL_UPDATE_MAX_MOVED`
+        moved particles is local (:meth:`update_list`); None - always a full rebuild.
     """
 
-    def __init__(self, scene, bond_tolerance=1.0, skin=1e-4):
+    def __init__(self, scene, bond_tolerance=1.0, skin=1e-4,
+                 local_update_min_particles=LOCAL_UPDATE_MIN_PARTICLES):
         self.scene = scene
         n = scene.n
         self.skin = float(skin)
+        self.local_min = math.inf if local_update_min_particles is None \
+            else int(local_update_min_particles)
+        self.n_local_updates = 0
         self.p = {name: np.zeros(n) for name in PARTICLE_FIELDS}
         self.p["x"][:] = scene.x
         self.p["y"][:] = scene.y
@@ -192,6 +211,31 @@ class SimState:
         self.p["yref"][:] = self.p["y"]
         self.prm[PRM_SKIN_HALF2] = (0.5 * self.skin) ** 2
         self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
+        self.rows_at_rebuild = self.inter["i"].size
+
+    def update_list(self):
+        """Update the list after a particle has moved more than half the skin.
+
+        In a scene of at least ``local_update_min_particles``, when no more than
+        :data:`LOCAL_UPDATE_MAX_MOVED` particles moved that far and the list has not grown by
+        :data:`LOCAL_UPDATE_MAX_GROWTH` since the last full rebuild, only the moved particles'
+        references are reset and their pairs added (``contacts.add_pairs``: a rattling fine
+        would otherwise set off a full search every few dozen steps); else :meth:`rebuild`.
+        """
+        p = self.p
+        moved = contacts.moved_past(p["x"], p["y"], p["xref"], p["yref"], self.skin)
+        if (self.scene.n < self.local_min or moved.size > LOCAL_UPDATE_MAX_MOVED
+                or self.inter["i"].size > (1.0 + LOCAL_UPDATE_MAX_GROWTH) * self.rows_at_rebuild):
+            self.rebuild()
+            return
+        p["xref"][moved] = p["x"][moved]
+        p["yref"][moved] = p["y"][moved]
+        merged = contacts.add_pairs(self.scene, self.inter, moved, p["xref"], p["yref"],
+                                    self.skin)
+        if merged is not None:
+            self.inter = merged
+            self.index_blocks()
+        self.n_local_updates += 1
 
     def index_blocks(self):
         """(Re)make the blocks of the interaction list (after a rebuild or a checkpoint load)."""
@@ -237,7 +281,7 @@ class SimState:
             c["cvy"], c["cw"], s.cl_m, s.cl_inertia)
         self.kernel_choice.record(parallel, int(done), time.perf_counter() - start)
         if flag:
-            self.rebuild()
+            self.update_list()
         return int(done), bool(flag)
 
     def run(self, nsteps: int) -> None:
