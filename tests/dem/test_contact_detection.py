@@ -105,8 +105,8 @@ def test_local_updates_keep_every_pair_off_the_list_beyond_the_skin():
     apart than ri + rj + skin at the reference positions, so it cannot touch yet."""
     scene, state = _rattling_patch(local=True)
     updates = 0
-    while state.step < 8000:
-        _, updated = state.advance(8000 - state.step)
+    while state.step < 3000:
+        _, updated = state.advance(3000 - state.step)
         if not updated:
             break
         updates += 1
@@ -116,7 +116,9 @@ def test_local_updates_keep_every_pair_off_the_list_beyond_the_skin():
         gap = np.hypot(p["xref"][j] - p["xref"][i], p["yref"][j] - p["yref"][i]) \
             - scene.r[i] - scene.r[j]
         assert np.all(gap[off] > state.skin)
-    assert updates > 10 and state.n_local_updates == updates
+    # both kinds happen: the thrown spheres set their neighbours moving, and once more than
+    # LOCAL_UPDATE_MAX_MOVED distinct particles have moved the list is searched again
+    assert state.n_local_updates > 10 and state.n_rebuilds > 1
 
 
 def test_local_updates_follow_the_same_trajectory_as_full_rebuilds():

@@ -68,8 +68,8 @@ def block_count(n: int) -> int:
 #: (a full search of 170k polydisperse spheres takes about 1 s, of 20k 0.05 s) and their
 #: bits stay those of the full search
 LOCAL_UPDATE_MIN_PARTICLES = 40000
-#: a list update is local while no more particles than this moved past half the skin (each
-#: costs one test against every particle; a full search of 170k polydisperse spheres ~1 s)
+#: list updates are local while no more distinct particles than this have moved past half the
+#: skin since the last full search (each costs a test against every particle)
 LOCAL_UPDATE_MAX_MOVED = 256
 #: and while the list holds at most this fraction more rows than after the last full rebuild
 #: (a local update keeps the candidates that have since moved apart)
@@ -212,19 +212,24 @@ class SimState:
         self.prm[PRM_SKIN_HALF2] = (0.5 * self.skin) ** 2
         self.n_rebuilds = getattr(self, "n_rebuilds", 0) + 1
         self.rows_at_rebuild = self.inter["i"].size
+        self.local_moved = np.zeros(self.scene.n, dtype=bool)
 
     def update_list(self):
         """Update the list after a particle has moved more than half the skin.
 
-        In a scene of at least ``local_update_min_particles``, when no more than
-        :data:`LOCAL_UPDATE_MAX_MOVED` particles moved that far and the list has not grown by
-        :data:`LOCAL_UPDATE_MAX_GROWTH` since the last full rebuild, only the moved particles'
-        references are reset and their pairs added (``contacts.add_pairs``: a rattling fine
-        would otherwise set off a full search every few dozen steps); else :meth:`rebuild`.
+        In a scene of at least ``local_update_min_particles``, while no more than
+        :data:`LOCAL_UPDATE_MAX_MOVED` distinct particles have moved that far since the last
+        full rebuild and the list has not grown by :data:`LOCAL_UPDATE_MAX_GROWTH`, only the
+        moved particles' references are reset and their pairs added (``contacts.add_pairs``:
+        a rattling fine would otherwise set off a full search every few dozen steps); else
+        :meth:`rebuild` (a disc deforming as a whole soon moves many).
         """
         p = self.p
         moved = contacts.moved_past(p["x"], p["y"], p["xref"], p["yref"], self.skin)
-        if (self.scene.n < self.local_min or moved.size > LOCAL_UPDATE_MAX_MOVED
+        if self.scene.n >= self.local_min:
+            self.local_moved[moved] = True
+        if (self.scene.n < self.local_min
+                or np.count_nonzero(self.local_moved) > LOCAL_UPDATE_MAX_MOVED
                 or self.inter["i"].size > (1.0 + LOCAL_UPDATE_MAX_GROWTH) * self.rows_at_rebuild):
             self.rebuild()
             return
