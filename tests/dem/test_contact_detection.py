@@ -21,16 +21,10 @@ def _every_pair(x, y, r, kind, cluster, factor, pad):
     return i[keep], j[keep]
 
 
-@pytest.mark.parametrize("r_min_mm, r_max_mm, seed", [
-    (0.05, 6.0, 0),     # the paper's random mesostructure: fines to the largest grain
-    (0.175, 1.0, 1),    # a sample disc's matrix
-    (0.5, 0.5, 2),      # equal radii: each pair from the higher index
-])
-def test_find_pairs_is_the_test_of_every_pair(r_min_mm, r_max_mm, seed):
+def _cloud(seed, r_min_mm=0.05, r_max_mm=6.0, n=1500):
+    """Log-uniform radii (most spheres small, a few large) in a loose 2-D cloud, a few
+    clusters and two loading bodies, one of them huge."""
     rng = np.random.default_rng(seed)
-    n = 1500
-    # log-uniform radii (most spheres small, a few large), a loose 2-D cloud, a few
-    # clusters and two loading bodies, one of them huge
     r = 1e-3 * np.exp(rng.uniform(np.log(r_min_mm), np.log(r_max_mm), n))
     x, y = rng.uniform(-0.04, 0.04, (2, n))
     kind = np.full(n, KIND_FREE, dtype=np.int8)
@@ -40,6 +34,17 @@ def test_find_pairs_is_the_test_of_every_pair(r_min_mm, r_max_mm, seed):
     kind[-2], kind[-1] = KIND_TOP, KIND_BOTTOM
     r[-2], y[-2] = 0.2, 0.24
     x[-1], y[-1] = 0.0, -0.041
+    return x, y, r, kind, cluster
+
+
+@pytest.mark.parametrize("r_min_mm, r_max_mm, seed", [
+    (0.05, 6.0, 0),     # the paper's random mesostructure: fines to the largest grain
+    (0.175, 1.0, 1),    # a sample disc's matrix
+    (0.5, 0.5, 2),      # equal radii: each pair from the higher index
+])
+def test_find_pairs_is_the_test_of_every_pair(r_min_mm, r_max_mm, seed):
+    x, y, r, kind, cluster = _cloud(seed, r_min_mm, r_max_mm)
+    n = x.size
     for factor, pad in ((1.0, 2e-5), (1.1, 0.0)):
         got = find_pairs(x, y, r, kind, cluster, factor, pad)
         want = _every_pair(x, y, r, kind, cluster, factor, pad)
@@ -60,20 +65,6 @@ def test_a_fragment_far_away_does_not_blow_up_the_grid():
     want = _every_pair(x, y, r, kind, cluster, 1.0, 0.0)
     np.testing.assert_array_equal(got[0], want[0])
     np.testing.assert_array_equal(got[1], want[1])
-
-
-def _cloud(seed, n=1500):
-    """The polydisperse cloud of the test above: clusters and two loading bodies."""
-    rng = np.random.default_rng(seed)
-    r = 1e-3 * np.exp(rng.uniform(np.log(0.05), np.log(6.0), n))
-    x, y = rng.uniform(-0.04, 0.04, (2, n))
-    kind = np.full(n, KIND_FREE, dtype=np.int8)
-    cluster = np.full(n, -1, dtype=np.int64)
-    members = rng.choice(n - 2, 60, replace=False)
-    kind[members], cluster[members] = KIND_MEMBER, np.arange(60) % 6
-    kind[-2], kind[-1] = KIND_TOP, KIND_BOTTOM
-    r[-2], y[-2] = 0.2, 0.24
-    return x, y, r, kind, cluster
 
 
 def test_pairs_of_moved_particles_are_the_test_of_every_pair():
