@@ -20,6 +20,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 CHILD = r"""
 import json, sys, time
 import numba, numpy as np
@@ -60,7 +62,6 @@ def main(argv=None):
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args(argv)
-    import numpy as np
 
     results = {}
     with tempfile.TemporaryDirectory() as tmp:

@@ -224,12 +224,13 @@ class SimState:
         a rattling fine would otherwise set off a full search every few dozen steps); else
         :meth:`rebuild` (a disc deforming as a whole soon moves many).
         """
+        if self.scene.n < self.local_min:
+            self.rebuild()
+            return
         p = self.p
         moved = contacts.moved_past(p["x"], p["y"], p["xref"], p["yref"], self.skin)
-        if self.scene.n >= self.local_min:
-            self.local_moved[moved] = True
-        if (self.scene.n < self.local_min
-                or np.count_nonzero(self.local_moved) > LOCAL_UPDATE_MAX_MOVED
+        self.local_moved[moved] = True
+        if (np.count_nonzero(self.local_moved) > LOCAL_UPDATE_MAX_MOVED
                 or self.inter["i"].size > (1.0 + LOCAL_UPDATE_MAX_GROWTH) * self.rows_at_rebuild):
             self.rebuild()
             return
