@@ -213,6 +213,16 @@ def test_strong_force_shares_and_maxima_leave_out_the_loaders():
     assert res["above_mean_compressive_share"] == pytest.approx(1 / 3)
     assert res["above_mean_tensile_share"] == pytest.approx(1 / 3)
     assert res["mean_tensile_N"] == pytest.approx(3.4 / 3)
+    assert res["max_compressive_with_loaders_N"] == 1000.0  # the loader's contact counted
+
+
+def test_the_largest_force_with_the_loaders_is_the_specimens_when_the_loader_bears_less():
+    phase = np.array([1, 1, 3])
+    res = contacts.strong_forces(np.array([8.0, 3.0, -1.0]), np.array([0, 2, 0]),
+                                 np.array([1, 0, 1]), phase)
+    assert res["max_compressive_with_loaders_N"] == res["max_compressive_N"] == 8.0
+    none = contacts.strong_forces(np.array([-1.0]), np.array([0]), np.array([1]), phase)
+    assert none["max_compressive_with_loaders_N"] == 0.0 and none["max_compressive_N"] == 0.0
 
 
 def test_the_force_chains_are_the_strong_compressive_contacts_the_shares_count():

@@ -8,7 +8,10 @@
   ones (fn < 0).  Contacts with a loading body (phase 3) are left out.  The paper's
   Fig. 12 caption colours forces "above the mean value" instead: that share is given too
   (``above_mean_*_share``); the two differ a lot when one contact under a loader carries
-  the largest force.
+  the largest force.  The largest compressive force with the loaders' contacts counted too
+  (``max_compressive_with_loaders_N``) is given beside it: a code that keeps its loading
+  bodies as particles of the scene (YADE's loading spheres) counts them in its statistics
+  of every interaction, and on a rod-loaded disc the largest force at the peak is the rod's.
 """
 
 from __future__ import annotations
@@ -68,13 +71,15 @@ def strong_forces(fn, i, j, phase, *, fraction=0.5) -> dict:
         ``strong_compressive_share``, ``strong_tensile_share`` (0..1),
         ``above_mean_compressive_share``, ``above_mean_tensile_share`` (0..1),
         ``max_compressive_N``, ``max_tensile_N``, ``mean_compressive_N``,
-        ``mean_tensile_N`` (>= 0), ``contacts``.
+        ``mean_tensile_N`` (>= 0), ``contacts``; ``max_compressive_with_loaders_N``, the
+        largest compressive force of every contact, the loading bodies' too (0 without one).
     """
     fn = np.asarray(fn, dtype=float)
     phase = np.asarray(phase)
     keep = (phase[np.asarray(i)] != 3) & (phase[np.asarray(j)] != 3)
+    with_loaders = float(max(fn.max(initial=0.0), 0.0))
     fn = fn[keep]
-    out = {"contacts": int(fn.size)}
+    out = {"contacts": int(fn.size), "max_compressive_with_loaders_N": with_loaders}
     for name, values in (("compressive", fn[fn > 0]), ("tensile", -fn[fn < 0])):
         if values.size:
             top = float(values.max())

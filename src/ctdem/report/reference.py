@@ -34,7 +34,9 @@ def _get(metrics, *path):
 #: above-mean forces those above the mean of their sign (the reference paper's shares of
 #: "strong" forces, 31-38 %, are of this size: its figures draw the forces above 50 % of the
 #: largest, of which there are 0.2-1.4 % on ctdem's discs); the ITZ's broken bonds are those of
-#: its kind in tension and shear by the end.
+#: its kind in tension and shear by the end.  The largest compressive force is given of the
+#: specimen's contacts and of every contact, the loaders' too (the statistic of a code that
+#: keeps its loading bodies among the scene's particles).
 QUANTITIES = {
     "sigma_max_MPa": ("MPa", lambda m: _get(m, "sigma_max_MPa")),
     "v_over_D_peak_percent": ("%", lambda m: 100.0 * _get(m, "v_over_D_peak")),
@@ -54,6 +56,8 @@ QUANTITIES = {
     "above_mean_tensile_peak_percent": (
         "%", lambda m: 100.0 * _get(m, "forces_peak", "above_mean_tensile_share")),
     "max_compressive_peak_N": ("N", lambda m: _get(m, "forces_peak", "max_compressive_N")),
+    "max_compressive_with_loaders_peak_N": (
+        "N", lambda m: _get(m, "forces_peak", "max_compressive_with_loaders_N")),
     "max_tensile_peak_N": ("N", lambda m: _get(m, "forces_peak", "max_tensile_N")),
     "elastic_share_peak_percent": (
         "%", lambda m: 100.0 * _get(m, "energy_shares_peak", "elastic")),
