@@ -397,7 +397,7 @@ def test_the_paper_study_plans_both_series_with_their_own_specimens(tmp_path):
     (("config/paper.yaml",), ("samples=config/paper/resolution.tsv",),
      {"segment": 4, "pack": 4, "cut": 12, "simulate": 12, "report": 4}),
     (("config/paper.yaml",), ("samples=config/paper/random-strips.tsv",),
-     {"pack_random": 10, "cut": 10, "simulate": 10, "report": 1}),
+     {"pack_random": 17, "cut": 17, "simulate": 17, "report": 1}),
     (("config/paper.yaml", "config/paper/radius-length.yaml"), (),
      {"segment": 2, "pack_random": 12, "cut": 21, "simulate": 21, "report": 3}),
 ])
