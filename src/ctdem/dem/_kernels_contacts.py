@@ -32,20 +32,6 @@ def _may_interact(i, j, kind, cluster):
 
 
 @njit(cache=True)
-def _count_if_near(p, o, x, y, lim, record, out_i, out_j, npair):
-    """``npair + 1`` when particles p and o lie within ``lim`` of each other (the pair
-    written at ``npair`` as ``i < j`` when ``record``), else ``npair``."""
-    dx = x[o] - x[p]
-    dy = y[o] - y[p]
-    if dx * dx + dy * dy <= lim * lim:
-        if record:
-            out_i[npair] = min(p, o)
-            out_j[npair] = max(p, o)
-        return npair + 1
-    return npair
-
-
-@njit(cache=True)
 def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
     """Pairs with ``|d| <= factor (ri + rj) + pad``, sorted by ``i * n + j``.
 
@@ -117,14 +103,26 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
                             if r[o] > r[p] or (r[o] == r[p] and o <= p) \
                                     or not _may_interact(p, o, kind, cluster):
                                 continue
-                            npair = _count_if_near(p, o, x, y, factor * (r[p] + r[o]) + pad,
-                                                   rep == 1, out_i, out_j, npair)
+                            dx = x[o] - x[p]
+                            dy = y[o] - y[p]
+                            lim = factor * (r[p] + r[o]) + pad
+                            if dx * dx + dy * dy <= lim * lim:
+                                if rep == 1:
+                                    out_i[npair] = min(p, o)
+                                    out_j[npair] = max(p, o)
+                                npair += 1
             else:
                 for o in range(n):
                     if o == p or not spec[o] or not _may_interact(p, o, kind, cluster):
                         continue
-                    npair = _count_if_near(p, o, x, y, factor * (r[p] + r[o]) + pad,
-                                           rep == 1, out_i, out_j, npair)
+                    dx = x[o] - x[p]
+                    dy = y[o] - y[p]
+                    lim = factor * (r[p] + r[o]) + pad
+                    if dx * dx + dy * dy <= lim * lim:
+                        if rep == 1:
+                            out_i[npair] = min(p, o)
+                            out_j[npair] = max(p, o)
+                        npair += 1
         if rep == 0:
             out_i = np.empty(npair, dtype=np.int64)
             out_j = np.empty(npair, dtype=np.int64)
@@ -165,8 +163,14 @@ def pairs_of(moved, x, y, r, kind, cluster, pad):  # pragma: no cover
             for o in range(n):
                 if o == p or (is_moved[o] and o < p) or not _may_interact(p, o, kind, cluster):
                     continue
-                npair = _count_if_near(p, o, x, y, r[p] + r[o] + pad, rep == 1,
-                                       out_i, out_j, npair)
+                dx = x[o] - x[p]
+                dy = y[o] - y[p]
+                lim = r[p] + r[o] + pad
+                if dx * dx + dy * dy <= lim * lim:
+                    if rep == 1:
+                        out_i[npair] = min(p, o)
+                        out_j[npair] = max(p, o)
+                    npair += 1
         if rep == 0:
             out_i = np.empty(npair, dtype=np.int64)
             out_j = np.empty(npair, dtype=np.int64)
