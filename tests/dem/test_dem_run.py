@@ -120,6 +120,28 @@ def test_same_bits_for_one_and_two_threads(tmp_path):
             assert np.array_equal(arr, other[name]), name
 
 
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two Numba threads")
+def test_a_resume_on_two_threads_runs_the_parallel_kernel_after_one_thread_wrote_it(tmp_path):
+    cfg = validate_config({"dem": {**FAST, "max_steps": 1500, "parallel_min_particles": 0,
+                                   "checkpoint_every_steps": 500}})
+    ref, out = tmp_path / "ref.h5", tmp_path / "sim.h5"
+    states = []
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        run_scene(_disc(seed=3), cfg, ref)
+        run_scene(_disc(seed=3), cfg, out, stop_at_step=500)
+        numba.set_num_threads(2)
+        run_scene(_disc(seed=3), cfg, out, resume=True,
+                  prepared=lambda state, config: states.append(state))
+    finally:
+        numba.set_num_threads(before)
+    # the one-thread run's checkpoint held "serial only"; the resume's own threads decide
+    assert states[0].kernel_choice.steps[True] > 0
+    a, b = _series(ref), _series(out)
+    assert all(np.array_equal(a[name], b[name]) for name in a)
+
+
 @pytest.mark.slow
 def test_resume_after_sigkill_is_bit_identical(specimen, tmp_path):
     cfg = _config(tmp_path, max_steps=300000, checkpoint_every_steps=20000, stop_fraction=0.0,

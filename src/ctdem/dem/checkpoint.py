@@ -20,6 +20,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ctdem.dem.layout import PRM_PARALLEL
 from ctdem.errors import InputError
 from ctdem.formats.hdf5 import atomic_path, provenance
 
@@ -107,7 +108,13 @@ def set_aside(path) -> Path:
 
 
 def read_checkpoint(path, state, recorder) -> dict:
-    """Load a checkpoint into ``state`` and ``recorder``; return its ``extra`` dict."""
+    """Load a checkpoint into ``state`` and ``recorder``; return its ``extra`` dict.
+
+    Whether the parallel kernel may run (``prm[PRM_PARALLEL]``) stays this process's: it
+    follows the threads of the run that resumes, not of the one that wrote the checkpoint
+    (both kernels give the same bits).
+    """
+    parallel_allowed = state.prm[PRM_PARALLEL]
     h5 = _open(path)
     with h5:
         for group, target in (("p", state.p), ("c", state.c), ("inter", state.inter),
@@ -136,6 +143,7 @@ def read_checkpoint(path, state, recorder) -> dict:
         recorder.peak_cmod = float(rec.attrs["peak_cmod"])
         recorder.peak_v = float(rec.attrs["peak_v"])
         extra = json.loads(h5.attrs["extra"])
+    state.prm[PRM_PARALLEL] = parallel_allowed
     state.acc = np.zeros_like(state.acc)
     state.index_blocks()  # derived from the list: what a checkpoint of other code holds differs
     return extra
