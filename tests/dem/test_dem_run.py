@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from ctdem.analysis.completeness import STOP_CMOD_CAP, completeness
+from ctdem.analysis.completeness import completeness
 from ctdem.cli import main
 from ctdem.config import validate_config
 from ctdem.dem.driver import STOP_HOLD_ROWS, checkpoint_path, run_scene, stop_reason
@@ -200,14 +200,11 @@ def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
     assert np.min(np.diff(v[k:])) <= 0.0
 
 
-def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS, stop_cmod_over_d=None,
-               post80=True):
-    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm (D 40 mm);
-    ``post80``: P fell below 0.8 P_max after the peak at some earlier row."""
+def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS, stop_cmod_over_d=None):
+    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm (D 40 mm)."""
     state = SimpleNamespace(step=1000, scene=SimpleNamespace(cmod_left=np.array([0]),
                                                              diameter_m=0.04))
-    rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0,
-                          snaps={"post80": {}} if post80 else {})
+    rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0)
     dem = {"max_steps": 10 ** 9, "max_displacement_mm": None, "max_cmod_mm": None,
            "stop_fraction": 0.8, "stop_cmod_over_d": stop_cmod_over_d}
     row = {"v_top": 1e-3 * v_top_mm, "cmod": 1e-3 * cmod_mm, "P": P, "broken_bonds": 900}
@@ -237,20 +234,6 @@ def test_stop_rule_ends_a_test_whose_crack_is_open_through():
     assert _stop_rows(0.25, 0.06, P=100.0, stop_cmod_over_d=0.0015) == [None] * STOP_HOLD_ROWS
     assert _stop_rows(0.25, 0.06, P=90.0) == [None] * STOP_HOLD_ROWS
     assert completeness("CMOD past 1.5 per mille of D after the peak", [0.0, 1.0])["complete"]
-
-
-def test_the_crack_open_stop_waits_for_the_state_the_fpz_is_read_at():
-    # P never fell below 0.8 P_max after the peak (no post80 snapshot): the test goes on to
-    # STOP_CMOD_CAP times the CMOD growth, 4.5 per mille of D = 0.18 mm here
-    grown = 0.06 * STOP_CMOD_CAP
-    assert _stop_rows(0.25, 0.065, P=90.0, stop_cmod_over_d=0.0015, post80=False) == (
-        [None] * STOP_HOLD_ROWS)
-    assert _stop_rows(0.25, 0.005 + grown - 0.001, P=90.0, stop_cmod_over_d=0.0015,
-                      post80=False) == [None] * STOP_HOLD_ROWS
-    reason = _stop_rows(0.25, 0.005 + grown + 0.001, P=90.0, stop_cmod_over_d=0.0015,
-                        post80=False)[0]
-    assert reason == "CMOD past 4.5 per mille of D after the peak"
-    assert completeness(reason, [0.0, 1.0])["complete"]
 
 
 def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):

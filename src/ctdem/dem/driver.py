@@ -23,7 +23,6 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from ctdem.analysis.completeness import STOP_CMOD_CAP
 from ctdem.codes import KIND_TOP
 from ctdem.dem import bearing, guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, read_checkpoint_extra, set_aside, write_checkpoint
@@ -195,11 +194,9 @@ def stop_reason(state, rec, row, dem):
     The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
     ``dem.max_cmod_mm`` of CMOD, or past the peak (bonds broke and P is below P_max): when
     the crack is open through, CMOD grown by at least ``dem.stop_cmod_over_d`` D since the
-    peak once P has also fallen below 0.8 P_max after it (the ``post80`` snapshot exists), or
-    by :data:`ctdem.analysis.completeness.STOP_CMOD_CAP` times that without (a disc whose
-    halves bear on wide loaders again after the split would otherwise be squeezed on and
-    on), or once the crack opened (CMOD at least twice its value at the peak, or the top
-    moved on by its displacement at the peak) and P stayed below
+    peak (a disc whose halves bear on wide loaders again after the split would otherwise be
+    squeezed on and on), or once the crack opened (CMOD at least twice its value at the
+    peak, or the top moved on by its displacement at the peak) and P stayed below
     ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS` rows in a row.
 
     Parameters
@@ -207,8 +204,8 @@ def stop_reason(state, rec, row, dem):
     state : SimState
         The run's state (``step``; ``scene.cmod_left``: whether there is a gauge).
     rec : Recorder
-        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``, the snapshots ``snaps``) and
-        the count ``below`` of consecutive rows below the fraction, which this call updates.
+        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``) and the count ``below`` of
+        consecutive rows below the fraction, which this call updates.
     row : dict
         The output row just recorded (``v_top``, ``cmod`` in m, ``P`` in N,
         ``broken_bonds``).
@@ -236,11 +233,9 @@ def stop_reason(state, rec, row, dem):
     if state.scene.cmod_left.size:
         opened |= row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
     past_peak = rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < rec.p_max
-    if past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size:
-        over_d = (row["cmod"] - rec.peak_cmod) / state.scene.diameter_m
-        needed = dem["stop_cmod_over_d"] * (1.0 if "post80" in rec.snaps else STOP_CMOD_CAP)
-        if over_d >= needed:
-            return f"CMOD past {1e3 * needed:g} per mille of D after the peak"
+    if (past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size
+            and row["cmod"] - rec.peak_cmod >= dem["stop_cmod_over_d"] * state.scene.diameter_m):
+        return f"CMOD past {1e3 * dem['stop_cmod_over_d']:g} per mille of D after the peak"
     if past_peak and opened and row["P"] < dem["stop_fraction"] * rec.p_max:
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
