@@ -77,7 +77,7 @@ def strong_forces(fn, i, j, phase, *, fraction=0.5) -> dict:
     fn = np.asarray(fn, dtype=float)
     phase = np.asarray(phase)
     keep = (phase[np.asarray(i)] != 3) & (phase[np.asarray(j)] != 3)
-    with_loaders = float(max(fn.max(initial=0.0), 0.0))
+    with_loaders = float(fn.max(initial=0.0))
     fn = fn[keep]
     out = {"contacts": int(fn.size), "max_compressive_with_loaders_N": with_loaders}
     for name, values in (("compressive", fn[fn > 0]), ("tensile", -fn[fn < 0])):
