@@ -886,7 +886,10 @@ properties:
           crack open through (3 times the CMOD/D of the sample's early peaks, 0.3 per mille; the
           softening to 0.6 P_max lies within it on the sample's discs): the halves of a disc split
           under wide strips bear on them again and would be squeezed on and on; a stop
-          criterion, the run is complete (null - off).
+          criterion, the run is complete (null - off). Until P has also fallen below 0.8
+          P_max after the peak (the state the FPZ width is read at) the test goes on, up to 3
+          times this growth (ctdem.analysis.completeness.STOP_CMOD_CAP), unless P climbs back
+          to 0.95 P_max (the halves bear on the loaders again).
         type: [number, "null"]
         exclusiveMinimum: 0
         maximum: 1

@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 import yaml
 
-from ctdem.analysis.completeness import completeness
+from ctdem.analysis.completeness import STOP_CLIMB_BACK, STOP_CMOD_CAP, completeness
 from ctdem.cli import main
 from ctdem.config import validate_config
+from ctdem.dem import driver
 from ctdem.dem.driver import STOP_HOLD_ROWS, checkpoint_path, run_scene, stop_reason
 from ctdem.dem.layout import ISC_STEP
 from ctdem.dem.scene import load_specimen, materials_from_config
@@ -200,11 +201,14 @@ def test_cmod_servo_follows_the_target_and_may_back_off(tmp_path):
     assert np.min(np.diff(v[k:])) <= 0.0
 
 
-def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS, stop_cmod_over_d=None):
-    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm (D 40 mm)."""
+def _stop_rows(v_top_mm, cmod_mm, P=0.0, rows=STOP_HOLD_ROWS, stop_cmod_over_d=None,
+               post80=True):
+    """Feed ``rows`` output rows to the stop rule after a peak of 100 N at v 0.2 mm (D 40 mm);
+    ``post80``: P fell below 0.8 P_max after the peak at some earlier row."""
     state = SimpleNamespace(step=1000, scene=SimpleNamespace(cmod_left=np.array([0]),
                                                              diameter_m=0.04))
-    rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0)
+    rec = SimpleNamespace(p_max=100.0, peak_cmod=5e-6, peak_v=0.2e-3, below=0,
+                          snaps={"post80": {}} if post80 else {})
     dem = {"max_steps": 10 ** 9, "max_displacement_mm": None, "max_cmod_mm": None,
            "stop_fraction": 0.8, "stop_cmod_over_d": stop_cmod_over_d}
     row = {"v_top": 1e-3 * v_top_mm, "cmod": 1e-3 * cmod_mm, "P": P, "broken_bonds": 900}
@@ -236,6 +240,31 @@ def test_stop_rule_ends_a_test_whose_crack_is_open_through():
     assert completeness("CMOD past 1.5 per mille of D after the peak", [0.0, 1.0])["complete"]
 
 
+def test_the_crack_open_stop_waits_for_the_state_the_fpz_is_read_at():
+    # P never fell below 0.8 P_max after the peak (no post80 snapshot): the test goes on to
+    # STOP_CMOD_CAP times the CMOD growth, 4.5 per mille of D = 0.18 mm here
+    grown = 0.06 * STOP_CMOD_CAP
+    assert _stop_rows(0.25, 0.065, P=90.0, stop_cmod_over_d=0.0015, post80=False) == (
+        [None] * STOP_HOLD_ROWS)
+    assert _stop_rows(0.25, 0.005 + grown - 0.001, P=90.0, stop_cmod_over_d=0.0015,
+                      post80=False) == [None] * STOP_HOLD_ROWS
+    reason = _stop_rows(0.25, 0.005 + grown + 0.001, P=90.0, stop_cmod_over_d=0.0015,
+                        post80=False)[0]
+    assert reason == "CMOD past 4.5 per mille of D after the peak"
+    assert completeness(reason, [0.0, 1.0])["complete"]
+    # while it waits, P climbing back to STOP_CLIMB_BACK P_max (the halves bear on the loaders
+    # again) ends it, before that load can pass the split's peak and stand as P_max
+    climbed = 100.0 * STOP_CLIMB_BACK
+    assert _stop_rows(0.25, 0.065, P=climbed - 0.1, stop_cmod_over_d=0.0015, post80=False) == (
+        [None] * STOP_HOLD_ROWS)
+    reason = _stop_rows(0.25, 0.065, P=climbed, stop_cmod_over_d=0.0015, post80=False)[0]
+    assert reason == "CMOD past 1.5 per mille of D after the peak, P back at 0.95 P_max"
+    assert completeness(reason, [0.0, 1.0])["complete"]
+    # not before the crack is open through
+    assert _stop_rows(0.25, 0.064, P=climbed, stop_cmod_over_d=0.0015, post80=False) == (
+        [None] * STOP_HOLD_ROWS)
+
+
 def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):
     cfg = validate_config({"dem": {**FAST, "max_steps": 4000}})
     out = tmp_path / "sim.h5"
@@ -252,6 +281,27 @@ def test_resume_of_a_finished_run_changes_nothing(specimen, tmp_path, caplog):
     after = datasets(out)
     assert before.keys() == after.keys()
     assert all(np.array_equal(before[k], after[k]) for k in before)
+
+
+def test_a_run_an_older_stop_rule_ended_goes_on_from_its_checkpoint(specimen, tmp_path,
+                                                                    monkeypatch, caplog):
+    cfg = validate_config({"dem": {**FAST, "max_steps": 4000}})
+    ref = run_scene(_scene(specimen, cfg), cfg, tmp_path / "ref.h5")
+    out = tmp_path / "sim.h5"
+    real = driver.stop_reason
+
+    def older_rule(state, rec, row, dem):  # a rule that ended the test at step 1500
+        return "an older rule" if state.step >= 1500 else real(state, rec, row, dem)
+
+    monkeypatch.setattr(driver, "stop_reason", older_rule)
+    assert run_scene(_scene(specimen, cfg), cfg, out)["steps"] == 1500
+    monkeypatch.setattr(driver, "stop_reason", real)
+    with caplog.at_level("INFO"):
+        again = run_scene(_scene(specimen, cfg), cfg, out, resume=True)
+    assert any("where this code's stop rule goes on" in r.getMessage() for r in caplog.records)
+    assert again["steps"] == ref["steps"] == 4000 and again["reason"] == ref["reason"]
+    a, b = _series(tmp_path / "ref.h5"), _series(out)
+    assert all(np.array_equal(a[name], b[name]) for name in a)
 
 
 def test_a_checkpoint_of_other_settings_is_set_aside_and_the_run_starts_afresh(specimen,

@@ -4,7 +4,9 @@ A run is *complete* only when the solver ended it by one of its stop criteria pa
 peak: bonds broke, the crack opened and P stayed below ``dem.stop_fraction`` of P_max (the
 root attribute ``stop_reason`` of ``sim.h5`` then reads ``"P below 0.30 P_max after the
 peak"``), or the crack is open through, CMOD grown by ``dem.stop_cmod_over_d`` D since the
-peak (``"CMOD past 1 per mille of D after the peak"``); see
+peak once P has also fallen below 0.8 P_max after it or climbed back to
+:data:`STOP_CLIMB_BACK` P_max, else :data:`STOP_CMOD_CAP` times that growth (``"CMOD past 1
+per mille of D after the peak"``); see
 :func:`ctdem.dem.driver.stop_reason`.  A run ended by ``dem.max_steps``,
 ``dem.max_displacement_mm`` or ``dem.max_cmod_mm`` is incomplete even if P fell a little:
 its peak may not have been reached, so its sigma_max is a lower bound.  A file without the
@@ -16,8 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STOP_CRITERION_PREFIX", "STOP_CRACK_OPEN_PREFIX", "SERIES_FALL_FRACTION",
-           "UNKNOWN", "completeness", "incomplete_message"]
+__all__ = ["STOP_CRITERION_PREFIX", "STOP_CRACK_OPEN_PREFIX", "STOP_CMOD_CAP",
+           "STOP_CLIMB_BACK", "SERIES_FALL_FRACTION", "UNKNOWN", "completeness", "incomplete_message"]
 
 #: How the stop criterion's ``stop_reason`` begins (the rest names ``dem.stop_fraction``).
 STOP_CRITERION_PREFIX = "P below"
@@ -25,6 +27,15 @@ STOP_CRITERION_PREFIX = "P below"
 #: How the crack-open criterion's ``stop_reason`` begins (the rest names
 #: ``dem.stop_cmod_over_d``).
 STOP_CRACK_OPEN_PREFIX = "CMOD past"
+
+#: The crack-open criterion waits for P to fall below 0.8 P_max after the peak (the
+#: ``post80`` state the FPZ width is read at), up to this many times ``dem.stop_cmod_over_d``
+#: D of CMOD growth (split halves that bear on wide strips again may hold P up).
+STOP_CMOD_CAP = 3.0
+
+#: While it waits, P back at this share of P_max ends the test: the split halves bear on the
+#: loaders again, and going on would let their load pass the split's peak and stand as P_max.
+STOP_CLIMB_BACK = 0.95
 
 #: Without a ``stop_reason``: the share of P_max that P must fall below after the peak.
 SERIES_FALL_FRACTION = 0.5

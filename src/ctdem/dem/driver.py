@@ -23,6 +23,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ctdem.analysis.completeness import STOP_CLIMB_BACK, STOP_CMOD_CAP
 from ctdem.codes import KIND_TOP
 from ctdem.dem import bearing, guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, read_checkpoint_extra, set_aside, write_checkpoint
@@ -194,9 +195,11 @@ def stop_reason(state, rec, row, dem):
     The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
     ``dem.max_cmod_mm`` of CMOD, or past the peak (bonds broke and P is below P_max): when
     the crack is open through, CMOD grown by at least ``dem.stop_cmod_over_d`` D since the
-    peak (a disc whose halves bear on wide loaders again after the split would otherwise be
-    squeezed on and on), or once the crack opened (CMOD at least twice its value at the
-    peak, or the top moved on by its displacement at the peak) and P stayed below
+    peak once P has also fallen below 0.8 P_max after it (the ``post80`` snapshot exists), or
+    by :data:`ctdem.analysis.completeness.STOP_CMOD_CAP` times that without (a disc whose
+    halves bear on wide loaders again after the split would otherwise be squeezed on and
+    on), or once the crack opened (CMOD at least twice its value at the peak, or the top
+    moved on by its displacement at the peak) and P stayed below
     ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS` rows in a row.
 
     Parameters
@@ -204,8 +207,8 @@ def stop_reason(state, rec, row, dem):
     state : SimState
         The run's state (``step``; ``scene.cmod_left``: whether there is a gauge).
     rec : Recorder
-        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``) and the count ``below`` of
-        consecutive rows below the fraction, which this call updates.
+        The rows so far (``p_max``, ``peak_cmod``, ``peak_v``, the snapshots ``snaps``) and
+        the count ``below`` of consecutive rows below the fraction, which this call updates.
     row : dict
         The output row just recorded (``v_top``, ``cmod`` in m, ``P`` in N,
         ``broken_bonds``).
@@ -233,9 +236,16 @@ def stop_reason(state, rec, row, dem):
     if state.scene.cmod_left.size:
         opened |= row["cmod"] >= 2.0 * rec.peak_cmod and row["cmod"] - rec.peak_cmod > 1e-6
     past_peak = rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < rec.p_max
-    if (past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size
-            and row["cmod"] - rec.peak_cmod >= dem["stop_cmod_over_d"] * state.scene.diameter_m):
-        return f"CMOD past {1e3 * dem['stop_cmod_over_d']:g} per mille of D after the peak"
+    if past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size:
+        over_d = (row["cmod"] - rec.peak_cmod) / state.scene.diameter_m
+        opened_through = 1e3 * dem["stop_cmod_over_d"]
+        if over_d >= dem["stop_cmod_over_d"] and "post80" in rec.snaps:
+            return f"CMOD past {opened_through:g} per mille of D after the peak"
+        if over_d >= dem["stop_cmod_over_d"] and row["P"] >= STOP_CLIMB_BACK * rec.p_max:
+            return (f"CMOD past {opened_through:g} per mille of D after the peak, P back at "
+                    f"{STOP_CLIMB_BACK:g} P_max")
+        if over_d >= dem["stop_cmod_over_d"] * STOP_CMOD_CAP:
+            return f"CMOD past {opened_through * STOP_CMOD_CAP:g} per mille of D after the peak"
     if past_peak and opened and row["P"] < dem["stop_fraction"] * rec.p_max:
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
@@ -299,7 +309,7 @@ def run_scene(scene, config, output, *, resume=False, inputs=(), progress=None,
     state, config, guard_info = _prepare_run(scene, config, prepared)
     run = _Run(state, config["dem"], params, checkpoint_path(output), inputs)
     finished = _resume(run, foreign_checkpoint) if resume else None
-    if finished:
+    if finished and _ends_here(run, finished):
         return _already_finished(run, output, config, finished, guard_info, more_attrs)
     bar = _Progress(run.dem, sys.stderr.isatty() if progress is None else progress)
     run.t0 = time.monotonic()
@@ -382,6 +392,23 @@ def _resume(run, foreign="refuse"):
     run.wall_before = extra["wall_s"]
     log.info("resumed from %s at step %d", ckpt, run.state.step)
     return extra.get("stop_reason")
+
+
+def _ends_here(run, reason) -> bool:
+    """Whether the stop rule of this code also ends, at its last row, the run that a
+    finished checkpoint stopped by ``reason``.
+
+    A rule of an older ctdem may have stopped sooner; the run then goes on from there, as
+    a run of this code from step 0 would have (the state and the recorder, its count of
+    rows below the fraction too, are the checkpoint's).
+    """
+    rec = run.rec
+    row = {name: rec.rows[name][-1] for name in ("v_top", "cmod", "P", "broken_bonds")}
+    if stop_reason(run.state, rec, row, run.dem) is not None:
+        return True
+    log.info("%s: stopped by \"%s\" at step %d, where this code's stop rule goes on: "
+             "continuing", run.ckpt, reason, run.state.step)
+    return False
 
 
 def _already_finished(run, output, config, reason, guard_info, more_attrs):

@@ -16,7 +16,7 @@ import pandas as pd
 from matplotlib.backends.backend_pdf import PdfPages
 
 from ctdem.analysis import failure
-from ctdem.analysis.completeness import SERIES_FALL_FRACTION
+from ctdem.analysis.completeness import SERIES_FALL_FRACTION, STOP_CLIMB_BACK, STOP_CMOD_CAP
 from ctdem.formats.hdf5 import atomic_path
 from ctdem.formats.speed_accuracy import pareto_metric
 from ctdem.report.canvas import add_caption
@@ -346,7 +346,10 @@ criterion: bonds broke, the crack opened and P stayed below dem.stop_fraction P_
 peak (sim.h5's stop_reason "P below ... P_max after the peak"), or CMOD grew by
 dem.stop_cmod_over_d D since the peak ("CMOD past ... per mille of D after the peak": the
 crack is open through; the halves of a disc split under wide strips bear on them again and
-would be squeezed on). A run ended by dem.max_steps,
+would be squeezed on), once P has also fallen below 0.8 P_max after the peak (where the FPZ
+is read) or climbed back to {STOP_CLIMB_BACK:g} P_max (the halves bear again, and their
+load must not stand as the split's peak), else by {STOP_CMOD_CAP:g} times that. A run ended
+by dem.max_steps,
 dem.max_displacement_mm or dem.max_cmod_mm is incomplete even if P fell a little: its peak may
 not have been reached, so its sigma_max is a lower bound. A sim.h5 without stop_reason is
 complete when P fell below {SERIES_FALL_FRACTION:g} P_max after the peak (complete_from =
