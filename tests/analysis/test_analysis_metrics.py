@@ -127,6 +127,23 @@ def test_fpz_width_holds_with_loose_particles_and_turning_halves():
     assert res["loose"] == 6
 
 
+def test_a_zone_wider_than_a_quarter_of_d_is_found_and_a_smooth_field_is_not():
+    """Grains of a fifth of D make zones of a quarter of D and more; a ramp the search would
+    take past its bound (a third of D) is a smooth field, NaN however well it explains."""
+    rng = np.random.default_rng(5)
+    D = 0.03
+    x, y = _strip_particles(rng, D)
+    J = 2e-5
+    wide = 0.28 * D
+    assert 0.25 * D < wide < fpz.WIDTH_BOUND_OVER_D * D
+    ux = 2e-4 * x + J * fpz.ramp_basis(x, 0.0, wide) + rng.normal(0, 0.03 * J, x.size)
+    res = fpz.fpz_from_jump(x, y, ux, D, strip_m=0.01, bin_m=5e-4)
+    assert res["width_m"] == pytest.approx(wide, abs=2.5e-4)
+    smooth = 2e-4 * x + J * np.sin(np.pi * x / D) + rng.normal(0, 0.03 * J, x.size)
+    res = fpz.fpz_from_jump(x, y, smooth, D, strip_m=0.01, bin_m=5e-4)
+    assert res["located"] and math.isnan(res["width_m"])
+
+
 def test_fpz_is_nan_without_a_jump():
     rng = np.random.default_rng(2)
     D = 0.05

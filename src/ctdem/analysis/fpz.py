@@ -10,14 +10,15 @@ Method (the same words are in the report and in the config schema):
    disc turn apart): ``ux = a + b x + c y + (J + K y) ramp(x)``, with
    ``ramp(x) = clip(2 (x - xc) / w, -1, 1) / 2``.  The ramp centre ``xc`` and width ``w``
    are searched coarse to fine (centres every D/100 and 24 geometric widths from one bin
-   to D/4, then ``bin`` steps around the best, then a tenth of a bin); ``a, b, c, J, K``
+   to :data:`WIDTH_BOUND_OVER_D` D, then ``bin`` steps around the best, then a tenth of a
+   bin); ``a, b, c, J, K``
    are linear.  ``w`` is the FPZ width, ``J`` the crack opening across it at mid-height.
 3. Loose particles (fragments whose bonds all broke) move by more than the crack opens and
    would drag a least-squares fit: a particle whose residual exceeds both ``loose`` robust
    standard deviations (1.4826 x the median absolute deviation) and the jump ``|J|`` itself
    is left out, and the fit repeated until no more are (at most four passes).
 4. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
-   variance left by the uniform part alone, and ``w`` stays below D/4 (the search bound);
+   variance left by the uniform part alone, and ``w`` stays below the search bound;
    otherwise the width is NaN (no localized zone).
 
 The crack opening (normal, omega) and sliding (tangential, delta) at any state are the
@@ -33,8 +34,13 @@ import math
 
 import numpy as np
 
-__all__ = ["ramp_basis", "fit_jump", "fpz_from_jump", "crack_displacements",
-           "broken_bond_band"]
+__all__ = ["WIDTH_BOUND_OVER_D", "ramp_basis", "fit_jump", "fpz_from_jump",
+           "crack_displacements", "broken_bond_band"]
+
+#: The widest ramp searched, over D.  A ramp the search would take wider is a smooth field,
+#: not a localized zone.  D/4 cut off zones the fit finds inside D/3 and D/2 alike on the
+#: sample's D = 30 mm discs, whose grains reach 10 mm (an 8.5 mm zone: BENCHMARKS.md).
+WIDTH_BOUND_OVER_D = 1.0 / 3.0
 
 
 def ramp_basis(x, xc, w):
@@ -92,11 +98,11 @@ def _grid_search(x, y, u, centres, widths):
 
 def _search(x, y, u, diameter_m, half_m, bin_m):
     """Coarse-to-fine search of the ramp; returns (sse, xc, w, J), the uniform part's
-    sse, and whether the coarse width hit the D/4 bound."""
+    sse, and whether the coarse width hit the bound :data:`WIDTH_BOUND_OVER_D` D."""
     # Coarse to fine: centres every D/100 and 24 geometric widths, then the bin grid around
     # the best, then a tenth of a bin.
     coarse = max(bin_m, diameter_m / 100.0)
-    w_max = 0.25 * diameter_m
+    w_max = WIDTH_BOUND_OVER_D * diameter_m
     widths = np.unique(np.r_[np.geomspace(bin_m, w_max, 24), w_max])
     (sse, xc, w, jump), total = _grid_search(
         x, y, u, np.arange(-half_m, half_m + 0.5 * coarse, coarse), widths)

@@ -310,7 +310,7 @@ FPZ width. Particles in the mid-height strip |y| < fpz_strip_mm/2 (central 90 % 
 ux fitted by least squares as a + b x + c y + (J + K y) ramp((x - xc)/w), the ramp rising
 linearly over the width w (K: the halves turn apart); xc and w searched on a grid of
 fpz_bin_mm, then ten times finer. Loose particles (residual above 6 robust sd and above J)
-are left out and the fit repeated. w is the FPZ width when J > 0, w < D/4 and the ramp
+are left out and the fit repeated. w is the FPZ width when J > 0, w < D/3 and the ramp
 explains at least fpz_threshold of the non-uniform variance.
 Cross-check: the q..1-q spread of the broken bonds' midpoints in the strip / (1 - 2q).
 Crack opening and sliding: the jumps J of ux and uy across the same zone at each state.
