@@ -19,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["STOP_CRITERION_PREFIX", "STOP_CRACK_OPEN_PREFIX", "STOP_CMOD_CAP",
-           "STOP_CLIMB_BACK", "SERIES_FALL_FRACTION", "UNKNOWN", "completeness", "incomplete_message"]
+           "STOP_CLIMB_BACK", "SERIES_FALL_FRACTION", "UNKNOWN", "completeness",
+           "incomplete_message"]
 
 #: How the stop criterion's ``stop_reason`` begins (the rest names ``dem.stop_fraction``).
 STOP_CRITERION_PREFIX = "P below"

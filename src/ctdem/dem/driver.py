@@ -195,10 +195,12 @@ def stop_reason(state, rec, row, dem):
     The test ends at ``dem.max_steps``, at ``dem.max_displacement_mm`` of the top body or
     ``dem.max_cmod_mm`` of CMOD, or past the peak (bonds broke and P is below P_max): when
     the crack is open through, CMOD grown by at least ``dem.stop_cmod_over_d`` D since the
-    peak once P has also fallen below 0.8 P_max after it (the ``post80`` snapshot exists), or
-    by :data:`ctdem.analysis.completeness.STOP_CMOD_CAP` times that without (a disc whose
-    halves bear on wide loaders again after the split would otherwise be squeezed on and
-    on), or once the crack opened (CMOD at least twice its value at the peak, or the top
+    peak once P has also fallen below 0.8 P_max after it (the ``post80`` snapshot exists) or
+    is back at :data:`ctdem.analysis.completeness.STOP_CLIMB_BACK` P_max (the halves bear
+    on the loaders again; going on, their load could pass the split's peak), or by
+    :data:`ctdem.analysis.completeness.STOP_CMOD_CAP` times that growth in any case (a disc
+    whose halves bear on wide loaders again after the split would otherwise be squeezed on
+    and on), or once the crack opened (CMOD at least twice its value at the peak, or the top
     moved on by its displacement at the peak) and P stayed below
     ``dem.stop_fraction`` of P_max for :data:`STOP_HOLD_ROWS` rows in a row.
 
@@ -219,8 +221,8 @@ def stop_reason(state, rec, row, dem):
     -------
     str or None
         The reason (``"max_steps"``, ``"displacement limit"``, ``"CMOD limit"``,
-        ``"CMOD past ... per mille of D after the peak"`` or ``"P below ... P_max after the
-        peak"``), or None.
+        ``"CMOD past ... per mille of D after the peak"``, the same followed by ``", P back
+        at 0.95 P_max"``, or ``"P below ... P_max after the peak"``), or None.
     """
     if state.step >= dem["max_steps"]:
         return "max_steps"
