@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: fc6eff82d3beb973e9fe308d71e8ad5b27549fc920600fbd24c73c20a489d305
+table_sha256: 80ef5394b848bc82dccb3e74f905cb4af7f1f29437bba6af3b0d15f59e30a0c9
 criteria:
   accurate: '|mean error sigma_max| + s.e. <= 1%, quasi-static'
   balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
@@ -22,7 +22,7 @@ presets:
       mean_err_sigma_max: 0.0
       se_err_sigma_max: 0.0
       max_err_sigma_max: 0.0
-      wall_s_mean: 37.02
+      wall_s_mean: 26.61
       specimens: 10
       kinds:
         ct:
@@ -55,12 +55,12 @@ presets:
     refuses:
     - random
     measured:
-      speedup_vs_reference: 24.524
+      speedup_vs_reference: 23.492
       err_bound_sigma_max: 0.0918
       mean_err_sigma_max: 0.04747
       se_err_sigma_max: 0.04433
       max_err_sigma_max: 0.23011
-      wall_s_mean: 2.51
+      wall_s_mean: 1.68
       specimens: 10
       kinds:
         ct:
@@ -68,12 +68,12 @@ presets:
           err_bound: 0.0918
           mean: 0.04747
           se: 0.04433
-          speedup: 24.22557
+          speedup: 23.76971
           n: 5
         random:
           met: false
           err_bound: 0.18624
           mean: 0.16017
           se: 0.02608
-          speedup: 24.82183
+          speedup: 23.21495
           n: 5
