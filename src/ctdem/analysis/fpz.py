@@ -11,8 +11,8 @@ Method (the same words are in the report and in the config schema):
    ``ramp(x) = clip(2 (x - xc) / w, -1, 1) / 2``.  The ramp centre ``xc`` and width ``w``
    are searched coarse to fine (centres every D/100 and 24 geometric widths from one bin
    to :data:`WIDTH_BOUND_OVER_D` D, then ``bin`` steps around the best, then a tenth of a
-   bin); ``a, b, c, J, K``
-   are linear.  ``w`` is the FPZ width, ``J`` the crack opening across it at mid-height.
+   bin); ``a, b, c, J, K`` are linear.  ``w`` is the FPZ width, ``J`` the crack opening
+   across it at mid-height.
 3. Loose particles (fragments whose bonds all broke) move by more than the crack opens and
    would drag a least-squares fit: a particle whose residual exceeds both ``loose`` robust
    standard deviations (1.4826 x the median absolute deviation) and the jump ``|J|`` itself

@@ -23,7 +23,12 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from ctdem.analysis.completeness import STOP_CLIMB_BACK, STOP_CMOD_CAP
+from ctdem.analysis.completeness import (
+    STOP_CLIMB_BACK,
+    STOP_CMOD_CAP,
+    STOP_CRACK_OPEN_PREFIX,
+    STOP_CRITERION_PREFIX,
+)
 from ctdem.codes import KIND_TOP
 from ctdem.dem import bearing, guard, loading
 from ctdem.dem.checkpoint import read_checkpoint, read_checkpoint_extra, set_aside, write_checkpoint
@@ -240,18 +245,19 @@ def stop_reason(state, rec, row, dem):
     past_peak = rec.p_max > 0 and row["broken_bonds"] > 0 and row["P"] < rec.p_max
     if past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size:
         over_d = (row["cmod"] - rec.peak_cmod) / state.scene.diameter_m
-        opened_through = 1e3 * dem["stop_cmod_over_d"]
-        if over_d >= dem["stop_cmod_over_d"] and "post80" in rec.snaps:
-            return f"CMOD past {opened_through:g} per mille of D after the peak"
-        if over_d >= dem["stop_cmod_over_d"] and row["P"] >= STOP_CLIMB_BACK * rec.p_max:
-            return (f"CMOD past {opened_through:g} per mille of D after the peak, P back at "
-                    f"{STOP_CLIMB_BACK:g} P_max")
-        if over_d >= dem["stop_cmod_over_d"] * STOP_CMOD_CAP:
-            return f"CMOD past {opened_through * STOP_CMOD_CAP:g} per mille of D after the peak"
+        if over_d >= dem["stop_cmod_over_d"]:
+            opened_through = f"{STOP_CRACK_OPEN_PREFIX} {{:g}} per mille of D after the peak"
+            per_mille = 1e3 * dem["stop_cmod_over_d"]
+            if "post80" in rec.snaps:
+                return opened_through.format(per_mille)
+            if row["P"] >= STOP_CLIMB_BACK * rec.p_max:
+                return opened_through.format(per_mille) + f", P back at {STOP_CLIMB_BACK:g} P_max"
+            if over_d >= dem["stop_cmod_over_d"] * STOP_CMOD_CAP:
+                return opened_through.format(per_mille * STOP_CMOD_CAP)
     if past_peak and opened and row["P"] < dem["stop_fraction"] * rec.p_max:
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
-            return f"P below {dem['stop_fraction']:.2f} P_max after the peak"
+            return f"{STOP_CRITERION_PREFIX} {dem['stop_fraction']:.2f} P_max after the peak"
     else:
         rec.below = 0
     return None
