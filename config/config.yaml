@@ -24,6 +24,7 @@ pack:
 specimen:
   diameters_mm: [30, 38, 45]      # D = 25 mm (2.5 x the longest grain) did not split centrally
   replicates: 3
+  spares: 2                       # a disc that does not split from its centre is replaced
   loading: strips                 # bearing strips of width D/4: the discs split in the centre
   cmod_kind: areas
 

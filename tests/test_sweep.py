@@ -22,6 +22,15 @@ def test_without_presets_or_material_sets_there_are_no_points():
     assert specimen_names(specimen_config(_config())) == specimen_names(_config())
 
 
+def test_a_sweeps_points_test_the_same_specimens_so_they_take_no_spares():
+    spares = {"specimen": {"diameters_mm": [30], "replicates": 2, "spares": 2}}
+    with_points = validate_config({**spares, "sweep": {"presets": ["fast"]}})
+    assert specimen_config(with_points)["specimen"]["spares"] == 0
+    assert with_points["specimen"]["spares"] == 2  # the configuration itself is left alone
+    without = validate_config({**spares, "sweep": {"replicates": 3}})
+    assert specimen_config(without)["specimen"]["spares"] == 2
+
+
 def test_points_are_every_combination_the_last_column_fastest():
     config = _config(presets=["fast", "none"], material_sets={"paper": {}, "weak": {}})
     assert points(config) == [{"preset": "fast", "material": "paper"},

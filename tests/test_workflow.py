@@ -346,7 +346,7 @@ def test_a_random_mesostructure_sample_with_its_own_config_runs_to_its_report(tm
     seed, the sample's own loading and material, its report and the table across samples."""
     own = _write(tmp_path, {"specimen": {"diameters_mm": [20], "replicates": 2,
                                          "replicate_seeds": [0, 1], "loading": "plates",
-                                         "cmod_kind": "spheres"},
+                                         "cmod_kind": "spheres", "spares": 0},
                             "material": {"matrix_T_MPa": 40.0, "itz_T_MPa": 36.0}},
                  name="random.yaml")
     sheet = tmp_path / "samples.tsv"
@@ -409,3 +409,41 @@ def test_the_paper_studys_variants_plan_their_specimens(tmp_path, configfiles, c
                                                    *(ROOT / f for f in configfiles),
                                                    config=config)]
     assert {rule: rules.count(rule) for rule in counts} == counts
+
+
+@pytest.mark.slow
+def test_spares_stand_in_for_the_tests_the_fit_leaves_out_round_by_round(tmp_path):
+    """Every run stopped by dem.max_steps before its peak is incomplete, so the fit takes
+    none: two replicates, three spares per diameter. Round 1 replaces both replicates (at
+    their axes, from pack seed 1), round 2 the first spare (seed 2), and round 3 has none
+    left; each spare is cut, run and reported like a replicate."""
+    configfile = _write(tmp_path, {"specimen": {"diameters_mm": [20], "replicates": 2,
+                                                "replicate_angles_deg": [0, 90],
+                                                "replicate_seeds": None, "spares": 3},
+                                   "dem": {"max_steps": 2000}})
+    results = tmp_path / "results"
+    done = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--directory", ".test",
+                           "--quiet", "rules", "--configfile", str(configfile), "--config",
+                           f"results_dir={results}"],
+                          capture_output=True, text=True, timeout=1500, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-3000:]
+    sample = results / "mortar"
+    rounds = [json.loads((sample / f"spares/round{k}.json").read_text()) for k in (1, 2, 3)]
+    assert [r["spares"] for r in rounds] == [["D20_a000_s1", "D20_a090_s1"], ["D20_a000_s2"],
+                                            []]
+    assert rounds[1]["replaces"] == {"D20_a000_s2": "D20_a000_s1"}
+    assert not (sample / "spares/round4.json").exists()
+    for name in ("D20_a000_s1", "D20_a090_s1", "D20_a000_s2"):
+        metrics = json.loads((sample / f"{name}/metrics.json").read_text())
+        assert metrics["complete"] is False and metrics["stop_reason"] == "max_steps"
+    with h5py.File(sample / "specimen_D20_a090_s1.h5") as h5:
+        assert (h5.attrs["replicate"], h5.attrs["angle_deg"], h5.attrs["seed"]) == (1, 90.0, 1)
+    replicates = pd.read_csv(results / "replicates.csv")
+    assert replicates["specimen"].tolist() == ["D20_a000_s0", "D20_a090_s0", "D20_a000_s1",
+                                               "D20_a090_s1", "D20_a000_s2"]
+    assert not replicates["fitted"].any()
+    pdfium = pytest.importorskip("pypdfium2")
+    first = " ".join(pdfium.PdfDocument(str(sample / "report.pdf"))[0].get_textpage()
+                     .get_text_range().split())
+    assert ("Spares (specimen.spares) stand in for them: D20_a000_s1 for D20_a000_s0, "
+            "D20_a090_s1 for D20_a090_s0, D20_a000_s2 for D20_a000_s1.") in first

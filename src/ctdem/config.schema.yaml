@@ -489,6 +489,19 @@ properties:
         minimum: 1
         items: {type: integer, minimum: 1}
         default: 1
+      spares:
+        description: >
+          Spare specimens per diameter (the workflow's, ctdem.specimen.spares): a replicate
+          the size-effect fit leaves out (not complete, not of report.fit_failure_modes, not
+          quasi-static) is replaced by a spare loaded along the same axis at the same centre,
+          cut from another matrix packed around the same grains (the first pack seed above
+          every configured one not yet tested there), as a laboratory tests another disc when
+          one does not split from its centre; a spare left out is replaced in turn, until
+          the diameter's spares are spent. Every test stays in the tables, marked. A sweep's
+          points test the same specimens and take no spares. 0 = none.
+        type: integer
+        minimum: 0
+        default: 0
       replicate_angles_deg:
         description: >
           Loading axis of each replicate, counter-clockwise from the slice's vertical, in

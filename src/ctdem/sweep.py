@@ -39,13 +39,16 @@ COLUMNS = {"presets": "preset", "material_sets": "material"}
 
 def specimen_config(config) -> dict:
     """``config`` with ``specimen.diameters_mm`` and ``.replicates`` taken from ``sweep``
-    where it gives them: the configuration :func:`ctdem.specimen.replicates.specimen_names`
+    where it gives them, and no ``specimen.spares`` when it has points (each point tests the
+    same specimens): the configuration :func:`ctdem.specimen.replicates.specimen_names`
     names the sweep's specimens from."""
     sweep = config["sweep"]
     spec_cfg = dict(config["specimen"])
     for key in ("diameters_mm", "replicates"):
         if sweep[key] is not None:
             spec_cfg[key] = copy.deepcopy(sweep[key])
+    if points(config):
+        spec_cfg["spares"] = 0
     return {**config, "specimen": spec_cfg}
 
 

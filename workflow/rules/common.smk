@@ -11,7 +11,9 @@ import ctdem.costs
 import ctdem.sweep
 from ctdem.errors import InputError
 from ctdem.formats.samples_sheet import check_per_image_keys, read_samples
-from ctdem.specimen.replicates import NAME_PATTERN, find_replicate, specimen_names
+from ctdem.formats.spares import read_spares
+from ctdem.specimen.replicates import NAME_PATTERN, specimen_names
+from ctdem.specimen.spares import find_specimen, spare_count
 
 CONFIG_SOURCE = " + ".join(str(path) for path in workflow.configfiles) or "config"
 
@@ -78,6 +80,7 @@ wildcard_constraints:
     point=_alternatives(POINT_CONFIG),
     name=NAME_PATTERN,
     seed=r"\d+",
+    round=r"[1-9]\d*",
     diameter=r"\d+(\.\d+)?",
 
 
@@ -104,16 +107,68 @@ def run_dirs():
             for sample in SAMPLES for point in (POINT_NAMES or [None])]
 
 
+def spares_of(sample, rounds):
+    """The spares of ``sample`` that its first ``rounds`` rounds test (checkpoint spares:
+    each round is planned once the tests before it are judged), in order."""
+    names = []
+    for number in range(1, rounds + 1):
+        spares = read_spares(checkpoints.spares.get(sample=sample, round=number).output.spares)
+        if not spares["spares"]:
+            break
+        names += spares["spares"]
+    return names
+
+
+def tested_specimens(sample, point=None):
+    """Every specimen the run of ``sample`` (at ``point``) tests: its replicates, then the
+    spares that stand in for those the size-effect fit leaves out (specimen.spares; none at
+    a sweep's point, where every point tests the same specimens)."""
+    rounds = 0 if point else spare_count(SPECIMEN_CONFIG[sample])
+    if not rounds:
+        return SPECIMENS[sample]
+    diameters = SPECIMEN_CONFIG[sample]["specimen"]["diameters_mm"]
+    return sorted(SPECIMENS[sample] + spares_of(sample, rounds),  # stable: spares after
+                  key=lambda name: diameters.index(replicate_of_name(sample, name).diameter_mm))
+
+
 def run_files(wildcards, filename):
-    """``filename`` of every specimen of the run ``wildcards`` names (sample, point)."""
-    folder = run_folder(wildcards.sample, wildcards.get("point"))
-    return [f"{folder}/{name}/{filename}" for name in SPECIMENS[wildcards.sample]]
+    """``filename`` of every specimen the run ``wildcards`` names (sample, point) tests."""
+    point = wildcards.get("point")
+    folder = run_folder(wildcards.sample, point)
+    return [f"{folder}/{name}/{filename}" for name in tested_specimens(wildcards.sample, point)]
 
 
 def run_specimen_files(filename):
-    """``filename`` of every specimen of every run: ``(sample, point, path)`` each."""
+    """``filename`` of every replicate of every run, spares aside: ``(sample, point, path)``
+    each (the targets known before any run)."""
     return [(sample, point, f"{folder}/{name}/{filename}")
             for sample, point, folder in run_dirs() for name in SPECIMENS[sample]]
+
+
+def tested_files(filename):
+    """``filename`` of every specimen every run tests, spares included:
+    ``(sample, point, path)`` each."""
+    return [(sample, point, f"{folder}/{name}/{filename}")
+            for sample, point, folder in run_dirs()
+            for name in tested_specimens(sample, point)]
+
+
+def tested_before(wildcards):
+    """The metrics of every specimen of the sample tested before round ``wildcards.round``:
+    its replicates and the spares of the rounds before."""
+    folder = run_folder(wildcards.sample)
+    names = SPECIMENS[wildcards.sample] + spares_of(wildcards.sample, int(wildcards.round) - 1)
+    return [f"{folder}/{name}/metrics.json" for name in names]
+
+
+def run_origins():
+    """What each run's metrics come from, by its folder: the sample's series, name and slice,
+    and the sweep point's values (the columns of results/replicates.csv)."""
+    return {
+        folder: {"series": SAMPLES[sample]["series"], "sample": sample,
+                 "slice": SAMPLES[sample]["slice"], **POINT_VALUES.get(point, {})}
+        for sample, point, folder in run_dirs()
+    }
 
 
 def run_config(wildcards):
@@ -133,21 +188,27 @@ def sample_of(wildcards):
     return SAMPLES[wildcards.sample]
 
 
+def replicate_of_name(sample, name):
+    """What makes the specimen ``name`` of ``sample`` (ctdem.specimen.replicates.Replicate):
+    a replicate or a spare."""
+    return find_specimen(SPECIMEN_CONFIG[sample], name)
+
+
 def replicate_of(wildcards):
-    """What makes the specimen ``wildcards.name`` (ctdem.specimen.replicates.Replicate)."""
-    return find_replicate(SPECIMEN_CONFIG[wildcards.sample], wildcards.name)
+    """:func:`replicate_of_name` of the specimen ``wildcards`` names."""
+    return replicate_of_name(wildcards.sample, wildcards.name)
 
 
 def assembly_path(sample, name):
     """The assembly the specimen ``name`` of ``sample`` is cut from. Of a CT slice:
     assembly.h5 for pack.seed, assembly_s<seed>.h5 for another seed of
-    specimen.replicate_seeds (made by the rule pack_seed); of a random mesostructure,
+    specimen.replicate_seeds or a spare (made by the rule pack_seed); of a random mesostructure,
     assembly_D<D>_s<seed>.h5, a disc of the specimen's diameter (the rule pack_random)."""
     folder = run_folder(sample)
     if SAMPLES[sample]["random"]:
         return f"{folder}/assembly_{random_disc(sample, name)}.h5"
     own = SAMPLE_CONFIG[sample]["pack"]["seed"]
-    seed = find_replicate(SPECIMEN_CONFIG[sample], name).seed
+    seed = replicate_of_name(sample, name).seed
     if seed is None or seed == own:
         return f"{folder}/assembly.h5"
     return f"{folder}/assembly_s{seed}.h5"
@@ -156,7 +217,7 @@ def assembly_path(sample, name):
 def random_disc(sample, name):
     """``D<D>_s<seed>``: the random disc the specimen ``name`` of ``sample`` is cut from, its
     diameter and pack seed (rule pack_random's wildcards)."""
-    rep = find_replicate(SPECIMEN_CONFIG[sample], name)
+    rep = replicate_of_name(sample, name)
     seed = SAMPLE_CONFIG[sample]["pack"]["seed"] if rep.seed is None else rep.seed
     return f"D{rep.diameter_mm:g}_s{seed}"
 

@@ -3,7 +3,8 @@
 # them (ctdem.specimen.replicates), each cut from the assembly of its pack seed (assembly.h5
 # for pack.seed, assembly_s<seed>.h5 for the others). A job's params hold only what makes its
 # own specimen, so more diameters or replicates leave the specimens already cut alone.
-REPLICATE_LISTS = ("diameters_mm", "replicates", "replicate_angles_deg", "replicate_seeds")
+REPLICATE_LISTS = ("diameters_mm", "replicates", "replicate_angles_deg", "replicate_seeds",
+                   "spares")
 
 
 rule cut:

@@ -84,22 +84,14 @@ use rule report as report_point with:
 
 rule size_effect:
     input:
-        metrics=[path for _, _, path in run_specimen_files("metrics.json")],
+        metrics=lambda wildcards: [path for _, _, path in tested_files("metrics.json")],
     output:
         table=f"{RESULTS_DIR}/size_effect.csv",
         replicates=f"{RESULTS_DIR}/replicates.csv",
     log:
         "logs/report/size_effect.log",
     params:
-        origins=[
-            {
-                "series": SAMPLES[sample]["series"],
-                "sample": sample,
-                "slice": SAMPLES[sample]["slice"],
-                **POINT_VALUES.get(point, {}),
-            }
-            for sample, point, _ in run_specimen_files("metrics.json")
-        ],
+        origins=run_origins(),
         config={"report": config["report"]},
     threads: 1
     resources:

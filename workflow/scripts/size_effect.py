@@ -9,7 +9,8 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
 from ctdem.config import validate_config  # noqa: E402
 from ctdem.report.combined import write_combined  # noqa: E402
 
-entries = [{"metrics": path, **origin}  # noqa: F821
-           for path, origin in zip(snakemake.input.metrics, snakemake.params.origins)]  # noqa: F821
+# a run's folder holds one folder per specimen, each with its metrics.json
+entries = [{"metrics": path, **snakemake.params.origins[path.rsplit("/", 2)[0]]}  # noqa: F821
+           for path in snakemake.input.metrics]  # noqa: F821
 write_combined(entries, snakemake.output.table, snakemake.output.replicates,  # noqa: F821
                validate_config(snakemake.params.config))  # noqa: F821

@@ -27,9 +27,11 @@ from ctdem.formats.sim import load_sim
 from ctdem.formats.speed_accuracy import pareto_figures
 from ctdem.report.reference import DROP, QUANTITIES
 from ctdem.report.sizeeffect import fit_replicates
+from ctdem.specimen.spares import replaced_by
 
 __all__ = ["DEFAULT_FIT_MODES", "Specimen", "ReportData", "load_inputs", "load_specimens",
-           "read_experiments", "read_table", "check_files", "fit_specimens", "fit_note"]
+           "read_experiments", "read_table", "check_files", "fit_specimens", "stand_ins",
+           "fit_note"]
 
 
 log = logging.getLogger(__name__)
@@ -188,7 +190,7 @@ class ReportData:
     @property
     def fit_note(self) -> str:
         """Which specimens the fit uses and which it leaves out, and why (:func:`fit_note`)."""
-        return fit_note(self.specs, self.fit)
+        return fit_note(self.specs, self.fit, stand_ins(self.specs, self.config))
 
     @property
     def options(self) -> dict:
@@ -408,14 +410,25 @@ def _left_out_text(specs):
     return "; ".join(parts)
 
 
-def fit_note(specs, fit) -> str:
-    """One sentence for the report: the specimens the fit uses, those left out and why.
+def stand_ins(specs, config) -> dict[str, str]:
+    """``{test: spare}``: the spare among ``specs`` that stands in for each test the fit
+    leaves out (``specimen.spares``, :func:`ctdem.specimen.spares.replaced_by`)."""
+    verdicts = {s.label: s.fitted for s in specs}
+    return {test: spare for test, spare in replaced_by(config, verdicts).items()
+            if spare in verdicts}
+
+
+def fit_note(specs, fit, spares=None) -> str:
+    """One sentence for the report: the specimens the fit uses, those left out and why, and
+    the spares that stand in for them.
 
     Parameters
     ----------
     specs : list of Specimen
     fit : ctdem.report.sizeeffect.SizeEffectFit or None
         As :func:`fit_specimens` gave it.
+    spares : dict, optional
+        ``{test: spare}`` (:func:`stand_ins`).
     """
     used = [s for s in specs if s.fitted]
     if fit is None:
@@ -426,4 +439,10 @@ def fit_note(specs, fit) -> str:
         head = (f"Size-effect fit over {fit.points} complete specimen"
                 f"{'' if fit.points == 1 else 's'}{_mode_clause(specs)} "
                 f"({', '.join(s.label for s in used)}).")
-    return head if len(used) == len(specs) else f"{head} {_left_out_text(specs)}."
+    if len(used) == len(specs):
+        return head
+    note = f"{head} {_left_out_text(specs)}."
+    if spares:
+        pairs = ", ".join(f"{spare} for {test}" for test, spare in spares.items())
+        note += f" Spares (specimen.spares) stand in for them: {pairs}."
+    return note

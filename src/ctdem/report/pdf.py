@@ -358,6 +358,14 @@ figure ("(incomplete: <reason>)" in legends and titles) and left out of the size
 
 {FAILURE_METHOD}
 
+Spares. With specimen.spares k > 0 (the workflow's), a replicate the fit leaves out
+(incomplete, of another failure mode, or not quasi-static) is replaced by a spare, as a
+laboratory tests another disc: loaded along the same axis at the same centre, cut from another
+matrix packed around the same grains (the first pack seed above the configured ones not yet
+tested there). A spare left out is replaced in turn until the diameter's k spares are spent.
+Every test stays in the tables and figures, the replaced ones marked; the first page names
+each spare and the test it stands in for.
+
 Bond capacity. A bond breaks in tension at T min(R)^2 and its shear cohesion is C min(R)^2
 (material.bond_capacity radius_squared, the paper's and YADE's law): a crack then crosses
 bonds that carry T R^2 each, about T R / 2 per unit length, so the solid's strength in MPa
