@@ -117,7 +117,7 @@ STAGES = {
     "pack": StageCost(mem_mb=2000, runtime_min=15),
     "cut": StageCost(mem_mb=1000, runtime_min=5),
     "analyze": StageCost(mem_mb=500, runtime_min=5),
-    # one round of the sample's spares (specimen.spares): nine metrics.json judged
+    # one round of the sample's spares (specimen.spares): nine metrics.json judged in 2 s
     "spares": StageCost(mem_mb=500, runtime_min=5),
     "export": StageCost(mem_mb=1000, runtime_min=10),
     # the table across samples of 1000 replicates (sweep.max_simulations' default; copies of
