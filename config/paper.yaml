@@ -53,7 +53,7 @@ pack:
 specimen:
   diameters_mm: [50, 150]
   replicates: 3
-  spares: 0                       # a D150 run takes an hour: the invalid ones are marked
+  spares: 2                       # a disc that does not split from its centre is replaced
   loading: strips
   cmod_kind: areas
   cmod_gauge_mm: 40

@@ -7,6 +7,7 @@ specimen:
   replicates: 3
   replicate_seeds: [0, 1, 2]
   loading: plates                 # rows of stiff spheres, width b = D/6: 12.3, 16.7, 25, 48.3 mm
+  spares: 0                       # under plates every disc fails at a pole: a spare would too
   plate_width_fraction: 0.16666666666666666
   cmod_kind: spheres              # two spheres 65 mm apart (scaled to 0.8 D below 81 mm)
   cmod_gauge_mm: 65
