@@ -153,6 +153,12 @@ def tested_files(filename):
             for name in tested_specimens(sample, point)]
 
 
+def spare_files(filename):
+    """``filename`` of every spare of every run (those :func:`run_specimen_files` leaves out)."""
+    return [f"{folder}/{name}/{filename}" for sample, point, folder in run_dirs()
+            for name in tested_specimens(sample, point) if name not in SPECIMENS[sample]]
+
+
 def tested_before(wildcards):
     """The metrics of every specimen of the sample tested before round ``wildcards.round``:
     its replicates and the spares of the rounds before."""

@@ -32,4 +32,5 @@ use rule export as export_point with:
 
 rule export_all:
     input:
-        [path for _, _, path in run_specimen_files("vtk")],
+        replicates=[path for _, _, path in run_specimen_files("vtk")],
+        spares=lambda wildcards: spare_files("vtk"),
