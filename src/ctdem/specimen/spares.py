@@ -22,6 +22,7 @@ from __future__ import annotations
 from ctdem.errors import InputError
 from ctdem.specimen.replicates import (
     Replicate,
+    find_replicate,
     parse_name,
     replicates_of,
     specimen_name,
@@ -138,20 +139,20 @@ def find_specimen(config, name) -> Replicate:
     InputError
         When the configuration makes no specimen of that name.
     """
+    try:
+        return find_replicate(config, name)
+    except InputError:
+        pass
     floor, k = seed_floor(config), spare_count(config)
     try:
         wanted = parse_name(name)
     except InputError:
         wanted = None
-    for reps in _replicates(config):
-        for rep in reps:
-            if specimen_name(rep) == name:
-                return rep
-        if wanted is None or wanted.seed is None or not floor < wanted.seed <= floor + k:
-            continue
-        for rep in reps:
-            if _place(rep) == _place(wanted):
-                return Replicate(*_place(rep), wanted.seed, rep.replicate)
+    if wanted is not None and wanted.seed is not None and floor < wanted.seed <= floor + k:
+        for reps in _replicates(config):
+            for rep in reps:
+                if _place(rep) == _place(wanted):
+                    return Replicate(*_place(rep), wanted.seed, rep.replicate)
     spare_note = f" or a spare of them (seeds {floor + 1}-{floor + k})" if k else ""
     raise InputError(None, "specimen name", f"{name!r} is not a specimen of the configuration",
                      f"give one of {', '.join(specimen_names(config))}{spare_note}")
