@@ -43,6 +43,16 @@ def test_a_mean_more_than_15_percent_off_does_not_agree_and_missing_diameters_ar
     assert table["ratio"].iloc[0] == pytest.approx(1.9 / 3.5)
 
 
+def test_broken_bonds_per_1000_particles_compare_discs_of_other_sphere_counts():
+    # 175 of 2500 (the paper's D50) and 350 of 5000: the same share, 70 per 1000
+    runs = [_run(50.0, 2.0, broken_bonds_peak=b, particles=n) for b, n in ((175, 2500),
+                                                                           (350, 5000))]
+    row = reference_table(runs, _reference(("broken_bonds_peak_per_1000_particles", 50.0,
+                                            math.nan, 70.0, "p"))).iloc[0]
+    assert row["mean"] == pytest.approx(70.0) and row["ci_low"] == pytest.approx(70.0)
+    assert row["agrees"]
+
+
 def test_a_drop_is_of_the_means_with_a_bootstrap_interval_that_holds_it():
     """Replicates at 74 mm of mean 2.5 MPa and at 100 mm of mean 2.1 MPa: a 16 % drop; the
     percentile bootstrap interval holds it, and shrinks tenfold with a tenth of the scatter."""

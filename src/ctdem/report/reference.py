@@ -34,7 +34,8 @@ def _get(metrics, *path):
 #: above-mean forces those above the mean of their sign (the reference paper's shares of
 #: "strong" forces, 31-38 %, are of this size: its figures draw the forces above 50 % of the
 #: largest, of which there are 0.2-1.4 % on ctdem's discs); the ITZ's broken bonds are those of
-#: its kind in tension and shear by the end.  The largest compressive force is given of the
+#: its kind in tension and shear by the end; the bonds broken up to the peak per 1000 particles
+#: of the specimen compare discs of other sphere counts.  The largest compressive force is given of the
 #: specimen's contacts and of every contact, the loaders' too (the statistic of a code that
 #: keeps its loading bodies among the scene's particles).
 QUANTITIES = {
@@ -42,6 +43,9 @@ QUANTITIES = {
     "v_over_D_peak_percent": ("%", lambda m: 100.0 * _get(m, "v_over_D_peak")),
     "broken_bonds_end": ("bonds", lambda m: _get(m, "broken_bonds_end")),
     "broken_bonds_peak": ("bonds", lambda m: _get(m, "broken_bonds_peak")),
+    "broken_bonds_peak_per_1000_particles": (
+        "bonds / 1000 particles", lambda m: 1e3 * _get(m, "broken_bonds_peak")
+        / _get(m, "particles")),
     "broken_bonds_itz_end": ("bonds", lambda m: _get(m, "broken_bonds_by", "itz_tension_end")
                              + _get(m, "broken_bonds_by", "itz_shear_end")),
     "coordination_start": ("-", lambda m: _get(m, "coordination_start")),
