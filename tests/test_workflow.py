@@ -287,6 +287,8 @@ IMAGE = ROOT / "data/sample/mortier_2d.pgm"
      "samples.tsv: pixel_size_mm (line 2): '0.2mm' is not a number; write a number"),
     ([HEADER, "a\tno/such/scan.tif\t0.2\tlab\tCC0"], {},
      "samples.tsv: image (line 2): no/such/scan.tif not found"),
+    ([HEADER, f"a\t{IMAGE}\t0.2\tlab\tCC0"], {"specimen": {"spares": -1}},
+     "config.yaml + config/config.yaml: specimen.spares: -1 is less than the minimum of 0"),
     ([HEADER, f"a\t{IMAGE}\t0.2\tlab\tCC0", f"b\t{IMAGE}\t0.2\tlab\tCC0"],
      {"sweep": {"diameters_mm": [20, 30], "replicates": 10, "presets": ["fast", "accurate"],
                 "max_simulations": 79}},
