@@ -1,7 +1,18 @@
-"""The report names each spare and the test it stands in for."""
+"""The report names each spare and the test it stands in for, and shows every test."""
 
-from ctdem.config import defaults, validate_config
-from ctdem.report.inputs import Specimen, fit_note, stand_ins
+from types import SimpleNamespace
+
+import matplotlib
+
+matplotlib.use("Agg")
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+
+from ctdem.config import defaults, validate_config  # noqa: E402
+from ctdem.report.inputs import Specimen, fit_note, stand_ins  # noqa: E402
+from ctdem.report.pdf import REPLICATES_PER_PAGE, replicates_page  # noqa: E402
 
 
 def _spec(name, D_mm, mode):
@@ -28,3 +39,20 @@ def test_the_fit_note_names_the_spare_of_each_test_left_out():
     # without spares in the configuration, none
     config["specimen"]["spares"] = 0
     assert stand_ins(specs, config) == {}
+
+
+def test_the_every_replicate_table_takes_eight_specimens_to_a_page(tmp_path):
+    pdfium = pytest.importorskip("pypdfium2")
+    names = [f"D30_a{a:03d}_s0" for a in range(0, 165, 15)]  # 11 specimens
+    table = pd.DataFrame({"specimen": names, "D_mm": 30.0, "stop_reason": "P below",
+                          "sigma_max_MPa": np.linspace(1.2, 1.6, len(names))})
+    report = SimpleNamespace(specs=[SimpleNamespace(label=n, complete=True) for n in names])
+    path = tmp_path / "every.pdf"
+    with PdfPages(path) as pdf:
+        replicates_page(pdf, report, {"size_effect": table})
+    pages = [" ".join(page.get_textpage().get_text_range().split())
+             for page in pdfium.PdfDocument(str(path))]
+    assert len(pages) == 2 == -(-len(names) // REPLICATES_PER_PAGE)
+    assert "every replicate (1 of 2)" in pages[0] and "every replicate (2 of 2)" in pages[1]
+    assert all(name in pages[k // REPLICATES_PER_PAGE] for k, name in enumerate(names))
+    assert names[REPLICATES_PER_PAGE] not in pages[0]

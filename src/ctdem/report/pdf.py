@@ -203,26 +203,36 @@ def summary_page(pdf, report, tables, title):
              "bonds' spread, a cross-check); energy shares as % of the external work W at the "
              "peak; n counts the replicates with a value; complete: the run passed its peak and "
              "ended by the stop criterion; failure mode: central split, pole crushing or mixed, "
-             "from where the bonds broke (see Methods). Every replicate: the next page. Tables: "
-             "tables/*.csv; figures: figures/*.png.")
+             "from where the bonds broke (see Methods). Every replicate: the pages after this "
+             "one. Tables: tables/*.csv; figures: figures/*.png.")
     fig.text(0.1, 0.06, textwrap.fill(notes, 105), fontsize=8, va="bottom")
     pdf.savefig(fig)
     plt.close(fig)
 
 
+#: Specimens per page of the every-replicate table: a name such as D45_a060_s1 fits a column
+#: of a page of eight.
+REPLICATES_PER_PAGE = 8
+
+
 def replicates_page(pdf, report, tables):
     """Every specimen's row of the size-effect table, one column each (an incomplete one
-    flagged ``*``)."""
-    fig = plt.figure(figsize=PAGE)
-    fig.text(0.06, 0.965, "Size effect: every replicate", fontsize=13, weight="bold", va="top")
+    flagged ``*``), :data:`REPLICATES_PER_PAGE` to a page."""
     table = tables["size_effect"].drop(columns=["D_mm", "stop_reason"])
     table["specimen"] = [s.label if s.complete else f"{s.label} *" for s in report.specs]
-    n = len(table)
-    ax = fig.add_axes([0.3, 0.1, 0.66, 0.82])
-    _table_on(ax, table, transpose=True, fontsize=7.5 if n <= 4 else 6 if n <= 8 else 5,
-              col_width=[min(0.95 / n, 0.25)] * n)
-    pdf.savefig(fig)
-    plt.close(fig)
+    pages = math.ceil(len(table) / REPLICATES_PER_PAGE)
+    for page in range(pages):
+        part = table.iloc[page * REPLICATES_PER_PAGE:(page + 1) * REPLICATES_PER_PAGE]
+        fig = plt.figure(figsize=PAGE)
+        title = "Size effect: every replicate" + (f" ({page + 1} of {pages})" if pages > 1
+                                                   else "")
+        fig.text(0.06, 0.965, title, fontsize=13, weight="bold", va="top")
+        n = len(part)
+        ax = fig.add_axes([0.3, 0.1, 0.66, 0.82])
+        _table_on(ax, part, transpose=True, fontsize=7.5 if n <= 4 else 6,
+                  col_width=[min(0.95 / n, 0.25)] * n)
+        pdf.savefig(fig)
+        plt.close(fig)
 
 
 def text_pages(pdf, title, lines, per_page=78):
