@@ -5,6 +5,10 @@
 # of round r; each round's spares are cut, simulated and analysed side by side, and the
 # reports and the table across samples take every test (tested_specimens, common.smk).
 
+# A round reads a few metrics.json in seconds: on a cluster it runs where Snakemake runs.
+localrules:
+    spares,
+
 
 checkpoint spares:
     input:
