@@ -17,10 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ctdem.codes import PHASE_LOAD, PHASE_NAMES
 from ctdem.formats.sim import load_sim
-
-LOADER_PHASE = 3
-PHASES = {0: "void", 1: "matrix", 2: "aggregate"}
 
 
 def capacity_row(path: Path) -> str:
@@ -31,7 +29,7 @@ def capacity_row(path: Path) -> str:
     fn = np.asarray(shot.data["fn"], dtype=float)
     ci, cj = np.asarray(shot.data["contact_i"]), np.asarray(shot.data["contact_j"])
     phase, r = np.asarray(sim.particles["phase"]), np.asarray(sim.particles["r"])
-    keep = (phase[ci] != LOADER_PHASE) & (phase[cj] != LOADER_PHASE)
+    keep = (phase[ci] != PHASE_LOAD) & (phase[cj] != PHASE_LOAD)
     fn, ci, cj = fn[keep], ci[keep], cj[keep]
     bonds = sim.bonds
     step_peak = int(shot.attrs["step"])
@@ -43,7 +41,7 @@ def capacity_row(path: Path) -> str:
     cap = capacity.get(pair, np.nan)
     near = sum(1 for a, b, f in zip(ci, cj, fn)
                if f < 0 and -f >= 0.9 * capacity.get((int(min(a, b)), int(max(a, b))), np.inf))
-    kinds = "-".join(PHASES.get(int(phase[p]), "?") for p in pair)
+    kinds = "-".join(PHASE_NAMES[int(phase[p])] for p in pair)
     return (f"| {path.parent.name} | {-fn[k]:.2f} | {1e3 * min(r[pair[0]], r[pair[1]]):.3f} | "
             f"{kinds} | {cap:.2f} | {-fn[k] / cap:.2f} | {near} |")
 

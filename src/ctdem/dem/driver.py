@@ -194,6 +194,11 @@ def _check(state, rec, row, dem):
     return None
 
 
+def _open_through(per_mille):
+    """The stop reason of a crack open through: CMOD grown by ``per_mille`` of D."""
+    return f"{STOP_CRACK_OPEN_PREFIX} {per_mille:g} per mille of D after the peak"
+
+
 def stop_reason(state, rec, row, dem):
     """The reason to end the test cleanly after an output row, or None to go on.
 
@@ -246,14 +251,13 @@ def stop_reason(state, rec, row, dem):
     if past_peak and dem["stop_cmod_over_d"] and state.scene.cmod_left.size:
         over_d = (row["cmod"] - rec.peak_cmod) / state.scene.diameter_m
         if over_d >= dem["stop_cmod_over_d"]:
-            opened_through = f"{STOP_CRACK_OPEN_PREFIX} {{:g}} per mille of D after the peak"
             per_mille = 1e3 * dem["stop_cmod_over_d"]
             if "post80" in rec.snaps:
-                return opened_through.format(per_mille)
+                return _open_through(per_mille)
             if row["P"] >= STOP_CLIMB_BACK * rec.p_max:
-                return opened_through.format(per_mille) + f", P back at {STOP_CLIMB_BACK:g} P_max"
+                return _open_through(per_mille) + f", P back at {STOP_CLIMB_BACK:g} P_max"
             if over_d >= dem["stop_cmod_over_d"] * STOP_CMOD_CAP:
-                return opened_through.format(per_mille * STOP_CMOD_CAP)
+                return _open_through(per_mille * STOP_CMOD_CAP)
     if past_peak and opened and row["P"] < dem["stop_fraction"] * rec.p_max:
         rec.below += 1
         if rec.below >= STOP_HOLD_ROWS:
