@@ -24,6 +24,17 @@ reference: reference
 # preset is the cheapest setting that keeps its promise on both, else on the CT discs, and
 # refuses the kind it does not keep it on (ctdem.dem.presets.refused_kind).
 preset_criterion_kinds: [ct, random]
+# Round-off replicates: one run of a specimen is one draw of its chaotic peak (the noise floor
+# above: sd about 7 % per run on CT D45), so the settings that can become presets also run
+# count - 1 more times on each specimen, replicate k with dt_safety x (1 + k relative_dt_step)
+# (runs/<spec>/<setting>/r<k>/), and the table takes each specimen's mean over its
+# replicates: the error of a setting on a specimen is then the mean over its replicates
+# against the reference's mean, and its standard error over the seeds shrinks as
+# 1 / sqrt(count). The step is negative so no replicate repeats reference_perturbed.
+round_off_replicates:
+  relative_dt_step: -1.0e-9
+  count: {ct: 8, random: 4}
+  settings: [reference, default, rate_x0.5, rate_x2, dt_0.95, rate_x4_dt_0.95]
 # One knob changed per setting (plus combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
 # sqrt f: bit-identical to the rate x sqrt f). Settings with a variant repack the specimen

@@ -91,6 +91,31 @@ def setting_dem(study, setting):
     return {**study["base_dem"], **study["settings"][setting]["dem"]}
 
 
+def replicate_count(study, spec, setting):
+    """How many runs (round-off replicates) ``setting`` has on specimen ``spec``."""
+    rep = study.get("round_off_replicates") or {}
+    if setting not in rep.get("settings", []):
+        return 1
+    return int(rep["count"]["ct" if spec.startswith("ct") else "random"])
+
+
+def replicate_dem(study, setting, k):
+    """The dem keys of round-off replicate ``k`` of ``setting``: dt_safety x (1 + k step).
+
+    Replicate 0 is the setting itself; the others change dt by a few parts in 1e9, far
+    below any physical effect, and so draw the chaotic peak again.
+    """
+    dem = setting_dem(study, setting)
+    step = float(study["round_off_replicates"]["relative_dt_step"])
+    return {**dem, "dt_safety": dem["dt_safety"] * (1.0 + k * step)}
+
+
+def replicate_runs(study, out, spec, setting):
+    """Run folders of ``setting`` on ``spec``: the setting's own, then ``r1``, ``r2``, ..."""
+    run = f"{out}/runs/{spec}/{setting}"
+    return [run] + [f"{run}/r{k}" for k in range(1, replicate_count(study, spec, setting))]
+
+
 def run_setting(specimen, setting, dem, sim, metrics):
     """``ctdem simulate`` + ``ctdem analyze`` of one setting (config/config.yaml + ``dem``)."""
     import ctdem.analysis
@@ -115,8 +140,8 @@ def run_setting(specimen, setting, dem, sim, metrics):
     ctdem.analysis.run(sim, metrics, load_config(cfg_path))
 
 
-def _row(study, spec, setting, out):
-    run = Path(out) / "runs" / spec / setting
+def _run_row(study, spec, setting, run):
+    run = Path(run)
     with open(run / "metrics.json") as fh:
         m = json.load(fh)
     with h5py.File(run / "sim.h5") as h5:
@@ -148,6 +173,40 @@ def _row(study, spec, setting, out):
     for name, key in METRICS.items():
         row[name] = float(m[key]) if m.get(key) is not None else math.nan
     row["energy_residual"] = abs(float(m.get("energy_residual_peak", math.nan)))
+    return row
+
+
+#: columns of a specimen's row averaged over its round-off replicates (the rest are the
+#: first replicate's: the same on all, or the worst of them below)
+_AVERAGED = ("dt_s", "steps", "wall_s", "particle_steps", "particle_steps_per_s",
+             "inertial_number", "energy_residual", *METRICS)
+
+
+def _row(study, spec, setting, out):
+    """One setting on one specimen: the mean over its round-off replicates.
+
+    ``round_off_replicates`` is their number and ``sigma_max_replicate_sd`` the sd of
+    sigma_max between them over their mean (0 for one run); ``quasi_static`` holds when it
+    holds on every replicate, ``failed`` names the first that failed, and the energy
+    residual is the largest.
+    """
+    runs = [_run_row(study, spec, setting, run)
+            for run in replicate_runs(study, out, spec, setting)]
+    row = dict(runs[0])
+    for col in _AVERAGED:
+        values = [r[col] for r in runs if math.isfinite(r[col])]
+        row[col] = float(np.mean(values)) if values else math.nan
+    row["steps"] = int(round(row["steps"])) if math.isfinite(row["steps"]) else 0
+    row["particle_steps"] = int(round(row["particle_steps"])) \
+        if math.isfinite(row["particle_steps"]) else 0
+    row["energy_residual"] = max((r["energy_residual"] for r in runs), default=math.nan)
+    row["quasi_static"] = all(r["quasi_static"] for r in runs)
+    row["failed"] = next((r["failed"] for r in runs if r["failed"]), "")
+    row["selectable"] = row["selectable"] and not row["failed"]
+    sig = np.asarray([r["sigma_max"] for r in runs], float)
+    row["round_off_replicates"] = len(runs)
+    row["sigma_max_replicate_sd"] = (float(sig.std(ddof=1) / sig.mean())
+                                     if len(runs) > 1 and np.all(np.isfinite(sig)) else 0.0)
     return row
 
 
@@ -210,6 +269,12 @@ def summarise(rows, study):
             rec[f"particles_{kind}"] = float(k.particles.mean())
             rec[f"max_energy_residual_{kind}"] = float(k.energy_residual.max())
             rec[f"seed_scatter_sigma_max_{kind}"] = scatter[kind]
+            rec[f"round_off_replicates_{kind}"] = int(k.round_off_replicates.min()) \
+                if len(k) else 0
+            # one run's round-off scatter within a specimen, pooled over the seeds (RMS)
+            rec[f"round_off_sd_sigma_max_{kind}"] = (
+                float(np.sqrt(np.mean(k.sigma_max_replicate_sd ** 2)))
+                if len(k) and rec[f"round_off_replicates_{kind}"] > 1 else math.nan)
         for name in METRICS:
             rec[f"max_abs_err_{name}"] = float(g[f"err_{name}"].abs().max())
             bound = 0.0
@@ -342,6 +407,10 @@ def _pm(rec, name, kind):
     return f"{100 * mean:+.1f} ± {100 * se:.1f} %" if math.isfinite(mean) else "n/a"
 
 
+def _pct(value):
+    return f"{100 * value:.1f} %" if math.isfinite(value) else "-"
+
+
 def markdown(summary, rows, chosen, study):
     """BENCHMARKS.md / README.md tables of the study, from the measured values only."""
     import pandas as pd
@@ -351,21 +420,26 @@ def markdown(summary, rows, chosen, study):
     d_ct = study["ct"]["diameter_mm"]
     d_rnd = study["random"]["diameter_mm"]
     rate = float(frame.particle_steps_per_s.median())
-    lines = [f"Errors: mean signed error over the seeds ± its standard error, each run against "
-             f"the reference run of its own specimen (CT D{d_ct:g}: {len(study['ct']['seeds'])} "
+    lines = [f"Errors: mean signed error over the seeds ± its standard error, each specimen's "
+             f"mean over its round-off replicates against the reference's mean on the same "
+             f"specimen (CT D{d_ct:g}: {len(study['ct']['seeds'])} "
              f"packing seeds of the sample's phase map; random D{d_rnd:g}: "
              f"{len(study['random']['seeds'])} seeds); the other metrics as |mean| + s.e., "
              "the worse kind.", "",
-             f"| setting | knob | particles CT / random | wall CT D{d_ct:g} (s) | "
+             f"| setting | knob | runs per specimen CT / random | particles CT / random | "
+             f"wall CT D{d_ct:g} (s) | "
              f"wall random D{d_rnd:g} (s) | speed-up (particle-steps) | err sigma_max CT | "
-             "err sigma_max random | v/D | alpha | FPZ | broken@peak | max energy residual | "
-             "quasi-static | runs stopped by the solver |",
-             "|" + "---|" * 15]
+             "err sigma_max random | round-off sd of one run CT / random | v/D | alpha | FPZ | "
+             "broken@peak | max energy residual | quasi-static | runs stopped by the solver |",
+             "|" + "---|" * 17]
     for _, r in summary.iterrows():
         lines.append(
-            f"| {r.setting} | {r.knob} | {r.particles_ct:.0f} / {r.particles_random:.0f} | "
+            f"| {r.setting} | {r.knob} | {r.round_off_replicates_ct} / "
+            f"{r.round_off_replicates_random} | "
+            f"{r.particles_ct:.0f} / {r.particles_random:.0f} | "
             f"{r.wall_s_ct:.1f} | {r.wall_s_random:.1f} | {r.speedup:.2f} | "
             f"{_pm(r, 'sigma_max', 'ct')} | {_pm(r, 'sigma_max', 'random')} | "
+            f"{_pct(r.round_off_sd_sigma_max_ct)} / {_pct(r.round_off_sd_sigma_max_random)} | "
             f"{100 * r.bound_err_v_over_D_peak:.1f} % | {100 * r.bound_err_alpha:.1f} % | "
             f"{100 * r.bound_err_fpz_width:.1f} % | {100 * r.bound_err_broken_bonds_peak:.1f} % | "
             f"{100 * r.max_energy_residual:.3f} % | {'yes' if r.quasi_static else 'no'} | "

@@ -1,0 +1,85 @@
+"""The trade study's round-off replicates (benchmarks/trade/tradelib.py), on run folders
+written here: what each replicate runs, and how a specimen's row averages them."""
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "benchmarks" / "trade"))
+
+import tradelib  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def study():
+    with open(ROOT / "benchmarks" / "trade" / "config.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def _write_run(folder, sigma, particle_steps=1000, wall_s=2.0, quasi_static=True):
+    folder.mkdir(parents=True)
+    metrics = {"particles": 100, "sigma_max_MPa": sigma, "v_over_D_peak": 1e-3,
+               "alpha_deg": 80.0, "fpz_width_mm": 4.0, "broken_bonds_peak": 10,
+               "energy_residual_peak": 1e-3}
+    (folder / "metrics.json").write_text(json.dumps(metrics))
+    with h5py.File(folder / "sim.h5", "w") as h5:
+        h5.attrs.update({"dt": 1e-8, "particle_steps": particle_steps, "wall_s": wall_s,
+                         "quasi_static": quasi_static, "inertial_number": 1e-6})
+
+
+def test_replicates_perturb_dt_only_and_only_on_the_listed_settings(study):
+    rep = study["round_off_replicates"]
+    setting = rep["settings"][0]
+    assert tradelib.replicate_count(study, "ct45s0", setting) == rep["count"]["ct"]
+    assert tradelib.replicate_count(study, "rnd74s0", setting) == rep["count"]["random"]
+    unlisted = next(s for s in study["settings"] if s not in rep["settings"])
+    assert tradelib.replicate_count(study, "ct45s0", unlisted) == 1
+    base = tradelib.setting_dem(study, setting)
+    assert tradelib.replicate_dem(study, setting, 0) == base
+    third = tradelib.replicate_dem(study, setting, 3)
+    assert {k for k in base if base[k] != third[k]} == {"dt_safety"}
+    assert third["dt_safety"] / base["dt_safety"] - 1 == pytest.approx(
+        3 * rep["relative_dt_step"], rel=1e-6)
+    # no replicate repeats the noise-floor setting (same dt change, other sign)
+    floor = tradelib.setting_dem(study, "reference_perturbed")["dt_safety"]
+    assert all(tradelib.replicate_dem(study, study["reference"], k)["dt_safety"] != floor
+               for k in range(rep["count"]["ct"]))
+    runs = tradelib.replicate_runs(study, "out", "ct45s0", setting)
+    assert runs == ["out/runs/ct45s0/" + setting] + [
+        f"out/runs/ct45s0/{setting}/r{k}" for k in range(1, rep["count"]["ct"])]
+
+
+def test_a_specimens_row_is_the_mean_over_its_replicates(tmp_path):
+    study = {"base_dem": {"velocity_m_s": 0.05, "dt_safety": 0.8, "damping": 0.08},
+             "reference": "ref",
+             "round_off_replicates": {"relative_dt_step": -1e-9, "count": {"ct": 3, "random": 1},
+                                      "settings": ["ref"]},
+             "settings": {"ref": {"knob": "reference", "value": 0, "dem": {}}},
+             "ct": {"variants": {"default": {"grading": [{"d_min_mm": 0.35}]}}}}
+    sigmas = [1.0, 1.2, 1.4]
+    for k, (sigma, wall) in enumerate(zip(sigmas, (1.0, 2.0, 6.0))):
+        folder = tmp_path / "runs" / "ct45s0" / "ref" / (f"r{k}" if k else "")
+        _write_run(folder, sigma, particle_steps=1000 + k, wall_s=wall,
+                   quasi_static=k != 2)
+    row = tradelib._row(study, "ct45s0", "ref", tmp_path)
+    assert row["round_off_replicates"] == 3
+    assert row["sigma_max"] == pytest.approx(1.2)
+    assert row["sigma_max_replicate_sd"] == pytest.approx(0.2 / 1.2)
+    assert row["wall_s"] == pytest.approx(3.0)
+    assert row["particle_steps"] == 1001
+    assert row["quasi_static"] is False  # one replicate was not
+    # a setting without replicates is its one run, with no scatter
+    study["round_off_replicates"]["settings"] = []
+    one = tradelib._row(study, "ct45s0", "ref", tmp_path)
+    assert (one["round_off_replicates"], one["sigma_max"], one["sigma_max_replicate_sd"]) \
+        == (1, 1.0, 0.0)
+    assert one["quasi_static"] is True
+    assert math.isfinite(one["particle_steps_per_s"])
+    assert np.isclose(one["particle_steps_per_s"], 1000 / 1.0)
