@@ -301,8 +301,8 @@ def pareto_figure(summary, metric, path, study):
     """Error in ``metric`` against wall time, one point per setting and specimen kind.
 
     Each point is a setting on the discs of one kind: mean wall time over the seeds, and
-    ``|mean error| + standard error`` over the seeds (each run against the reference run of
-    its own specimen); the dashed lines are the Pareto fronts of each kind.  The reference
+    ``|mean error| + standard error`` over the seeds (each specimen's mean over its round-off
+    replicates against the reference's mean on the same specimen); the dashed lines are the Pareto fronts of each kind.  The reference
     itself (error 0 by definition) is left out; its wall time is in the title.
     """
     import matplotlib
@@ -380,8 +380,9 @@ def finish(study, specimens, settings, out, outputs):
 def compact_table(summary):
     """The report's page: one line per setting, cost and sigma_max errors in percent.
 
-    sigma_max: mean signed error over the seeds and its standard error, per specimen kind;
-    the other metrics are in trade_summary.csv.
+    sigma_max: mean signed error over the seeds and its standard error, per specimen kind
+    (``runs_*``: the runs per specimen, its round-off replicates, that each seed's error
+    averages); the other metrics are in trade_summary.csv.
     """
     import pandas as pd
 
@@ -389,7 +390,9 @@ def compact_table(summary):
                         "n_ct": summary.particles_ct.round(0).astype(int),
                         "wall_ct_s": summary.wall_s_ct.round(1),
                         "wall_rnd_s": summary.wall_s_random.round(1),
-                        "speedup": summary.speedup.round(1)})
+                        "speedup": summary.speedup.round(1),
+                        "runs_ct": summary.round_off_replicates_ct,
+                        "runs_rnd": summary.round_off_replicates_random})
     for kind, short in (("ct", "ct"), ("random", "rnd")):
         out[f"sig_{short}_pct"] = (100 * summary[f"mean_err_sigma_max_{kind}"]).round(1)
         out[f"se_{short}_pct"] = (100 * summary[f"se_err_sigma_max_{kind}"]).round(1)
