@@ -31,6 +31,8 @@ preset_criterion_kinds: [ct, random]
 # replicates: the error of a setting on a specimen is then the mean over its replicates
 # against the reference's mean, and its standard error over the seeds shrinks as
 # 1 / sqrt(count). The step is negative so no replicate repeats reference_perturbed.
+# Only these settings are preset candidates: the others run once per specimen, and the
+# cheapest of many single draws within a tolerance would be the luckiest, not the best.
 round_off_replicates:
   relative_dt_step: -1.0e-9
   count: {ct: 8, random: 4}

@@ -99,6 +99,14 @@ def replicate_count(study, spec, setting):
     return int(rep["count"]["ct" if spec.startswith("ct") else "random"])
 
 
+def _candidate(study, setting):
+    """Whether ``setting`` may become a preset: with round-off replicates in the study, only
+    the settings that have them (one run per specimen is one draw of a chaotic peak, and the
+    cheapest of many such draws within a tolerance is the luckiest, not the best)."""
+    rep = study.get("round_off_replicates")
+    return not rep or setting in rep["settings"]
+
+
 def replicate_dem(study, setting, k):
     """The dem keys of round-off replicate ``k`` of ``setting``: dt_safety x (1 + k step).
 
@@ -169,7 +177,8 @@ def _run_row(study, spec, setting, run):
            "inertial_number": float(attrs.get("inertial_number", math.nan)),
            "selectable": s.get("selectable", "variant" not in s) and not failed,
            "failed": failed,
-           "dem": json.dumps({k: dem[k] for k in KNOBS if k in dem}, sort_keys=True)}
+           "dem": json.dumps({k: dem[k] for k in (*KNOBS, *s["dem"]) if k in dem},
+                             sort_keys=True)}
     for name, key in METRICS.items():
         row[name] = float(m[key]) if m.get(key) is not None else math.nan
     row["energy_residual"] = abs(float(m.get("energy_residual_peak", math.nan)))
@@ -188,7 +197,8 @@ def _row(study, spec, setting, out):
     ``round_off_replicates`` is their number and ``sigma_max_replicate_sd`` the sd of
     sigma_max between them over their mean (0 for one run); ``quasi_static`` holds when it
     holds on every replicate, ``failed`` names the first that failed, and the energy
-    residual is the largest.
+    residual is the largest.  ``selectable`` (a preset candidate) needs a pure dem setting
+    that did not fail and, where the study has round-off replicates, is one of their settings.
     """
     runs = [_run_row(study, spec, setting, run)
             for run in replicate_runs(study, out, spec, setting)]
@@ -202,7 +212,7 @@ def _row(study, spec, setting, out):
     row["energy_residual"] = max((r["energy_residual"] for r in runs), default=math.nan)
     row["quasi_static"] = all(r["quasi_static"] for r in runs)
     row["failed"] = next((r["failed"] for r in runs if r["failed"]), "")
-    row["selectable"] = row["selectable"] and not row["failed"]
+    row["selectable"] = row["selectable"] and not row["failed"] and _candidate(study, setting)
     sig = np.asarray([r["sigma_max"] for r in runs], float)
     row["round_off_replicates"] = len(runs)
     row["sigma_max_replicate_sd"] = (float(sig.std(ddof=1) / sig.mean())

@@ -83,3 +83,25 @@ def test_a_specimens_row_is_the_mean_over_its_replicates(tmp_path):
     assert one["quasi_static"] is True
     assert math.isfinite(one["particle_steps_per_s"])
     assert np.isclose(one["particle_steps_per_s"], 1000 / 1.0)
+
+
+def test_only_replicated_settings_are_preset_candidates_and_carry_their_own_keys(tmp_path):
+    study = {"base_dem": {"velocity_m_s": 0.05, "dt_safety": 0.8, "damping": 0.08},
+             "reference": "ref",
+             "round_off_replicates": {"relative_dt_step": -1e-9, "count": {"ct": 2, "random": 1},
+                                      "settings": ["ref"]},
+             "settings": {"ref": {"knob": "reference", "value": 0, "dem": {}},
+                          "skin": {"knob": "neighbour_list", "value": 0.4,
+                                   "dem": {"skin_factor": 0.4}}},
+             "ct": {"variants": {"default": {"grading": [{"d_min_mm": 0.35}]}}}}
+    for folder in ("ref", "ref/r1", "skin"):
+        _write_run(tmp_path / "runs" / "ct45s0" / folder, 1.0)
+    assert tradelib._row(study, "ct45s0", "ref", tmp_path)["selectable"] is True
+    single = tradelib._row(study, "ct45s0", "skin", tmp_path)
+    # one draw of a chaotic peak is shown in the table but never chosen as a preset
+    assert single["selectable"] is False
+    # the preset's dem keys are every key the setting changes, not only the named knobs
+    assert json.loads(single["dem"])["skin_factor"] == 0.4
+    # without a replicate design every pure dem setting is a candidate
+    del study["round_off_replicates"]
+    assert tradelib._row(study, "ct45s0", "skin", tmp_path)["selectable"] is True

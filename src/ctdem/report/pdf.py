@@ -235,6 +235,36 @@ def replicates_page(pdf, report, tables):
         plt.close(fig)
 
 
+#: characters of a monospaced text page's line (7.2 pt on A4 from the left margin)
+LINE_CHARS = 118
+
+
+def frame_lines(frame: pd.DataFrame, width=LINE_CHARS) -> list[str]:
+    """``frame`` as text lines no wider than ``width``: its columns in blocks that fit, each
+    block led by the first column (the rows' key) and set off by a blank line; numbers to
+    four significant digits, so that a time step of 1e-8 s does not print as 0.0."""
+    def fmt(value):
+        return f"{value:.4g}"
+
+    key, rest = frame.columns[0], list(frame.columns[1:])
+    key_width = len(frame[[key]].to_string(index=False).splitlines()[0])
+    blocks, block, used = [], [], key_width
+    for col in rest:
+        col_width = len(frame[[col]].to_string(index=False, float_format=fmt).splitlines()[0])
+        if block and used + 2 + col_width > width:
+            blocks.append(block)
+            block, used = [], key_width
+        block.append(col)
+        used += 2 + col_width
+    blocks.append(block)
+    lines = []
+    for cols in blocks:
+        if lines:
+            lines.append("")
+        lines.extend(frame[[key, *cols]].to_string(index=False, float_format=fmt).splitlines())
+    return lines
+
+
 def text_pages(pdf, title, lines, per_page=78):
     """``lines`` of monospaced text under ``title``, ``per_page`` lines a page."""
     for start in range(0, max(len(lines), 1), per_page):
@@ -261,7 +291,7 @@ def input_lines(inputs: pd.DataFrame, input_tables) -> list[str]:
             lines.append("  (defaults)")
         for key, value in zip(group["key"], group["value"]):
             text = f"  {key}: {value}"
-            lines.extend(textwrap.wrap(text, 118, subsequent_indent="      ") or [text])
+            lines.extend(textwrap.wrap(text, LINE_CHARS, subsequent_indent="      ") or [text])
     for path in input_tables:
         lines.append("")
         lines.append(f"Table {Path(path).name}")
@@ -473,11 +503,10 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
                            reference_lines(tables["reference"]))
             text_pages(pdf, "Inputs", input_lines(tables["inputs"], report.input_tables))
             text_pages(pdf, "Methods", METHODS.splitlines())
-            text_pages(pdf, "Speed and accuracy of the runs",
-                       tables["numerics"].T.to_string(header=False).splitlines())
+            text_pages(pdf, "Speed and accuracy of the runs", frame_lines(tables["numerics"]))
             if report.speed is not None:
                 text_pages(pdf, "Speed and accuracy of the numerical knobs (benchmarks)",
-                           report.speed.to_string(index=False).splitlines())
+                           frame_lines(report.speed))
                 for path in report.speed_figures:
                     image_page(pdf, path, f"Speed against accuracy of the numerical knobs "
                                f"({pareto_metric(path)}): for each setting, |mean error| + "
