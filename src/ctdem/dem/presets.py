@@ -1,7 +1,8 @@
 """Numerical presets (fast, balanced, accurate) chosen from the measured speed/accuracy table.
 
 The presets are not typed in: ``benchmarks/trade`` runs every setting of the numerical knobs
-on a CT disc and on random discs (three seeds), writes the table ``trade.csv``, and
+on CT discs and on random discs (five packing seeds each, the candidate settings several
+times per disc: round-off replicates), writes the table ``trade.csv``, and
 :func:`select_presets` picks from it, writing ``src/ctdem/dem/presets.yaml`` (with the
 table's hash, the criteria and each preset's measured cost and error):
 
@@ -20,9 +21,9 @@ the preset promises.  A preset no setting keeps anywhere refuses every disc.
 
 A single run of a brittle disc is chaotic after its first local failure (a round-off change
 moves its sigma_max by several per cent, benchmarks/yade_crosscheck/result.md), so a setting
-is judged by its errors over several specimens (seeds): each run against the reference run
-of its own specimen, then per specimen kind the mean signed error ``m`` and its standard
-error ``se = sd / sqrt(n)``.  "Within tol" means ``|m| + se <= tol`` for every kind: the
+is judged by its errors over several specimens (seeds): each specimen's row (the mean over
+its replicates) against the reference's on the same specimen, then per specimen kind the
+mean signed error ``m`` and its standard error ``se = sd / sqrt(n)``.  "Within tol" means ``|m| + se <= tol`` for every kind: the
 knob's systematic effect, shown at one standard error, not one lucky run.  "Cheapest" is
 the largest mean speed-up over the reference (particle-steps of the reference over the
 setting's, per specimen, then averaged).
