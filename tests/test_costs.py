@@ -66,10 +66,18 @@ def test_threads_follow_the_solvers_switch_to_parallel_kernels(config):
 
 
 def test_a_preset_changes_the_steps_as_the_solver_applies_it(config):
-    # fast: velocity control at 0.2 m/s, dt_safety 0.95 (the critical step 8.7429e-8 / 0.8 x
-    # 0.95): 3 x 5 x 0.045 x 25 / 15000 / (0.2 x 1.03822e-7) = 1.125e-3 / 2.07644e-8 = 5.418e4
+    # fast's velocity v and dt_safety s from the shipped presets (chosen by the trade study);
+    # the critical step of the D45 disc is 8.7429e-8 s / 0.8 = 1.09286e-7 s, so the steps are
+    # 3 x 5 x 0.045 x 25 / 15000 / (v x 1.09286e-7 s x s) = 1.125e-3 m / (v dt)
+    from ctdem.dem.presets import load_presets
+
+    dem = load_presets()["presets"]["fast"]["dem"]
+    assert dem["control"] == "velocity"
     fast = validate_config({"dem": {"preset": "fast"}})
-    assert costs.steps(45, fast) == pytest.approx(5.418e4, rel=1e-3)
+    dt_s = 1.09286e-7 * dem["dt_safety"]
+    assert costs.steps(45, fast) == pytest.approx(1.125e-3 / (dem["velocity_m_s"] * dt_s),
+                                                  rel=1e-3)
+    assert costs.steps(45, fast) < costs.steps(45, config) / 2  # fast is faster than default
 
 
 def test_report_resources_grow_with_the_specimens():
