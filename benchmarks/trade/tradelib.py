@@ -188,7 +188,7 @@ def _run_row(study, spec, setting, run):
 #: columns of a specimen's row averaged over its round-off replicates (the rest are the
 #: first replicate's: the same on all, or the worst of them below)
 _AVERAGED = ("dt_s", "steps", "wall_s", "particle_steps", "particle_steps_per_s",
-             "inertial_number", "energy_residual", *METRICS)
+             "inertial_number", *METRICS)
 
 
 def _row(study, spec, setting, out):
@@ -312,8 +312,9 @@ def pareto_figure(summary, metric, path, study):
 
     Each point is a setting on the discs of one kind: mean wall time over the seeds, and
     ``|mean error| + standard error`` over the seeds (each specimen's mean over its round-off
-    replicates against the reference's mean on the same specimen); the dashed lines are the Pareto fronts of each kind.  The reference
-    itself (error 0 by definition) is left out; its wall time is in the title.
+    replicates against the reference's mean on the same specimen); the dashed lines are the
+    Pareto fronts of each kind.  The reference itself (error 0 by definition) is left out;
+    its wall time is in the title.
     """
     import matplotlib
 

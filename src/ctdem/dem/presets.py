@@ -23,8 +23,9 @@ A single run of a brittle disc is chaotic after its first local failure (a round
 moves its sigma_max by several per cent, benchmarks/yade_crosscheck/result.md), so a setting
 is judged by its errors over several specimens (seeds): each specimen's row (the mean over
 its replicates) against the reference's on the same specimen, then per specimen kind the
-mean signed error ``m`` and its standard error ``se = sd / sqrt(n)``.  "Within tol" means ``|m| + se <= tol`` for every kind: the
-knob's systematic effect, shown at one standard error, not one lucky run.  "Cheapest" is
+mean signed error ``m`` and its standard error ``se = sd / sqrt(n)``.  "Within tol" means
+``|m| + se <= tol`` for every kind: the knob's systematic effect, shown at one standard
+error, not one lucky run.  "Cheapest" is
 the largest mean speed-up over the reference (particle-steps of the reference over the
 setting's, per specimen, then averaged).
 
