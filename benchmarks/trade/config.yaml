@@ -37,6 +37,14 @@ round_off_replicates:
   relative_dt_step: -1.0e-9
   count: {ct: 8, random: 4}
   settings: [reference, default, rate_x0.5, rate_x2, dt_0.95, rate_x4_dt_0.95]
+# More seeds for the preset candidates: the replicates of one specimen are not independent
+# draws (at the reference all 8 runs of ct45s0 agree to 0.1 %, and 7 of the 8 of ct45s2 to
+# 0.3 % while the eighth takes another crack path, +17 %), so 8 of them shrink the variance of a seed's error only about 3-fold,
+# and the setting's error itself varies from seed to seed. Another specimen is an
+# independent draw of both for one run's cost: the candidates (round_off_replicates.settings)
+# also run once on this many further seeds of each kind (the seeds after the kind's own),
+# and their errors and standard errors are taken over all their seeds.
+candidate_extra_seeds: {ct: 45, random: 35}
 # One knob changed per setting (plus combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
 # sqrt f: bit-identical to the rate x sqrt f). Settings with a variant repack the specimen

@@ -22,6 +22,8 @@ ROOT = Path(__file__).resolve().parents[2]
 #: the dem keys a preset sets (the knobs; output cadence and limits stay the user's)
 KNOBS = ("control", "velocity_m_s", "cmod_rate_m_s", "servo_max_velocity_m_s", "dt_safety",
          "damping", "mass_scaling")
+#: the specimen kinds: discs of the sample's CT slice and of the random mesostructure
+KINDS = ("ct", "random")
 #: metric name in the table -> key in metrics.json
 METRICS = {"sigma_max": "sigma_max_MPa", "v_over_D_peak": "v_over_D_peak",
            "alpha": "alpha_deg", "fpz_width": "fpz_width_mm",
@@ -91,12 +93,44 @@ def setting_dem(study, setting):
     return {**study["base_dem"], **study["settings"][setting]["dem"]}
 
 
+def _kind(spec):
+    return "ct" if spec.startswith("ct") else "random"
+
+
+def _spec_name(study, kind, seed):
+    return f"{'ct' if kind == 'ct' else 'rnd'}{study[kind]['diameter_mm']:g}s{seed}"
+
+
+def extra_seeds(study, kind):
+    """The further seeds of ``kind`` on which only the preset candidates run, once each
+    (``candidate_extra_seeds``: that many seeds after the kind's own)."""
+    count = int((study.get("candidate_extra_seeds") or {}).get(kind, 0))
+    if not count:
+        return []
+    first = max(study[kind]["seeds"]) + 1
+    return list(range(first, first + count))
+
+
+def study_runs(study):
+    """Every (specimen, setting) of the study: each setting on each of a kind's own seeds,
+    then the candidates (``round_off_replicates.settings``) on its extra seeds."""
+    candidates = (study.get("round_off_replicates") or {}).get("settings", [])
+    pairs = []
+    for kind in KINDS:
+        pairs += [(_spec_name(study, kind, seed), setting)
+                  for seed in study[kind]["seeds"] for setting in study["settings"]]
+        pairs += [(_spec_name(study, kind, seed), setting)
+                  for seed in extra_seeds(study, kind) for setting in candidates]
+    return pairs
+
+
 def replicate_count(study, spec, setting):
-    """How many runs (round-off replicates) ``setting`` has on specimen ``spec``."""
+    """How many runs (round-off replicates) ``setting`` has on specimen ``spec``: one on
+    the extra seeds, which stand in for replicates."""
     rep = study.get("round_off_replicates") or {}
-    if setting not in rep.get("settings", []):
+    if setting not in rep.get("settings", []) or _seed(spec) in extra_seeds(study, _kind(spec)):
         return 1
-    return int(rep["count"]["ct" if spec.startswith("ct") else "random"])
+    return int(rep["count"][_kind(spec)])
 
 
 def _candidate(study, setting):
@@ -164,7 +198,7 @@ def _run_row(study, spec, setting, run):
                  "inertial_number": nan}
     dem = {**study["base_dem"], **s["dem"]}
     row = {"setting": setting, "knob": s["knob"], "value": s["value"], "specimen": spec,
-           "kind": "ct" if spec.startswith("ct") else "random",
+           "kind": _kind(spec),
            "seed": _seed(spec),
            "particles": m["particles"], "velocity_m_s": dem["velocity_m_s"],
            "dt_safety": dem["dt_safety"], "damping": dem["damping"],
@@ -221,13 +255,14 @@ def _row(study, spec, setting, out):
 
 
 def _dmin(study, spec, variant):
-    grading = study["ct" if spec.startswith("ct") else "random"]["variants"][variant]["grading"]
+    grading = study[_kind(spec)]["variants"][variant]["grading"]
     return min(g["d_min_mm"] for g in grading)
 
 
-def build_table(study, specimens, settings, out):
-    """Rows of the trade table with errors against each specimen's reference run."""
-    rows = [_row(study, spec, setting, out) for spec in specimens for setting in settings]
+def build_table(study, out):
+    """Rows of the trade table (:func:`study_runs`) with errors against each specimen's
+    reference run."""
+    rows = [_row(study, spec, setting, out) for spec, setting in study_runs(study)]
     ref = {r["specimen"]: r for r in rows if r["setting"] == study["reference"]}
     for r in rows:
         base = ref[r["specimen"]]
@@ -240,9 +275,6 @@ def build_table(study, specimens, settings, out):
             b = base[name]
             r[f"err_{name}"] = (r[name] - b) / abs(b) if b and math.isfinite(b) else math.nan
     return rows
-
-
-KINDS = ("ct", "random")
 
 
 def _mean_se(values):
@@ -279,12 +311,24 @@ def summarise(rows, study):
             rec[f"particles_{kind}"] = float(k.particles.mean())
             rec[f"max_energy_residual_{kind}"] = float(k.energy_residual.max())
             rec[f"seed_scatter_sigma_max_{kind}"] = scatter[kind]
-            rec[f"round_off_replicates_{kind}"] = int(k.round_off_replicates.min()) \
+            rec[f"seeds_{kind}"] = len(k)
+            rec[f"runs_{kind}"] = int(k.round_off_replicates.sum()) if len(k) else 0
+            rec[f"round_off_replicates_{kind}"] = int(k.round_off_replicates.max()) \
                 if len(k) else 0
-            # one run's round-off scatter within a specimen, pooled over the seeds (RMS)
+            # one run's round-off scatter within a specimen, pooled over the seeds that
+            # have replicates (RMS)
+            replicated = k[k.round_off_replicates > 1]
             rec[f"round_off_sd_sigma_max_{kind}"] = (
-                float(np.sqrt(np.mean(k.sigma_max_replicate_sd ** 2)))
-                if len(k) and rec[f"round_off_replicates_{kind}"] > 1 else math.nan)
+                float(np.sqrt(np.mean(replicated.sigma_max_replicate_sd ** 2)))
+                if len(replicated) else math.nan)
+            # the sd of one seed's sigma_max error over the own seeds (each the mean of its
+            # replicates against the reference's mean) and over the extra seeds (one run
+            # against one): how far the replicates narrow a seed's error
+            single = k[k.seed.isin(extra_seeds(study, kind))]
+            for part, part_rows in (("replicated", replicated), ("single", single)):
+                rec[f"seed_sd_err_sigma_max_{part}_{kind}"] = (
+                    float(part_rows.err_sigma_max.std(ddof=1)) if len(part_rows) > 1
+                    else math.nan)
         for name in METRICS:
             rec[f"max_abs_err_{name}"] = float(g[f"err_{name}"].abs().max())
             bound = 0.0
@@ -303,8 +347,9 @@ def summarise(rows, study):
 
 def _kind_label(study, kind):
     spec = study[kind]
+    extra = len(extra_seeds(study, kind))
     return (f"{'CT' if kind == 'ct' else 'random'} D{spec['diameter_mm']:g}, "
-            f"{len(spec['seeds'])} seeds")
+            f"{len(spec['seeds'])} seeds" + (f" (+{extra} for the candidates)" if extra else ""))
 
 
 def pareto_figure(summary, metric, path, study):
@@ -312,7 +357,8 @@ def pareto_figure(summary, metric, path, study):
 
     Each point is a setting on the discs of one kind: mean wall time over the seeds, and
     ``|mean error| + standard error`` over the seeds (each specimen's mean over its round-off
-    replicates against the reference's mean on the same specimen); the dashed lines are the
+    replicates, or its one run on a candidate's extra seed, against the reference's on the
+    same specimen); the dashed lines are the
     Pareto fronts of each kind.  The reference itself (error 0 by definition) is left out;
     its wall time is in the title.
     """
@@ -366,13 +412,13 @@ def pareto_figure(summary, metric, path, study):
     plt.close(fig)
 
 
-def finish(study, specimens, settings, out, outputs):
+def finish(study, out, outputs):
     """Table, summary, one Pareto figure per metric, and the presets chosen from the table."""
     import pandas as pd
 
     from ctdem.dem.presets import select_presets, write_presets
 
-    rows = build_table(study, specimens, settings, out)
+    rows = build_table(study, out)
     pd.DataFrame(rows).to_csv(outputs.table, index=False)
     summary = summarise(rows, study)
     summary.to_csv(outputs.summary, index=False)
@@ -392,8 +438,8 @@ def compact_table(summary):
     """The report's page: one line per setting, cost and sigma_max errors in percent.
 
     sigma_max: mean signed error over the seeds and its standard error, per specimen kind
-    (``runs_*``: the runs per specimen, its round-off replicates, that each seed's error
-    averages); the other metrics are in trade_summary.csv.
+    (``seeds_*``: the specimens each error is averaged over, ``runs_*``: the runs on them,
+    round-off replicates included); the other metrics are in trade_summary.csv.
     """
     import pandas as pd
 
@@ -402,8 +448,8 @@ def compact_table(summary):
                         "wall_ct_s": summary.wall_s_ct.round(1),
                         "wall_rnd_s": summary.wall_s_random.round(1),
                         "speedup": summary.speedup.round(1),
-                        "runs_ct": summary.round_off_replicates_ct,
-                        "runs_rnd": summary.round_off_replicates_random})
+                        "seeds_ct": summary.seeds_ct, "runs_ct": summary.runs_ct,
+                        "seeds_rnd": summary.seeds_random, "runs_rnd": summary.runs_random})
     for kind, short in (("ct", "ct"), ("random", "rnd")):
         out[f"sig_{short}_pct"] = (100 * summary[f"mean_err_sigma_max_{kind}"]).round(1)
         out[f"se_{short}_pct"] = (100 * summary[f"se_err_sigma_max_{kind}"]).round(1)
@@ -425,6 +471,34 @@ def _pct(value):
     return f"{100 * value:.1f} %" if math.isfinite(value) else "-"
 
 
+def _replicate_worth(summary, study):
+    """Lines of the table: per candidate and kind, the sd of one seed's sigma_max error
+    with the replicates (own seeds) and with one run (extra seeds), and the variance ratio
+    (the replicate count if the replicates were independent draws)."""
+    if not any(extra_seeds(study, kind) for kind in KINDS):
+        return []
+    count = study["round_off_replicates"]["count"]
+    lines = ["What the round-off replicates buy: the sd over the seeds of one seed's sigma_max "
+             "error with its replicates (own seeds, each the mean of its runs against the "
+             "reference's mean) and with one run (extra seeds); the variance ratio would be "
+             "the replicate count if the replicates were independent draws.", "",
+             "| setting | CT: replicated / one run (ratio of variances; independent: "
+             f"{count['ct']}) | random: replicated / one run (ratio; independent: "
+             f"{count['random']}) |", "|---|---|---|"]
+    for _, r in summary.iterrows():
+        cells = []
+        for kind in KINDS:
+            rep = r[f"seed_sd_err_sigma_max_replicated_{kind}"]
+            one = r[f"seed_sd_err_sigma_max_single_{kind}"]
+            if not (math.isfinite(rep) and math.isfinite(one)) or rep == 0:
+                cells = None
+                break
+            cells.append(f"{100 * rep:.1f} / {100 * one:.1f} % ({(one / rep) ** 2:.1f})")
+        if cells:
+            lines.append(f"| {r.setting} | {cells[0]} | {cells[1]} |")
+    return lines + [""]
+
+
 def markdown(summary, rows, chosen, study):
     """BENCHMARKS.md / README.md tables of the study, from the measured values only."""
     import pandas as pd
@@ -434,13 +508,15 @@ def markdown(summary, rows, chosen, study):
     d_ct = study["ct"]["diameter_mm"]
     d_rnd = study["random"]["diameter_mm"]
     rate = float(frame.particle_steps_per_s.median())
+    extra = {kind: len(extra_seeds(study, kind)) for kind in KINDS}
     lines = [f"Errors: mean signed error over the seeds ± its standard error, each specimen's "
              f"mean over its round-off replicates against the reference's mean on the same "
              f"specimen (CT D{d_ct:g}: {len(study['ct']['seeds'])} "
              f"packing seeds of the sample's phase map; random D{d_rnd:g}: "
-             f"{len(study['random']['seeds'])} seeds); the other metrics as |mean| + s.e., "
-             "the worse kind.", "",
-             f"| setting | knob | runs per specimen CT / random | particles CT / random | "
+             f"{len(study['random']['seeds'])} seeds; the preset candidates also on "
+             f"{extra['ct']} and {extra['random']} further seeds, one run each); the other "
+             "metrics as |mean| + s.e., the worse kind.", "",
+             f"| setting | knob | seeds (runs) CT / random | particles CT / random | "
              f"wall CT D{d_ct:g} (s) | "
              f"wall random D{d_rnd:g} (s) | speed-up (particle-steps) | err sigma_max CT | "
              "err sigma_max random | round-off sd of one run CT / random | v/D | alpha | FPZ | "
@@ -448,8 +524,8 @@ def markdown(summary, rows, chosen, study):
              "|" + "---|" * 17]
     for _, r in summary.iterrows():
         lines.append(
-            f"| {r.setting} | {r.knob} | {r.round_off_replicates_ct} / "
-            f"{r.round_off_replicates_random} | "
+            f"| {r.setting} | {r.knob} | {r.seeds_ct} ({r.runs_ct}) / "
+            f"{r.seeds_random} ({r.runs_random}) | "
             f"{r.particles_ct:.0f} / {r.particles_random:.0f} | "
             f"{r.wall_s_ct:.1f} | {r.wall_s_random:.1f} | {r.speedup:.2f} | "
             f"{_pm(r, 'sigma_max', 'ct')} | {_pm(r, 'sigma_max', 'random')} | "
@@ -462,8 +538,9 @@ def markdown(summary, rows, chosen, study):
     kinds = study.get("preset_criterion_kinds", list(KINDS))
     lines += ["", "Scatter of the reference sigma_max between the seeds (std/mean): "
               f"CT {100 * s0.seed_scatter_sigma_max_ct:.2f} %, "
-              f"random {100 * s0.seed_scatter_sigma_max_random:.2f} %.", "",
-              f"Presets chosen on the specimens of kind {', '.join(kinds)}: each the cheapest "
+              f"random {100 * s0.seed_scatter_sigma_max_random:.2f} %.", ""]
+    lines += _replicate_worth(summary, study)
+    lines += [f"Presets chosen on the specimens of kind {', '.join(kinds)}: each the cheapest "
               "setting that keeps its promise (|mean error| + s.e. of sigma_max within the "
               "tolerance, all runs quasi-static for accurate and balanced, at least 3x "
               "(balanced) or 10x (fast) cheaper than accurate's setting on the same kind) on "

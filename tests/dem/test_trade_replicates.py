@@ -105,3 +105,84 @@ def test_only_replicated_settings_are_preset_candidates_and_carry_their_own_keys
     # without a replicate design every pure dem setting is a candidate
     del study["round_off_replicates"]
     assert tradelib._row(study, "ct45s0", "skin", tmp_path)["selectable"] is True
+
+
+def test_the_candidates_run_once_on_the_extra_seeds_and_every_setting_on_the_own(study):
+    runs = tradelib.study_runs(study)
+    assert len(runs) == len(set(runs))
+    candidates = study["round_off_replicates"]["settings"]
+    for kind, prefix in (("ct", "ct"), ("random", "rnd")):
+        own, extra = study[kind]["seeds"], tradelib.extra_seeds(study, kind)
+        assert len(extra) == study["candidate_extra_seeds"][kind]
+        assert not set(own) & set(extra)
+        name = f"{prefix}{study[kind]['diameter_mm']:g}s"
+        for seed in own:
+            assert {s for spec, s in runs if spec == f"{name}{seed}"} == set(study["settings"])
+        for seed in extra:
+            spec = f"{name}{seed}"
+            assert {s for sp, s in runs if sp == spec} == set(candidates)
+            assert all(tradelib.replicate_count(study, spec, s) == 1 for s in candidates)
+        assert tradelib.replicate_count(study, f"{name}{own[0]}", candidates[0]) \
+            == study["round_off_replicates"]["count"][kind]
+    # without extra seeds the study is every setting on every own seed
+    plain = {**study, "candidate_extra_seeds": {}}
+    assert len(tradelib.study_runs(plain)) == len(study["settings"]) * (
+        len(study["ct"]["seeds"]) + len(study["random"]["seeds"]))
+
+
+def test_the_round_off_sd_pools_only_the_specimens_with_replicates(tmp_path):
+    study = {"base_dem": {"velocity_m_s": 0.05, "dt_safety": 0.8, "damping": 0.08},
+             "reference": "ref",
+             "round_off_replicates": {"relative_dt_step": -1e-9, "count": {"ct": 2, "random": 1},
+                                      "settings": ["ref"]},
+             "candidate_extra_seeds": {"ct": 2},
+             "settings": {"ref": {"knob": "reference", "value": 0, "dem": {}}},
+             "ct": {"diameter_mm": 45, "seeds": [0],
+                    "variants": {"default": {"grading": [{"d_min_mm": 0.35}]}}},
+             "random": {"diameter_mm": 74, "seeds": [0],
+                        "variants": {"default": {"grading": [{"d_min_mm": 0.4}]}}}}
+    _write_run(tmp_path / "runs" / "ct45s0" / "ref", 1.0)
+    _write_run(tmp_path / "runs" / "ct45s0" / "ref" / "r1", 1.2)
+    for spec, sigma in (("ct45s1", 1.5), ("ct45s2", 0.9), ("rnd74s0", 1.0)):
+        _write_run(tmp_path / "runs" / spec / "ref", sigma)
+    rows = tradelib.build_table(study, tmp_path)
+    assert [r["specimen"] for r in rows] == ["ct45s0", "ct45s1", "ct45s2", "rnd74s0"]
+    summary = tradelib.summarise(rows, study).iloc[0]
+    assert (summary.seeds_ct, summary.runs_ct, summary.round_off_replicates_ct) == (3, 4, 2)
+    # the sd of the one specimen with two runs, not diluted by the single-run seeds
+    assert summary.round_off_sd_sigma_max_ct == pytest.approx(np.std([1.0, 1.2], ddof=1) / 1.1)
+    assert math.isnan(summary.round_off_sd_sigma_max_random)
+
+
+def test_a_seeds_error_sd_is_measured_with_and_without_the_replicates(tmp_path):
+    study = {"base_dem": {"velocity_m_s": 0.05, "dt_safety": 0.8, "damping": 0.08},
+             "reference": "ref",
+             "round_off_replicates": {"relative_dt_step": -1e-9, "count": {"ct": 2, "random": 2},
+                                      "settings": ["ref", "quick"]},
+             "candidate_extra_seeds": {"ct": 2, "random": 2},
+             "settings": {"ref": {"knob": "reference", "value": 0, "dem": {}},
+                          "quick": {"knob": "loading_rate", "value": 0.1,
+                                    "dem": {"velocity_m_s": 0.1}}},
+             "ct": {"diameter_mm": 45, "seeds": [0, 1],
+                    "variants": {"default": {"grading": [{"d_min_mm": 0.35}]}}},
+             "random": {"diameter_mm": 74, "seeds": [0, 1],
+                        "variants": {"default": {"grading": [{"d_min_mm": 0.4}]}}}}
+    # own seeds: quick's replicate means are +2 % and -2 % off the reference's; extra
+    # seeds, one run each: +10 % and -10 %
+    quick = {0: (1.01, 1.03), 1: (0.97, 0.99), 2: (1.1,), 3: (0.9,)}
+    for prefix in ("ct45s", "rnd74s"):
+        for seed, sigmas in quick.items():
+            for setting, values in (("ref", (1.0,) * len(sigmas)), ("quick", sigmas)):
+                for k, sigma in enumerate(values):
+                    _write_run(tmp_path / "runs" / f"{prefix}{seed}" / setting
+                               / (f"r{k}" if k else ""), sigma)
+    summary = tradelib.summarise(tradelib.build_table(study, tmp_path), study)
+    row = summary[summary.setting == "quick"].iloc[0]
+    for kind in ("ct", "random"):
+        assert row[f"seed_sd_err_sigma_max_replicated_{kind}"] == pytest.approx(
+            np.std([0.02, -0.02], ddof=1))
+        assert row[f"seed_sd_err_sigma_max_single_{kind}"] == pytest.approx(
+            np.std([0.1, -0.1], ddof=1))
+        assert (row[f"seeds_{kind}"], row[f"runs_{kind}"]) == (4, 6)
+    table = tradelib._replicate_worth(summary, study)
+    assert "| quick | 2.8 / 14.1 % (25.0) | 2.8 / 14.1 % (25.0) |" in table

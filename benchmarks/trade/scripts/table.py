@@ -10,5 +10,4 @@ sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821
 
 from tradelib import finish  # noqa: E402
 
-finish(snakemake.params.study, snakemake.params.specimens, snakemake.params.settings,  # noqa: F821
-       snakemake.params.out, snakemake.output)  # noqa: F821
+finish(snakemake.params.study, snakemake.params.out, snakemake.output)  # noqa: F821

@@ -511,8 +511,9 @@ def write_pdf(out_dir, report, tables, figures) -> tuple[Path, list[Path]]:
                     image_page(pdf, path, f"Speed against accuracy of the numerical knobs "
                                f"({pareto_metric(path)}): for each setting, |mean error| + "
                                "standard error over the seeds (each seed's error the mean over "
-                               "its round-off replicates) against the mean wall time, CT "
-                               "and random discs; dashed, the Pareto fronts (benchmarks/trade).")
+                               "its round-off replicates, or one run on the preset candidates' "
+                               "extra seeds) against the mean wall time, CT and random discs; "
+                               "dashed, the Pareto fronts (benchmarks/trade).")
             for path in report.extra_figures:
                 caption = EXTRA_CAPTIONS.get(Path(path).stem, f"Figure of an earlier stage: "
                                              f"{Path(path).name}.")
