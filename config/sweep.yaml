@@ -7,8 +7,7 @@
 sweep:
   diameters_mm: [30, 38, 45]
   replicates: 3
-  presets: [fast, accurate]          # src/ctdem/dem/presets.yaml (balanced keeps its promise on
-                                     # no disc: refused); BENCHMARKS.md trade
+  presets: [fast, accurate]          # src/ctdem/dem/presets.yaml; BENCHMARKS.md trade
   material_sets:
     paper: {}                        # the configured material (the paper's CT series)
     weak-itz: {itz_T_MPa: 10.0, itz_C_MPa: 56.0}   # half the ITZ's bond strengths

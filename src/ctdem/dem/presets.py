@@ -1,8 +1,9 @@
 """Numerical presets (fast, balanced, accurate) chosen from the measured speed/accuracy table.
 
 The presets are not typed in: ``benchmarks/trade`` runs every setting of the numerical knobs
-on CT discs and on random discs (five packing seeds each, the candidate settings several
-times per disc: round-off replicates), writes the table ``trade.csv``, and
+on CT discs and on random discs (five packing seeds each; the candidate settings several
+times per disc, round-off replicates, and once on each of many further seeds), writes the
+table ``trade.csv``, and
 :func:`select_presets` picks from it, writing ``src/ctdem/dem/presets.yaml`` (with the
 table's hash, the criteria and each preset's measured cost and error):
 

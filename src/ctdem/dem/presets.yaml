@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 6f13b2e0f9c170ba12c7f3e39297848ff8c048448e42cacecd1aacdb7029e675
+table_sha256: 88b90952fc76ed4ef74bd3013dddfeefa0dac5ff23decb51ef7c6cec59b9b881
 criteria:
   accurate: '|mean error sigma_max| + s.e. <= 1%, quasi-static'
   balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
@@ -22,8 +22,8 @@ presets:
       mean_err_sigma_max: 0.0
       se_err_sigma_max: 0.0
       max_err_sigma_max: 0.0
-      wall_s_mean: 23.91
-      specimens: 10
+      wall_s_mean: 25.49
+      specimens: 90
       kinds:
         ct:
           met: true
@@ -31,47 +31,46 @@ presets:
           mean: 0.0
           se: 0.0
           speedup: 1.0
-          n: 5
+          n: 50
         random:
           met: true
           err_bound: 0.0
           mean: 0.0
           se: 0.0
           speedup: 1.0
-          n: 5
+          n: 40
   balanced:
-    setting: default
+    setting: dt_0.95
     dem:
       control: velocity
       damping: 0.08
-      dt_safety: 0.8
+      dt_safety: 0.95
       mass_scaling: 1.0
       velocity_m_s: 0.05
-    refuses:
-    - random
+    refuses: []
     measured:
-      speedup_vs_reference: 5.987
-      err_bound_sigma_max: 0.02703
-      mean_err_sigma_max: -0.00578
-      se_err_sigma_max: 0.02125
-      max_err_sigma_max: 0.07775
-      wall_s_mean: 4.48
-      specimens: 10
+      speedup_vs_reference: 7.342
+      err_bound_sigma_max: 0.02691
+      mean_err_sigma_max: 0.01666
+      se_err_sigma_max: 0.01025
+      max_err_sigma_max: 0.24262
+      wall_s_mean: 3.9
+      specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.02703
-          mean: -0.00578
-          se: 0.02125
-          speedup: 6.14022
-          n: 5
+          err_bound: 0.01708
+          mean: -0.00671
+          se: 0.01037
+          speedup: 7.56355
+          n: 50
         random:
-          met: false
-          err_bound: 0.04278
-          mean: 0.0271
-          se: 0.01568
-          speedup: 5.83432
-          n: 5
+          met: true
+          err_bound: 0.02691
+          mean: 0.01666
+          se: 0.01025
+          speedup: 7.06553
+          n: 40
   fast:
     setting: rate_x2
     dem:
@@ -82,25 +81,25 @@ presets:
       velocity_m_s: 0.1
     refuses: []
     measured:
-      speedup_vs_reference: 11.101
-      err_bound_sigma_max: 0.09786
-      mean_err_sigma_max: 0.06417
-      se_err_sigma_max: 0.03368
-      max_err_sigma_max: 0.14769
-      wall_s_mean: 2.85
-      specimens: 10
+      speedup_vs_reference: 11.647
+      err_bound_sigma_max: 0.05075
+      mean_err_sigma_max: 0.04055
+      se_err_sigma_max: 0.0102
+      max_err_sigma_max: 0.27636
+      wall_s_mean: 2.9
+      specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.04272
-          mean: -0.01245
-          se: 0.03028
-          speedup: 11.41513
-          n: 5
+          err_bound: 0.02006
+          mean: 0.00749
+          se: 0.01256
+          speedup: 12.04375
+          n: 50
         random:
           met: true
-          err_bound: 0.09786
-          mean: 0.06417
-          se: 0.03368
-          speedup: 10.78641
-          n: 5
+          err_bound: 0.05075
+          mean: 0.04055
+          se: 0.0102
+          speedup: 11.15209
+          n: 40
