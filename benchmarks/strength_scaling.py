@@ -1,0 +1,104 @@
+"""sigma_max and v/D at the peak with the bond strengths scaled, against the paper's.
+
+Each specimen runs (``ctdem simulate`` + ``ctdem analyze``, one thread, ``--jobs`` at a time)
+with the configuration's tensile and cohesive strengths T and C of the matrix and the ITZ
+times each factor f, nothing else changed, under ``OUT/f<f>/<specimen>/``.  Printed: every
+run's P_max, sigma_max, v/D at the peak and failure mode; then per diameter and factor the
+means over the central splits, each against the paper's number (``report.reference_csv``).
+
+The out-of-plane length L divides sigma_max and leaves v/D unchanged, so a gap in v/D is one
+that no choice of L closes; a common strength factor moves both (BENCHMARKS.md ## paper, "one
+strength factor against the out-of-plane length").
+
+    python benchmarks/strength_scaling.py results/paper/ct/specimen_D*_s0.h5 \\
+        --config config/paper.yaml --factors 1 2.2 --out results/strength_scaling --jobs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ctdem.config import load_config
+from ctdem.formats.metrics import load_metrics
+from ctdem.formats.reference import read_reference
+from ctdem.report.reference import DROP, QUANTITIES
+
+#: the material keys a factor scales: the bonds' tensile and cohesive strengths
+STRENGTH_KEYS = ("matrix_T_MPa", "matrix_C_MPa", "itz_T_MPa", "itz_C_MPa")
+
+
+def scaled_config(path, factor) -> dict:
+    """The configuration at ``path`` with every bond strength (:data:`STRENGTH_KEYS`) times
+    ``factor``."""
+    material = load_config(path)["material"]
+    return load_config(path, {"material": {k: material[k] * factor for k in STRENGTH_KEYS}})
+
+
+def run_one(specimen, config_path, factor, out) -> Path:
+    """Simulate and analyse one specimen at one factor; the metrics.json written."""
+    import numba
+
+    import ctdem.analysis
+    from ctdem.dem import run
+
+    numba.set_num_threads(1)
+    config = scaled_config(config_path, factor)
+    folder = Path(out) / f"f{factor:g}" / Path(specimen).stem.removeprefix("specimen_")
+    folder.mkdir(parents=True, exist_ok=True)
+    metrics = folder / "metrics.json"
+    if not metrics.is_file():
+        run(specimen, folder / "sim.h5", config)
+        ctdem.analysis.run(folder / "sim.h5", metrics, config)
+    return metrics
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("specimens", nargs="+", type=Path)
+    parser.add_argument("--config", type=Path, required=True)
+    parser.add_argument("--factors", nargs="+", type=float, default=[1.0])
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--jobs", type=int, default=1)
+    args = parser.parse_args(argv)
+    tasks = [(s, f) for f in args.factors for s in args.specimens]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        paths = list(pool.map(run_one, [s for s, _ in tasks], [args.config] * len(tasks),
+                              [f for _, f in tasks], [args.out] * len(tasks)))
+    rows = []
+    for (specimen, factor), path in zip(tasks, paths):
+        m = load_metrics(path)
+        rows.append({"run": path.parent.name, "factor": factor, "D_mm": m["D_mm"],
+                     "P_max_N": m["P_max_N"], "sigma_max_MPa": m["sigma_max_MPa"],
+                     "v_over_D_peak_percent": 100.0 * m["v_over_D_peak"],
+                     "failure_mode": m["failure_mode"]})
+    frame = pd.DataFrame(rows)
+    print("| run | f | P_max (N) | sigma_max (MPa) | v/D at the peak (%) | failure mode |")
+    print("|---|---|---|---|---|---|")
+    for r in frame.itertuples():
+        print(f"| {r.run} | {r.factor:g} | {r.P_max_N:.1f} | {r.sigma_max_MPa:.3f} | "
+              f"{r.v_over_D_peak_percent:.4f} | {r.failure_mode} |")
+    reference = load_config(args.config)["report"].get("reference_csv")
+    paper = read_reference(reference, QUANTITIES, DROP) if reference else None
+    print("\n| D (mm) | f | central splits | sigma_max mean (MPa) | / paper | v/D mean (%) | "
+          "/ paper | sigma_max / (v/D) (MPa per %) | / paper |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    valid = frame[frame.failure_mode == "central_split"]
+    for (diameter, factor), g in valid.groupby(["D_mm", "factor"]):
+        sigma, strain = g.sigma_max_MPa.mean(), g.v_over_D_peak_percent.mean()
+        ref = {}
+        if paper is not None:
+            at = paper[(paper.D_mm == diameter) & paper.D_to_mm.isna()]
+            ref = dict(zip(at.quantity, at.value))
+        ps, pv = ref.get("sigma_max_MPa", np.nan), ref.get("v_over_D_peak_percent", np.nan)
+        print(f"| {diameter:g} | {factor:g} | {len(g)} | {sigma:.3f} | {sigma / ps:.2f} | "
+              f"{strain:.4f} | {strain / pv:.2f} | {sigma / strain:.2f} | "
+              f"{(sigma / strain) / (ps / pv):.2f} |")
+
+
+if __name__ == "__main__":
+    main()
