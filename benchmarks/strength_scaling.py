@@ -3,7 +3,8 @@
 Each specimen runs (``ctdem simulate`` + ``ctdem analyze``, one thread, ``--jobs`` at a time)
 with the configuration's tensile and cohesive strengths T and C of the matrix and the ITZ
 times each factor f, nothing else changed, under ``OUT/f<f>/<specimen>/``.  Printed: every
-run's P_max, sigma_max, v/D at the peak and failure mode; then per diameter and factor the
+run's P_max, sigma_max, v/D at the peak and failure mode; its bonds' mean capacity ratio
+under another radius in ``T R^2`` (:func:`capacity_ratios`); then per diameter and factor the
 means over the central splits, each against the paper's number (``report.reference_csv``).
 
 The out-of-plane length L divides sigma_max and leaves v/D unchanged, so a gap in v/D is one
@@ -37,6 +38,23 @@ def scaled_config(path, factor) -> dict:
     ``factor``."""
     material = load_config(path)["material"]
     return load_config(path, {"material": {k: material[k] * factor for k in STRENGTH_KEYS}})
+
+
+def capacity_ratios(sim_path) -> dict:
+    """How much stronger the bonds of a run would be with another radius in ``T R^2``: the
+    means over its bonds (all, and those that broke) of ``(R_mean / R_min)^2`` and
+    ``(R_max / R_min)^2``, R_mean the two spheres' mean radius."""
+    import h5py
+
+    with h5py.File(sim_path) as h5:
+        i, j = h5["bonds/i"][:], h5["bonds/j"][:]
+        broken = h5["bonds/break_step"][:] >= 0
+        r = h5["particles/r"][:]
+    low, high = np.minimum(r[i], r[j]), np.maximum(r[i], r[j])
+    mean_sq, max_sq = ((low + high) / 2 / low) ** 2, (high / low) ** 2
+    return {"bonds": i.size, "broken": int(broken.sum()),
+            "mean_all": mean_sq.mean(), "mean_broken": mean_sq[broken].mean(),
+            "max_all": max_sq.mean(), "max_broken": max_sq[broken].mean()}
 
 
 def run_one(specimen, config_path, factor, out) -> Path:
@@ -82,6 +100,14 @@ def main(argv=None) -> None:
     for r in frame.itertuples():
         print(f"| {r.run} | {r.factor:g} | {r.P_max_N:.1f} | {r.sigma_max_MPa:.3f} | "
               f"{r.v_over_D_peak_percent:.4f} | {r.failure_mode} |")
+    print("\n| run | f | bonds | broken | mean (R_mean / R_min)^2: all / broken | "
+          "mean (R_max / R_min)^2: all / broken |")
+    print("|---|---|---|---|---|---|")
+    for (specimen, factor), path in zip(tasks, paths):
+        c = capacity_ratios(path.with_name("sim.h5"))
+        print(f"| {path.parent.name} | {factor:g} | {c['bonds']} | {c['broken']} | "
+              f"{c['mean_all']:.2f} / {c['mean_broken']:.2f} | "
+              f"{c['max_all']:.2f} / {c['max_broken']:.2f} |")
     reference = load_config(args.config)["report"].get("reference_csv")
     paper = read_reference(reference, QUANTITIES, DROP) if reference else None
     print("\n| D (mm) | f | central splits | sigma_max mean (MPa) | / paper | v/D mean (%) | "
