@@ -2,7 +2,8 @@
 
 Each specimen runs (``ctdem simulate`` + ``ctdem analyze``, one thread, ``--jobs`` at a time)
 with the configuration's tensile and cohesive strengths T and C of the matrix and the ITZ
-times each factor f, nothing else changed, under ``OUT/f<f>/<specimen>/``.  Printed: every
+times each factor f (and, with ``--bond-capacity``, another ``material.bond_capacity``),
+nothing else changed, under ``OUT/f<f>/<specimen>/``.  Printed: every
 run's P_max, sigma_max, v/D at the peak and failure mode; its bonds' mean capacity ratio
 under another radius in ``T R^2`` (:func:`capacity_ratios`); then per diameter and factor the
 means over the central splits, each against the paper's number (``report.reference_csv``).
@@ -33,11 +34,14 @@ from ctdem.report.reference import DROP, QUANTITIES
 STRENGTH_KEYS = ("matrix_T_MPa", "matrix_C_MPa", "itz_T_MPa", "itz_C_MPa")
 
 
-def scaled_config(path, factor) -> dict:
+def scaled_config(path, factor, bond_capacity=None) -> dict:
     """The configuration at ``path`` with every bond strength (:data:`STRENGTH_KEYS`) times
-    ``factor``."""
+    ``factor``, and ``material.bond_capacity`` replaced where given."""
     material = load_config(path)["material"]
-    return load_config(path, {"material": {k: material[k] * factor for k in STRENGTH_KEYS}})
+    scaled = {k: material[k] * factor for k in STRENGTH_KEYS}
+    if bond_capacity:
+        scaled["bond_capacity"] = bond_capacity
+    return load_config(path, {"material": scaled})
 
 
 def capacity_ratios(sim_path) -> dict:
@@ -57,7 +61,7 @@ def capacity_ratios(sim_path) -> dict:
             "max_all": max_sq.mean(), "max_broken": max_sq[broken].mean()}
 
 
-def run_one(specimen, config_path, factor, out) -> Path:
+def run_one(specimen, config_path, factor, out, bond_capacity=None) -> Path:
     """Simulate and analyse one specimen at one factor; the metrics.json written."""
     import numba
 
@@ -65,7 +69,7 @@ def run_one(specimen, config_path, factor, out) -> Path:
     from ctdem.dem import run
 
     numba.set_num_threads(1)
-    config = scaled_config(config_path, factor)
+    config = scaled_config(config_path, factor, bond_capacity)
     folder = Path(out) / f"f{factor:g}" / Path(specimen).stem.removeprefix("specimen_")
     folder.mkdir(parents=True, exist_ok=True)
     metrics = folder / "metrics.json"
@@ -82,11 +86,14 @@ def main(argv=None) -> None:
     parser.add_argument("--factors", nargs="+", type=float, default=[1.0])
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--bond-capacity", help="material.bond_capacity of every run (default: "
+                        "the config's)")
     args = parser.parse_args(argv)
     tasks = [(s, f) for f in args.factors for s in args.specimens]
     with ProcessPoolExecutor(args.jobs) as pool:
         paths = list(pool.map(run_one, [s for s, _ in tasks], [args.config] * len(tasks),
-                              [f for _, f in tasks], [args.out] * len(tasks)))
+                              [f for _, f in tasks], [args.out] * len(tasks),
+                              [args.bond_capacity] * len(tasks)))
     rows = []
     for (specimen, factor), path in zip(tasks, paths):
         m = load_metrics(path)

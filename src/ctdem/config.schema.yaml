@@ -765,9 +765,11 @@ properties:
           spheres of radius R carries n T R^2, so the strengths of the solid scale with the
           resolution unless L does too; radius_length - T min(R) L and C min(R) L, L the
           specimen's out-of-plane length: a crack carries T L per unit of its length whatever
-          the sphere size, so strength in MPa does not move with d_min at a fixed L (not the
-          paper's law: a run with it says so on the report's first page).
-        enum: [radius_squared, radius_length]
+          the sphere size, so strength in MPa does not move with d_min at a fixed L;
+          radius_mean_squared - T Rm^2 and C Rm^2, Rm the two spheres' mean radius (a
+          diagnosis of the paper's strengths, BENCHMARKS.md paper). Neither of the last two is
+          the paper's law: a run with one says so on the report's first page.
+        enum: [radius_squared, radius_length, radius_mean_squared]
         default: radius_squared
       loading_stiffness_factor:
         description: E of the loading bodies / matrix E; null takes the specimen file's /loading attribute.

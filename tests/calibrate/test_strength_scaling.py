@@ -23,3 +23,11 @@ def test_a_factor_scales_the_bond_strengths_of_matrix_and_itz_only():
     assert others == {k: scaled["material"][k] for k in others}
     assert {k: v for k, v in base.items() if k != "material"} \
         == {k: v for k, v in scaled.items() if k != "material"}
+
+
+def test_the_bond_capacity_rule_is_replaced_only_where_given():
+    path = ROOT / "config" / "paper.yaml"
+    assert strength_scaling.scaled_config(path, 1.0)["material"]["bond_capacity"] \
+        == load_config(path)["material"]["bond_capacity"]
+    assert strength_scaling.scaled_config(path, 1.0, "radius_mean_squared")["material"][
+        "bond_capacity"] == "radius_mean_squared"

@@ -54,14 +54,17 @@ def _pull(state, v, steps, axis="vx"):
 
 @pytest.mark.parametrize("yade_compat, capacity", [(False, "radius_squared"),
                                                   (True, "radius_squared"),
-                                                  (False, "radius_length")])
+                                                  (False, "radius_length"),
+                                                  (False, "radius_mean_squared")])
 def test_tensile_break_exactly_at_the_bond_capacity(yade_compat, capacity):
-    """T min(R)^2 (the paper's), or T min(R) L (material.bond_capacity radius_length)."""
+    """T min(R)^2 (the paper's), T min(R) L (material.bond_capacity radius_length) or
+    T Rm^2 with Rm the mean radius (radius_mean_squared)."""
     r1, r2 = 1e-3, 0.6e-3
     scene = two_spheres(r1, r2, bond_capacity=capacity)
     state = make_state(scene, dt=1e-8, yade_compat=yade_compat)
     L = scene.thickness_m
-    an = 25e6 * r2 * (r2 if capacity == "radius_squared" else L)
+    an = 25e6 * {"radius_squared": r2 * r2, "radius_length": r2 * L,
+                 "radius_mean_squared": ((r1 + r2) / 2) ** 2}[capacity]
     assert state.bonds["tensile_strength"][0] == pytest.approx(an, rel=1e-12)
     assert state.bonds["shear_cohesion"][0] == pytest.approx(an * 140 / 25, rel=1e-12)
     kn = state.bonds["kn"][0]

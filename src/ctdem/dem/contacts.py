@@ -68,8 +68,9 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
     -------
     dict of ndarray
         ``i, j, kind`` (``BOND_MATRIX``, or ``BOND_ITZ``: an aggregate sphere is involved), ``u0``,
-        ``kn, ks``, ``tensile_strength, shear_cohesion`` (N: ``T min(R)^2``, or ``T min(R) L``
-        under ``bond_capacity`` ``radius_length``), ``tanphi``, ``break_step``,
+        ``kn, ks``, ``tensile_strength, shear_cohesion`` (N: ``T min(R)^2``, ``T min(R) L``
+        under ``bond_capacity`` ``radius_length``, or ``T Rm^2`` with Rm the mean radius
+        under ``radius_mean_squared``), ``tanphi``, ``break_step``,
         ``break_mode``.
     """
     bi, bj = find_pairs(x, y, scene.r, scene.kind, scene.cluster, float(tolerance), 0.0)
@@ -82,6 +83,10 @@ def make_bonds(scene, x, y, tolerance: float) -> dict:
         length_over_radius = scene.thickness_m / np.minimum(scene.r[bi], scene.r[bj])
         an = an * length_over_radius
         as_ = as_ * length_over_radius
+    elif scene.materials.bond_capacity == "radius_mean_squared":
+        mean_over_min = (scene.r[bi] + scene.r[bj]) / 2 / np.minimum(scene.r[bi], scene.r[bj])
+        an = an * mean_over_min ** 2
+        as_ = as_ * mean_over_min ** 2
     d = np.hypot(x[bj] - x[bi], y[bj] - y[bi])
     u0 = scene.r[bi] + scene.r[bj] - d
     itz = (scene.mat[bi] == MAT_AGGREGATE) | (scene.mat[bj] == MAT_AGGREGATE)

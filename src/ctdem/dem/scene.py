@@ -35,7 +35,8 @@ class Materials:
     ``rule`` 0 = ``pair`` (paper), 1 = ``yade`` (harmonic per material).  Per-material
     arrays are used by the yade rule, ``*_pair`` (3, 3) tables by the pair rule.
     ``bond_capacity`` is ``material.bond_capacity``: ``radius_squared`` (bond strengths
-    ``T min(R)^2``, ``C min(R)^2``) or ``radius_length`` (``T min(R) L``, ``C min(R) L``;
+    ``T min(R)^2``, ``C min(R)^2``), ``radius_length`` (``T min(R) L``, ``C min(R) L``) or
+    ``radius_mean_squared`` (``T Rm^2``, ``C Rm^2``, Rm the mean radius;
     :func:`ctdem.dem.contacts.make_bonds`).
     """
 

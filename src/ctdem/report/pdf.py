@@ -41,6 +41,10 @@ EXTRA_CAPTIONS = {
 }
 
 
+#: the bond capacity rules that are not the paper's T min(R)^2 (material.bond_capacity), each
+#: flagged on the first page with its law
+CAPACITY_LAWS = {"radius_length": "T min(R) L and C min(R) L",
+                 "radius_mean_squared": "T Rm^2 and C Rm^2 (Rm the two spheres' mean radius)"}
 PAGE = (8.27, 11.69)  # A4 portrait, inches
 #: the height of one line of the first page's bold sentence, as a fraction of the page
 #: the footnotes under the size-effect table that fit above the fit's heading, and the
@@ -156,13 +160,13 @@ def summary_page(pdf, report, tables, title):
                             f"{s.metrics['bearing_zone_factor']:g} x strength" for s in bearing)
         footnotes.append(f"Bearing zones (material.bearing_zone_mm) were on: {flagged}; the "
                          "peak is not the plain material's.")
-    by_length = [s.label for s in report.specs
-                 if s.metrics.get("bond_capacity", "radius_squared") == "radius_length"]
-    if by_length:
-        which = ("every specimen" if len(by_length) == len(report.specs)
-                 else ", ".join(by_length))
-        footnotes.append(f"Bond strengths T min(R) L and C min(R) L (material.bond_capacity "
-                         f"radius_length), not the paper's T min(R)^2: {which}.")
+    for capacity, law in CAPACITY_LAWS.items():
+        runs = [s.label for s in report.specs
+                if s.metrics.get("bond_capacity", "radius_squared") == capacity]
+        if runs:
+            which = "every specimen" if len(runs) == len(report.specs) else ", ".join(runs)
+            footnotes.append(f"Bond strengths {law} (material.bond_capacity {capacity}), not "
+                             f"the paper's T min(R)^2: {which}.")
     footnote = textwrap.fill(" ".join(footnotes), 110)
     # past FOOTNOTE_LINES lines the footnotes push the table's bottom up, not into the fit
     raised = FOOTNOTE_LINE * max(0, footnote.count("\n") + 1 - FOOTNOTE_LINES)
@@ -409,8 +413,10 @@ each spare and the test it stands in for.
 Bond capacity. A bond breaks in tension at T min(R)^2 and its shear cohesion is C min(R)^2
 (material.bond_capacity radius_squared, the paper's and YADE's law): a crack then crosses
 bonds that carry T R^2 each, about T R / 2 per unit length, so the solid's strength in MPa
-scales with R / L. radius_length (T min(R) L, C min(R) L) makes it T L / 2 whatever R; a run
-with it is named on the first page and its metrics carry bond_capacity.
+scales with R / L. radius_length (T min(R) L, C min(R) L) makes it T L / 2 whatever R;
+radius_mean_squared (T Rm^2, C Rm^2, Rm the two spheres' mean radius) strengthens the bonds
+between unequal spheres, a diagnosis of the paper's strengths. A run with either is named on
+the first page and its metrics carry bond_capacity.
 
 Bearing zones. material.bearing_zone_mm H (off by default) multiplies by
 material.bearing_zone_factor the tensile strength and cohesion of the bonds with both spheres
