@@ -28,6 +28,7 @@ import pandas as pd
 from ctdem.config import load_config
 from ctdem.formats.metrics import load_metrics
 from ctdem.formats.reference import read_reference
+from ctdem.formats.sim import load_sim
 from ctdem.report.reference import DROP, QUANTITIES
 
 #: the material keys a factor scales: the bonds' tensile and cohesive strengths
@@ -48,12 +49,10 @@ def capacity_ratios(sim_path) -> dict:
     """How much stronger the bonds of a run would be with another radius in ``T R^2``: the
     means over its bonds (all, and those that broke) of ``(R_mean / R_min)^2`` and
     ``(R_max / R_min)^2``, R_mean the two spheres' mean radius."""
-    import h5py
-
-    with h5py.File(sim_path) as h5:
-        i, j = h5["bonds/i"][:], h5["bonds/j"][:]
-        broken = h5["bonds/break_step"][:] >= 0
-        r = h5["particles/r"][:]
+    sim = load_sim(sim_path)
+    i, j = np.asarray(sim.bonds["i"]), np.asarray(sim.bonds["j"])
+    broken = np.asarray(sim.bonds["break_step"]) >= 0
+    r = np.asarray(sim.particles["r"])
     low, high = np.minimum(r[i], r[j]), np.maximum(r[i], r[j])
     mean_sq, max_sq = ((low + high) / 2 / low) ** 2, (high / low) ** 2
     return {"bonds": i.size, "broken": int(broken.sum()),

@@ -111,10 +111,16 @@ def extra_seeds(study, kind):
     return list(range(first, first + count))
 
 
+def _replicated(study):
+    """The settings with round-off replicates (``round_off_replicates.settings``; none
+    without a replicate design): the preset candidates."""
+    return (study.get("round_off_replicates") or {}).get("settings", [])
+
+
 def study_runs(study):
     """Every (specimen, setting) of the study: each setting on each of a kind's own seeds,
-    then the candidates (``round_off_replicates.settings``) on its extra seeds."""
-    candidates = (study.get("round_off_replicates") or {}).get("settings", [])
+    then the candidates (:func:`_replicated`) on its extra seeds."""
+    candidates = _replicated(study)
     pairs = []
     for kind in KINDS:
         pairs += [(_spec_name(study, kind, seed), setting)
@@ -127,18 +133,16 @@ def study_runs(study):
 def replicate_count(study, spec, setting):
     """How many runs (round-off replicates) ``setting`` has on specimen ``spec``: one on
     the extra seeds, which stand in for replicates."""
-    rep = study.get("round_off_replicates") or {}
-    if setting not in rep.get("settings", []) or _seed(spec) in extra_seeds(study, _kind(spec)):
+    if setting not in _replicated(study) or _seed(spec) in extra_seeds(study, _kind(spec)):
         return 1
-    return int(rep["count"][_kind(spec)])
+    return int(study["round_off_replicates"]["count"][_kind(spec)])
 
 
 def _candidate(study, setting):
     """Whether ``setting`` may become a preset: with round-off replicates in the study, only
     the settings that have them (one run per specimen is one draw of a chaotic peak, and the
     cheapest of many such draws within a tolerance is the luckiest, not the best)."""
-    rep = study.get("round_off_replicates")
-    return not rep or setting in rep["settings"]
+    return not study.get("round_off_replicates") or setting in _replicated(study)
 
 
 def replicate_dem(study, setting, k):
