@@ -45,6 +45,11 @@ round_off_replicates:
 # also run once on this many further seeds of each kind (the seeds after the kind's own),
 # and their errors and standard errors are taken over all their seeds.
 candidate_extra_seeds: {ct: 45, random: 35}
+# The converged value: the reference runs at a finite rate too. Its own error against the
+# quasi-static limit is extrapolated over these settings, which differ from the base only
+# in the loading rate (ctdem.dem.rate_limit: sigma_0 (1 + b (v / v_ref)^p), p >= 1), and
+# every preset is judged against that limit (ctdem.dem.presets.select_presets).
+rate_ladder: [rate_x0.5, default, rate_x2, rate_x4, rate_x8]
 # One knob changed per setting (plus combinations for the fast end). Knob names follow
 # DESIGN.md "Numerical knobs" (mass scaling: dem.mass_scaling, density x f, critical step x
 # sqrt f: bit-identical to the rate x sqrt f). Settings with a variant repack the specimen

@@ -416,6 +416,29 @@ def pareto_figure(summary, metric, path, study):
     plt.close(fig)
 
 
+def reference_bias(rows, study):
+    """Per kind, the reference's error in sigma_max against the quasi-static limit, fitted
+    over the settings of ``study["rate_ladder"]`` (:func:`ctdem.dem.rate_limit.reference_rate_bias`;
+    each setting's per-seed errors against the reference, the seed's mean over its
+    replicates). ``{}`` when the study names no ladder."""
+    from ctdem.dem.rate_limit import reference_rate_bias
+
+    ladder = study.get("rate_ladder") or []
+    if not ladder:
+        return {}
+    ref_rate = setting_dem(study, study["reference"])["velocity_m_s"]
+    out = {}
+    for kind in KINDS:
+        rates, errors = [], []
+        for setting in ladder:
+            runs = [r for r in rows if r["setting"] == setting and r["kind"] == kind]
+            rates.append(setting_dem(study, setting)["velocity_m_s"])
+            errors.append({r["seed"]: r["err_sigma_max"] for r in runs
+                           if math.isfinite(r["err_sigma_max"])})
+        out[kind] = {"settings": list(ladder), **reference_rate_bias(rates, errors, ref_rate)}
+    return out
+
+
 def finish(study, out, outputs):
     """Table, summary, one Pareto figure per metric, and the presets chosen from the table."""
     import pandas as pd
@@ -432,7 +455,9 @@ def finish(study, out, outputs):
     compact = compact_table(summary)
     compact.to_csv(Path(outputs.table).with_name("speed_accuracy.csv"), index=False)
     kinds = list(study.get("preset_criterion_kinds", ["ct", "random"]))
-    chosen = select_presets([{**r, "dem": json.loads(r["dem"])} for r in rows], kinds=kinds)
+    bias = reference_bias(rows, study)
+    chosen = select_presets([{**r, "dem": json.loads(r["dem"])} for r in rows], kinds=kinds,
+                            reference_bias=bias)
     write_presets(chosen, outputs.table, outputs.presets)
     Path(outputs.table).with_name("trade.md").write_text(markdown(summary, rows, chosen, study))
     log.info("presets: %s", {k: v for k, v in chosen.items()})
@@ -503,6 +528,33 @@ def _replicate_worth(summary, study):
     return lines + [""]
 
 
+def _converged_lines(bias, study):
+    """Lines of the table: the reference's error against the quasi-static limit per kind."""
+    if not bias:
+        return []
+    ref = setting_dem(study, study["reference"])
+    first = next(iter(bias.values()))
+    lines = ["The converged value: sigma_max(v) = sigma_0 (1 + b (v / v_ref)^p), p >= 1, fitted "
+             f"to the mean errors of the rate ladder ({', '.join(first['settings'])}; velocity "
+             f"control, dt safety {study['base_dem']['dt_safety']:g}) against the reference "
+             f"(v_ref = {ref['velocity_m_s']:g} m/s, dt safety {ref['dt_safety']:g}), weighted "
+             "by their standard errors; b is the reference's error against the limit v -> 0, "
+             "its s.e. the sd over a bootstrap of the seeds. The straight line (p = 1) beside it "
+             "is the conservative check; its chi-square says whether the data allow it.", "",
+             "| kind | seeds | b (reference against the limit) | 95th percentile of abs(b) | p | "
+             "chi-square / dof | b at p = 1 | chi-square / dof at p = 1 |",
+             "|---|---|---|---|---|---|---|---|"]
+    for kind, b in bias.items():
+        lines.append(f"| {kind} | {b['seeds']} | {100 * b['bias']:+.2f} ± {100 * b['se']:.2f} % | "
+                     f"{100 * b['bias_p95']:.2f} % | {b['p']:.2f} | "
+                     f"{b['chi2']:.2f} / {b['dof']} | "
+                     f"{100 * b['linear_bias']:+.2f} ± {100 * b['linear_se']:.2f} % | "
+                     f"{b['linear_chi2']:.2f} / {b['dof'] + 1} |")
+    return lines + ["", "Every preset's error below is against this converged value: "
+                    "(1 + error against the reference) (1 + b) - 1, with b's s.e. added in "
+                    "quadrature.", ""]
+
+
 def markdown(summary, rows, chosen, study):
     """BENCHMARKS.md / README.md tables of the study, from the measured values only."""
     import pandas as pd
@@ -544,9 +596,11 @@ def markdown(summary, rows, chosen, study):
               f"CT {100 * s0.seed_scatter_sigma_max_ct:.2f} %, "
               f"random {100 * s0.seed_scatter_sigma_max_random:.2f} %.", ""]
     lines += _replicate_worth(summary, study)
+    lines += _converged_lines(chosen.get("reference_bias"), study)
+    against = ", against the converged value" if chosen.get("reference_bias") else ""
     lines += [f"Presets chosen on the specimens of kind {', '.join(kinds)}: each the cheapest "
               "setting that keeps its promise (|mean error| + s.e. of sigma_max within the "
-              "tolerance, all runs quasi-static for accurate and balanced, at least 3x "
+              f"tolerance{against}, all runs quasi-static for accurate and balanced, at least 3x "
               "(balanced) or 10x (fast) cheaper than accurate's setting on the same kind) on "
               "every kind, else on the first kind it can; the kinds it does not keep it on are "
               "refused (`ctdem simulate --preset` exits 2 on such a disc); "

@@ -108,6 +108,28 @@ def test_rows_of_a_kind_not_judged_do_not_count():
     assert chosen["fast"]["max_err_sigma_max"] == pytest.approx(0.08)  # not the 50 % rows
 
 
+def test_errors_are_judged_against_the_converged_value_not_the_reference():
+    rows = [dict(r, kind="ct") for r in _rows()]
+    # the reference reads 0.3 % high against the quasi-static limit, known to 0.2 %
+    bias = {"ct": {"bias": 0.003, "se": 0.002}}
+    chosen = presets.select_presets(rows, reference_bias=bias)
+    # slow: mean -0.1 % against the reference (se 0.5 %), so (0.999)(1.003) - 1 = +0.20 %
+    # against the limit, se hypot(0.5 %, 0.999 x 0.2 %): bound 0.74 %
+    slow = chosen["accurate"]
+    assert slow["setting"] == "slow"
+    mean, se = 0.999 * 1.003 - 1, math.hypot(0.005, 0.999 * 0.002)
+    assert slow["mean_err_sigma_max"] == pytest.approx(mean)
+    assert slow["se_err_sigma_max"] == pytest.approx(se)
+    assert slow["err_bound_sigma_max"] == pytest.approx(mean + se)
+    assert chosen["reference_bias"] == bias
+    # a reference 0.8 % high, known to 0.3 %, is 1.1 % from the limit: no setting is
+    # accurate (slow: 1.28 %), where against the reference itself slow would be
+    far = {"ct": {"bias": 0.008, "se": 0.003}}
+    with pytest.raises(InputError, match="no setting within 1%"):
+        presets.select_presets(rows, reference_bias=far)
+    assert presets.select_presets(rows)["accurate"]["setting"] == "slow"
+
+
 def test_no_setting_within_tolerance_is_an_error():
     rows = [r for r in _rows() if r["setting"] in ("wild",)]
     with pytest.raises(InputError, match="no setting within 1%"):
@@ -133,7 +155,9 @@ def test_shipped_presets_follow_from_the_shipped_table():
                          "speedup": float(r["speedup"]), "wall_s": float(r["wall_s"]),
                          "quasi_static": r["quasi_static"] == "True", "kind": r["kind"],
                          "err_sigma_max": float(r["err_sigma_max"])})
-    chosen = presets.select_presets(rows, kinds=kinds)
+    bias = {kind: {"bias": b["bias"], "se": b["se"]}
+            for kind, b in doc.get("reference_bias_sigma_max", {}).items()}
+    chosen = presets.select_presets(rows, kinds=kinds, reference_bias=bias)
     for name in presets.TOLERANCES:
         if chosen[name] is None:
             assert doc["presets"][name]["refuses"] == ["all"]

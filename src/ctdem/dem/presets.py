@@ -7,7 +7,7 @@ table ``trade.csv``, and
 :func:`select_presets` picks from it, writing ``src/ctdem/dem/presets.yaml`` (with the
 table's hash, the criteria and each preset's measured cost and error):
 
-- ``accurate``: the cheapest setting whose sigma_max is within 1 % of the reference run,
+- ``accurate``: the cheapest setting whose sigma_max is within 1 % of the converged value,
   all its runs quasi-static (:mod:`ctdem.dem.guard`);
 - ``balanced``: the cheapest within 3 % and at least 3 times cheaper than ``accurate``'s
   setting, all its runs quasi-static;
@@ -26,7 +26,11 @@ is judged by its errors over several specimens (seeds): each specimen's row (the
 its replicates) against the reference's on the same specimen, then per specimen kind the
 mean signed error ``m`` and its standard error ``se = sd / sqrt(n)``.  "Within tol" means
 ``|m| + se <= tol`` for every kind: the knob's systematic effect, shown at one standard
-error, not one lucky run.  "Cheapest" is
+error, not one lucky run.  The reference is itself a run at a finite loading rate: its
+own error against the converged (quasi-static) value, extrapolated over the study's rate
+ladder (:mod:`ctdem.dem.rate_limit`), is composed with every setting's error and its
+standard error added, so that each promise holds against the converged value, the
+reference's included.  "Cheapest" is
 the largest mean speed-up over the reference (particle-steps of the reference over the
 setting's, per specimen, then averaged).
 
@@ -125,9 +129,14 @@ def _mean(values):
     return sum(values) / len(values) if values else math.nan
 
 
-def _kind_errors(group):
+def _kind_errors(group, reference_bias):
     """Per specimen kind: ``{kind: {"err_bound", "mean", "se", "speedup", "n"}}`` of one
-    setting's signed errors and speed-ups."""
+    setting's signed errors against the converged value, and its speed-ups.
+
+    The rows' errors are against the reference on the same specimen; the reference's own
+    error against the converged value, ``reference_bias[kind] = {"bias", "se"}`` (none: 0),
+    is composed with them, ``(1 + mean)(1 + bias) - 1``, and its standard error added in
+    quadrature."""
     kinds = {}
     for r in group:
         kinds.setdefault(r.get("kind", "all"), []).append(r)
@@ -138,12 +147,15 @@ def _kind_errors(group):
         mean = sum(errs) / n
         sd = math.sqrt(sum((e - mean) ** 2 for e in errs) / (n - 1)) if n > 1 else 0.0
         se = sd / math.sqrt(n)
-        out[kind] = {"err_bound": abs(mean) + se, "mean": mean, "se": se, "n": n,
-                     "speedup": _mean([r["speedup"] for r in runs])}
+        ref = (reference_bias or {}).get(kind, {"bias": 0.0, "se": 0.0})
+        mean_conv = (1.0 + mean) * (1.0 + ref["bias"]) - 1.0
+        se_conv = math.hypot(se, (1.0 + mean) * ref["se"])
+        out[kind] = {"err_bound": abs(mean_conv) + se_conv, "mean": mean_conv, "se": se_conv,
+                     "n": n, "speedup": _mean([r["speedup"] for r in runs])}
     return out
 
 
-def _summaries(rows) -> dict:
+def _summaries(rows, reference_bias=None) -> dict:
     """One summary per selectable setting whose errors are all finite."""
     by = {}
     for row in rows:
@@ -160,7 +172,8 @@ def _summaries(rows) -> dict:
                             "speedup": _mean([r["speedup"] for r in group]),
                             "max_err_sigma_max": max(errs),
                             "wall_s_mean": _mean([r["wall_s"] for r in group]),
-                            "specimens": len(group), "kinds": _kind_errors(group)}
+                            "specimens": len(group),
+                            "kinds": _kind_errors(group, reference_bias)}
     return summary
 
 
@@ -193,7 +206,7 @@ def _record(s, name, kinds, accurate, tol) -> dict:
             "refuses": [kind for kind in kinds if not met[kind]]}
 
 
-def select_presets(rows, tolerances=None, kinds=None) -> dict:
+def select_presets(rows, tolerances=None, kinds=None, reference_bias=None) -> dict:
     """Choose the presets from the rows of the trade table.
 
     Each preset is one setting: the cheapest that keeps the preset's promise on every
@@ -217,13 +230,19 @@ def select_presets(rows, tolerances=None, kinds=None) -> dict:
     kinds : list of str, optional
         The specimen kinds judged, first the one a preset is kept on when it cannot be kept
         on all (default: the rows' kinds in order of appearance).
+    reference_bias : dict, optional
+        Per kind, ``{"bias", "se"}``: the reference's relative error in sigma_max against
+        the converged value and its standard error
+        (:func:`ctdem.dem.rate_limit.reference_rate_bias`). Every error is then judged
+        against the converged value. Default: the reference is taken as converged.
 
     Returns
     -------
     dict
         ``{name: {"setting", "dem", "speedup", "err_bound_sigma_max", "mean_err_sigma_max",
         "se_err_sigma_max", "max_err_sigma_max", "wall_s_mean", "specimens", "kinds",
-        "refuses"}}`` (the error figures of the worst kind kept) and ``fast_meets_tenth``.
+        "refuses"}}`` (the error figures of the worst kind kept, against the converged
+        value), ``fast_meets_tenth`` and ``reference_bias`` (as given, ``{}`` if none).
         A preset no setting keeps on any kind is ``None``: it refuses every disc.
 
     Raises
@@ -233,7 +252,7 @@ def select_presets(rows, tolerances=None, kinds=None) -> dict:
     """
     tolerances = dict(TOLERANCES, **(tolerances or {}))
     kinds = list(kinds or dict.fromkeys(r.get("kind", "all") for r in rows))
-    summary = _summaries([r for r in rows if r.get("kind", "all") in kinds])
+    summary = _summaries([r for r in rows if r.get("kind", "all") in kinds], reference_bias)
     out, accurate = {}, None
     for name in ("accurate", "balanced", "fast"):
         tol = tolerances[name]
@@ -253,6 +272,7 @@ def select_presets(rows, tolerances=None, kinds=None) -> dict:
             accurate = best
     fast = out["fast"]
     out["fast_meets_tenth"] = bool(fast is not None and not fast["refuses"])
+    out["reference_bias"] = dict(reference_bias or {})
     return out
 
 
@@ -262,7 +282,12 @@ def write_presets(chosen: dict, table_path, path=None) -> Path:
     digest = hashlib.sha256(Path(table_path).read_bytes()).hexdigest()
     doc = {"source": str(table_path), "table_sha256": digest,
            "criteria": {k: CRITERIA[k] for k in TOLERANCES},
-           "fast_meets_tenth": chosen["fast_meets_tenth"], "presets": {}}
+           "fast_meets_tenth": chosen["fast_meets_tenth"]}
+    if chosen.get("reference_bias"):
+        doc["reference_bias_sigma_max"] = {
+            kind: {key: (round(v, 5) if isinstance(v, float) else v) for key, v in b.items()}
+            for kind, b in chosen["reference_bias"].items()}
+    doc["presets"] = {}
     for name in TOLERANCES:
         c = chosen[name]
         if c is None:

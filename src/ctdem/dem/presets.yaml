@@ -6,6 +6,43 @@ criteria:
   balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
   fast: '|mean error sigma_max| + s.e. <= 10%, >= 10x cheaper than accurate'
 fast_meets_tenth: true
+reference_bias_sigma_max:
+  ct:
+    settings:
+    - rate_x0.5
+    - default
+    - rate_x2
+    - rate_x4
+    - rate_x8
+    bias: 0.00022
+    se: 0.00129
+    bias_p95: 0.00387
+    p: 1.87
+    chi2: 0.7599
+    dof: 3
+    linear_bias: 0.00301
+    linear_se: 0.00141
+    linear_chi2: 2.93205
+    points: 5
+    seeds: 50
+  random:
+    settings:
+    - rate_x0.5
+    - default
+    - rate_x2
+    - rate_x4
+    - rate_x8
+    bias: 0.00154
+    se: 0.00135
+    bias_p95: 0.00432
+    p: 1.614
+    chi2: 1.55315
+    dof: 3
+    linear_bias: 0.00949
+    linear_se: 0.00112
+    linear_chi2: 16.18713
+    points: 5
+    seeds: 40
 presets:
   accurate:
     setting: reference
@@ -18,25 +55,25 @@ presets:
     refuses: []
     measured:
       speedup_vs_reference: 1.0
-      err_bound_sigma_max: 0.0
-      mean_err_sigma_max: 0.0
-      se_err_sigma_max: 0.0
+      err_bound_sigma_max: 0.00289
+      mean_err_sigma_max: 0.00154
+      se_err_sigma_max: 0.00135
       max_err_sigma_max: 0.0
       wall_s_mean: 25.49
       specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.0
-          mean: 0.0
-          se: 0.0
+          err_bound: 0.00151
+          mean: 0.00022
+          se: 0.00129
           speedup: 1.0
           n: 50
         random:
           met: true
-          err_bound: 0.0
-          mean: 0.0
-          se: 0.0
+          err_bound: 0.00289
+          mean: 0.00154
+          se: 0.00135
           speedup: 1.0
           n: 40
   balanced:
@@ -50,25 +87,25 @@ presets:
     refuses: []
     measured:
       speedup_vs_reference: 7.342
-      err_bound_sigma_max: 0.02691
-      mean_err_sigma_max: 0.01666
-      se_err_sigma_max: 0.01025
+      err_bound_sigma_max: 0.02857
+      mean_err_sigma_max: 0.01822
+      se_err_sigma_max: 0.01034
       max_err_sigma_max: 0.24262
       wall_s_mean: 3.9
       specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.01708
-          mean: -0.00671
-          se: 0.01037
+          err_bound: 0.01694
+          mean: -0.00649
+          se: 0.01045
           speedup: 7.56355
           n: 50
         random:
           met: true
-          err_bound: 0.02691
-          mean: 0.01666
-          se: 0.01025
+          err_bound: 0.02857
+          mean: 0.01822
+          se: 0.01034
           speedup: 7.06553
           n: 40
   fast:
@@ -82,24 +119,24 @@ presets:
     refuses: []
     measured:
       speedup_vs_reference: 11.647
-      err_bound_sigma_max: 0.05075
-      mean_err_sigma_max: 0.04055
-      se_err_sigma_max: 0.0102
+      err_bound_sigma_max: 0.05244
+      mean_err_sigma_max: 0.04215
+      se_err_sigma_max: 0.0103
       max_err_sigma_max: 0.27636
       wall_s_mean: 2.9
       specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.02006
-          mean: 0.00749
-          se: 0.01256
+          err_bound: 0.02035
+          mean: 0.00772
+          se: 0.01263
           speedup: 12.04375
           n: 50
         random:
           met: true
-          err_bound: 0.05075
-          mean: 0.04055
-          se: 0.0102
+          err_bound: 0.05244
+          mean: 0.04215
+          se: 0.0103
           speedup: 11.15209
           n: 40
