@@ -53,6 +53,32 @@ def test_find_pairs_is_the_test_of_every_pair(r_min_mm, r_max_mm, seed):
         np.testing.assert_array_equal(got[1], want[1])
 
 
+def test_strips_of_loader_spheres_find_their_partners_through_the_grid():
+    """Bearing strips: rows of small loader spheres above and below a polydisperse disc,
+    some bedded into it, some clear of it (off the grid's box), and one far away; each
+    loader's partners, out to the largest specimen radius, are those of the test of every
+    pair."""
+    x, y, r, kind, cluster = _cloud(4, 0.1, 3.0, n=1200)
+    kind[-2:], r[-2:] = KIND_FREE, 1e-3  # the cloud's own loaders become specimen spheres
+    # rows from well inside the cloud (it ends at |y| = 40 mm) to clear of its box
+    top = 1e-3 * np.r_[37.0:45.0:1.0]
+    xs = np.linspace(-0.01, 0.01, 21)
+    lx, ly = np.meshgrid(xs, np.r_[top, -top])
+    lkind = np.where(ly > 0, KIND_TOP, KIND_BOTTOM).ravel().astype(np.int8)
+    x = np.r_[x, lx.ravel(), 5.0]
+    y = np.r_[y, ly.ravel(), 5.0]
+    r = np.r_[r, np.full(lx.size, 5e-4), 0.1]
+    kind = np.r_[kind, lkind, KIND_TOP].astype(np.int8)
+    cluster = np.r_[cluster, np.full(lx.size + 1, -1)]
+    for factor, pad in ((1.0, 2e-5), (1.16, 0.0)):
+        got = find_pairs(x, y, r, kind, cluster, factor, pad)
+        want = _every_pair(x, y, r, kind, cluster, factor, pad)
+        loader_pairs = (kind[want[0]] >= KIND_TOP) | (kind[want[1]] >= KIND_TOP)
+        assert 20 < loader_pairs.sum() < lx.size * 10  # some bedded, not all
+        np.testing.assert_array_equal(got[0], want[0])
+        np.testing.assert_array_equal(got[1], want[1])
+
+
 def test_a_fragment_far_away_does_not_blow_up_the_grid():
     """One particle a metre off: the cell is widened to about 4 cells per particle."""
     rng = np.random.default_rng(3)

@@ -2,9 +2,10 @@
 
 Pairs are ``(i, j)`` with ``i < j``, sorted by the key ``i * n + j``.  Specimen
 particles (``KIND_FREE``, ``KIND_MEMBER``) are binned in a cell grid; loading bodies
-(``KIND_TOP``, ``KIND_BOTTOM``: the larger codes of :mod:`ctdem.codes`; few and possibly
-huge) are tested against every specimen particle.  Members of
-one cluster never interact, nor do two loading bodies.
+(``KIND_TOP``, ``KIND_BOTTOM``: the larger codes of :mod:`ctdem.codes`; a rod, a plate's
+or a strip's spheres, possibly huge) seek their partners through the same grid, out to
+their own radius plus the largest specimen radius (a huge rod covers the grid: every
+specimen particle).  Members of one cluster never interact, nor do two loading bodies.
 
 The grid's cell is sized by the median specimen radius, not the largest, and each pair is
 sought from its larger particle (the higher index between equal radii): a particle of
@@ -55,6 +56,7 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
             ymax = max(ymax, y[p])
     n_spec = max(int(spec.sum()), 1)
     r_cell = np.median(r[spec]) if spec.any() else 0.0
+    r_spec_max = r[spec].max() if spec.any() else 0.0
     # at most about 4 cells per particle, however far fragments fly
     h = max(factor * 2.0 * r_cell + pad,
             np.sqrt(max(xmax - xmin, 0.0) * max(ymax - ymin, 0.0) / (4.0 * n_spec)), 1e-12)
@@ -88,37 +90,37 @@ def find_pairs(x, y, r, kind, cluster, factor, pad):  # pragma: no cover
     for rep in range(2):
         npair = 0
         for p in range(n):
+            xp = x[p]
+            yp = y[p]
+            rp = r[p]
             if spec[p]:
-                cx = int((x[p] - xmin) / h)
-                cy = int((y[p] - ymin) / h)
+                cx = int((xp - xmin) / h)
+                cy = int((yp - ymin) / h)
                 # cells within ceil(L / h) hold every partner within L: one ring when
                 # the cell is the pair's own reach (equal radii), as the old grid's
-                reach = max(int(np.ceil((factor * 2.0 * r[p] + pad) / h)), 1)
-                for gy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
-                    for gx in range(max(cx - reach, 0), min(cx + reach + 1, ncx)):
-                        q = gy * ncx + gx
-                        for e in range(count[q], count[q + 1]):
-                            o = members[e]
-                            # each pair once, from its larger particle
-                            if r[o] > r[p] or (r[o] == r[p] and o <= p) \
-                                    or not _may_interact(p, o, kind, cluster):
-                                continue
-                            dx = x[o] - x[p]
-                            dy = y[o] - y[p]
-                            lim = factor * (r[p] + r[o]) + pad
-                            if dx * dx + dy * dy <= lim * lim:
-                                if rep == 1:
-                                    out_i[npair] = min(p, o)
-                                    out_j[npair] = max(p, o)
-                                npair += 1
+                reach = max(int(np.ceil((factor * 2.0 * rp + pad) / h)), 1)
             else:
-                for o in range(n):
-                    if o == p or not spec[o] or not _may_interact(p, o, kind, cluster):
-                        continue
-                    dx = x[o] - x[p]
-                    dy = y[o] - y[p]
-                    lim = factor * (r[p] + r[o]) + pad
-                    if dx * dx + dy * dy <= lim * lim:
+                # a loading body, perhaps off the grid: the cells within its reach of any
+                # specimen particle (floor: a cell index below the grid is negative)
+                cx = int(np.floor((xp - xmin) / h))
+                cy = int(np.floor((yp - ymin) / h))
+                reach = max(int(np.ceil((factor * (rp + r_spec_max) + pad) / h)), 1)
+            gx0 = min(max(cx - reach, 0), ncx)
+            gx1 = max(min(cx + reach + 1, ncx), gx0)
+            for gy in range(max(cy - reach, 0), min(cy + reach + 1, ncy)):
+                # the cells gx0 .. gx1 - 1 of a row hold consecutive members
+                for e in range(count[gy * ncx + gx0], count[gy * ncx + gx1]):
+                    o = members[e]
+                    ro = r[o]
+                    dx = x[o] - xp
+                    dy = y[o] - yp
+                    lim = factor * (rp + ro) + pad
+                    # a specimen pair once, from its larger particle (the higher index
+                    # between equal radii); a loader's partners all from the loader (& not
+                    # and: no branch to mispredict on the cheap tests)
+                    hit = (dx * dx + dy * dy <= lim * lim) & (
+                        (not spec[p]) | (ro < rp) | ((ro == rp) & (o > p)))
+                    if hit and _may_interact(p, o, kind, cluster):
                         if rep == 1:
                             out_i[npair] = min(p, o)
                             out_j[npair] = max(p, o)
