@@ -36,7 +36,7 @@ preset_criterion_kinds: [ct, random]
 round_off_replicates:
   relative_dt_step: -1.0e-9
   count: {ct: 8, random: 4}
-  settings: [reference, default, rate_x0.5, rate_x2, dt_0.95, rate_x4_dt_0.95]
+  settings: [reference, default, rate_x0.5, rate_x2, dt_0.95, rate_x4_dt_0.95, rate_x2_dt_0.95]
 # More seeds for the preset candidates: the replicates of one specimen are not independent
 # draws (at the reference all 8 runs of ct45s0 agree to 0.1 %, and 7 of the 8 of ct45s2 to
 # 0.3 % while the eighth takes another crack path, +17 %), so 8 of them shrink the variance of a seed's error only about 3-fold,
@@ -68,6 +68,11 @@ settings:
   damp_0.02: {knob: damping, value: 0.02, dem: {damping: 0.02}}
   damp_0.3: {knob: damping, value: 0.3, dem: {damping: 0.3}}
   rate_x4_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.2, dt_safety: 0.95}}
+  # added 2026-12-25 (third session): rate_x2, the fast preset, is 11.7x cheaper than the
+  # reference in particle-steps but 9.7-9.8x in wall time one run at a time (preset_wall.py:
+  # a run's fixed costs and its neighbour-list rebuilds, which follow the displacement, not
+  # the steps); the larger step buys the margin
+  rate_x2_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.1, dt_safety: 0.95}}
   rate_x8_dt_0.95: {knob: combination, value: 0, dem: {velocity_m_s: 0.4, dt_safety: 0.95}}
   mass_x4: {knob: mass_scaling, value: 4, dem: {mass_scaling: 4.0}}
   mass_x16: {knob: mass_scaling, value: 16, dem: {mass_scaling: 16.0}}

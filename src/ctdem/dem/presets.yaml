@@ -1,6 +1,6 @@
 # written by benchmarks/trade (select_presets); do not edit by hand
 source: benchmarks/trade/trade.csv
-table_sha256: 88b90952fc76ed4ef74bd3013dddfeefa0dac5ff23decb51ef7c6cec59b9b881
+table_sha256: 2b27e3853ba71bed732285d537824eb0f08609ea47bb8063542c3ccb12ee9e0d
 criteria:
   accurate: '|mean error sigma_max| + s.e. <= 1%, quasi-static'
   balanced: '|mean error sigma_max| + s.e. <= 3%, >= 3x cheaper than accurate, quasi-static'
@@ -109,34 +109,34 @@ presets:
           speedup: 7.06553
           n: 40
   fast:
-    setting: rate_x2
+    setting: rate_x2_dt_0.95
     dem:
       control: velocity
       damping: 0.08
-      dt_safety: 0.8
+      dt_safety: 0.95
       mass_scaling: 1.0
       velocity_m_s: 0.1
     refuses: []
     measured:
-      speedup_vs_reference: 11.647
-      err_bound_sigma_max: 0.05244
-      mean_err_sigma_max: 0.04215
-      se_err_sigma_max: 0.0103
-      max_err_sigma_max: 0.27636
-      wall_s_mean: 2.9
+      speedup_vs_reference: 13.939
+      err_bound_sigma_max: 0.04934
+      mean_err_sigma_max: 0.03452
+      se_err_sigma_max: 0.01482
+      max_err_sigma_max: 0.31691
+      wall_s_mean: 1.74
       specimens: 90
       kinds:
         ct:
           met: true
-          err_bound: 0.02035
-          mean: 0.00772
-          se: 0.01263
-          speedup: 12.04375
+          err_bound: 0.02171
+          mean: -0.00832
+          se: 0.01339
+          speedup: 14.38909
           n: 50
         random:
           met: true
-          err_bound: 0.05244
-          mean: 0.04215
-          se: 0.0103
-          speedup: 11.15209
+          err_bound: 0.04934
+          mean: 0.03452
+          se: 0.01482
+          speedup: 13.37548
           n: 40
