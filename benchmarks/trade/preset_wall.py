@@ -12,7 +12,7 @@ run repeats the trade study's sigma_max for that setting bit for bit.
 
     python benchmarks/trade/preset_wall.py ct45s0 ct45s1 rnd74s0 rnd74s1 --pairs 2
 
-(from the repository root, after the trade study; about 1 minute per CT and per random
+(from the repository root, after the trade study; about 15 s per CT and 40 s per random
 specimen and pair on the 2-core VM).
 """
 
