@@ -92,6 +92,10 @@ def measure(path: Path, nu: float) -> list:
     lo, hi = TANGENT_WINDOW
     rise = slice(0, ipk + 1)
     window = (P[rise] >= lo * P[ipk]) & (P[rise] <= hi * P[ipk])
+    if window.sum() < 3:
+        print(f"{path}: left out, {window.sum()} outputs between {lo:g} and {hi:g} P_max on "
+              f"the rising branch (P_max {P[ipk]:.3g} N at step {s['step'][ipk]})")
+        return []
     k0 = np.polyfit(v[rise][window], P[rise][window], 1)[0]
     e_tangent = factors[1.0] * 2.0 * k0 / (math.pi * L)
     rows = []
