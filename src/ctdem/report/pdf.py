@@ -338,9 +338,11 @@ of 3-D spheres and nothing in it depends on L, so under the paper's bond capacit
 stress and E scale as 1/L. A fixed L keeps sigma_max with P_max when the matrix resolution
 changes, as the paper found from d_min 0.35 to 0.10 mm (ctdem: P_max +8 %); the mean sphere
 diameter, ctdem's earlier L, moved sigma_max by 80 % there. At L = 1 mm a virtual compression
-test of the CT series' assembly gives E = 0.35 E_c (BENCHMARKS.md, paper), where the paper
-reports about 3 E_c: no L meets both that and the paper's 3.5 MPa. The peak is the sample of
-largest P; v/D and CMOD are read there.
+test of the CT series' assembly gives E = 0.35 E_c and its discs' rising branch 0.48 E_c
+(BENCHMARKS.md, paper). The paper reports about 3 E_c, but an elastic disc that stiff would
+peak at v/D <= 0.12 % under any loader 0.001 D wide or wider, not at its 0.36 %: its curves
+imply 0.3-0.75 E_c at the L of its strength, if elastic to the peak. The peak is the sample
+of largest P; v/D and CMOD are read there.
 
 Brittleness angle alpha. Least-squares line through the post-peak samples of sigma [MPa]
 against CMOD/D (per mille unless analysis.alpha_cmod_unit says percent) whose stress lies
