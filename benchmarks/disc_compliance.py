@@ -5,18 +5,18 @@ For each sim.h5, the platen displacement v at two states (``pre80`` on the risin
 (the mean ``uy`` of the spheres near the axis at y = +-rho R), and each is turned into the
 Young's modulus an elastic disc under the same arc load would need to show it:
 
-    E_rho = sigma_s g(rho) / (delta_rho / D),    g(rho) = -1/2 int_{-rho}^{rho} (s_y - nu s_x) drho'
+    E_rho = sigma_s g / (delta_rho / D),   g = -1/2 int (s_y - nu s_x) drho' between the gauges
 
 with sigma_s = 2 P / (pi D L) and (s_x, s_y) Hondros's axis stresses per unit sigma_s
-(``ctdem.analysis.elastic_disc``) for an arc of half-angle asin(b / D), b the width over
-which the specimen touches the top loader on the rising branch.
-rho = 1 is v itself.  Where E_0.5 of two sizes agree but E_1 does not, the difference lies in
-the outer half of the disc and its contact with the loaders; where E_0.5 differs, it lies in
-the material.  Also the rising branch's tangent between 10 and 40 % of P_max as E_1, v/D over
-sigma_s / E of that tangent (g(1) for an elastic disc; free of the out-of-plane length L, which
-divides both sigma_s and E), the bonds broken by each state, and the area share of aggregate in
-the disc.  (BENCHMARKS.md, paper,
-"the strain at the peak against the size".)
+(``ctdem.analysis.elastic_disc.axis_shortening``), taken between the gauges' mean positions,
+for an arc of half-angle asin(b / D), b the width over which the specimen touches the top
+loader on the rising branch; rho = 1 is v itself (E_1).  Where E_0.5 of two sizes agree but
+E_1 does not, the difference lies in the outer half of the disc and its contact with the
+loaders; where E_0.5 differs, it lies in the material.  Also: E_tan, the tangent of P(v)
+between 10 and 40 % of P_max turned into E the same way; v/D over sigma_s / E_tan (g(1) for
+an elastic disc, and free of the out-of-plane length L, which divides both sigma_s and E);
+the bonds broken by each state; the area share of aggregate in the disc (BENCHMARKS.md,
+paper, "the strain at the peak against the size").
 
     python benchmarks/disc_compliance.py results/paper/ct/D*_s0/sim.h5 --nu 0.2
 """
@@ -30,35 +30,21 @@ from pathlib import Path
 
 import numpy as np
 
-from ctdem.analysis.elastic_disc import hondros_axis_stresses
+from ctdem.analysis.elastic_disc import axis_shortening
 from ctdem.codes import PHASE_AGGREGATE
 from ctdem.formats.sim import load_sim
 
 GAUGES = (0.5, 0.9)  # rho of the interior gauges
 TANGENT_WINDOW = (0.1, 0.4)  # of P_max, on the rising branch
-# composite Gauss-Legendre along the diameter: node spacing 2e-4 R, for arcs down to b / D ~ 1e-3
-QUADRATURE_ORDER, QUADRATURE_SEGMENTS = 32, 256
-
-
-def axis_shortening_factor(rho: float, load_width_over_d: float, nu: float) -> float:
-    """g(rho): the elastic shortening between +-rho R over D, per sigma_s / E."""
-    alpha = math.asin(load_width_over_d)
-    pressure = math.pi / (2.0 * math.sin(alpha))  # per unit sigma_s = P / (pi R L)
-    base, base_weights = np.polynomial.legendre.leggauss(QUADRATURE_ORDER)
-    edges = np.linspace(-rho, rho, QUADRATURE_SEGMENTS + 1)
-    half = 0.5 * np.diff(edges)[:, None]
-    nodes = (0.5 * (edges[:-1] + edges[1:]))[:, None] + half * base
-    sx, sy = hondros_axis_stresses(nodes.ravel(), alpha, pressure)
-    return float(-0.5 * np.sum((half * base_weights).ravel() * (sy - nu * sx)))
-
-
-def gauge_uy(x, y, uy, centre, rho, radius):
-    """Mean uy of the spheres near the loaded axis at y = centre + rho R (m)."""
-    half_width = max(2.5e-3, 0.1 * radius)
-    near = (np.abs(x - centre[0]) < half_width) & (np.abs(y - centre[1] - rho * radius) < 1.5e-3)
+def gauge(x, y, uy, centre, rho, radius):
+    """Mean uy (m) and mean position over R of the spheres near the loaded axis at
+    y = centre + rho R: within 0.1 R of the axis and 0.06 R of that height (1 mm at least)."""
+    half_width, half_height = max(1e-3, 0.1 * radius), max(1e-3, 0.06 * radius)
+    dy = y - centre[1]
+    near = (np.abs(x - centre[0]) < half_width) & (np.abs(dy - rho * radius) < half_height)
     if near.sum() < 3:
-        return math.nan
-    return float(uy[near].mean())
+        return math.nan, math.nan
+    return float(uy[near].mean()), float(dy[near].mean() / radius)
 
 
 def load_width_over_d(sim, state="pre80") -> float:
@@ -86,7 +72,7 @@ def measure(path: Path, nu: float) -> list:
     area = math.pi * p["r"][mask] ** 2
     aggregate_share = float(area[p["phase"][mask] == PHASE_AGGREGATE].sum() / area.sum())
     b_over_d = load_width_over_d(sim, "pre80" if "pre80" in sim.snapshots else "peak")
-    factors = {rho: axis_shortening_factor(rho, b_over_d, nu) for rho in (*GAUGES, 1.0)}
+    factors = {rho: axis_shortening(rho, b_over_d, nu) for rho in (*GAUGES, 1.0)}
     P, v = s["P"], s["v_top"]
     ipk = int(np.argmax(P))
     lo, hi = TANGENT_WINDOW
@@ -113,12 +99,15 @@ def measure(path: Path, nu: float) -> list:
                "E_tangent_GPa": e_tangent / 1e9,
                "strain_over_sigma_E": snap.attrs["v_top"] / D / (sigma / e_tangent)}
         for rho in (*GAUGES, 1.0):
+            factor = factors[rho]
             if rho < 1.0:
-                shortening = (gauge_uy(x0, y0, uy, centre, -rho, R)
-                              - gauge_uy(x0, y0, uy, centre, rho, R))
+                (u_low, at_low), (u_high, at_high) = (gauge(x0, y0, uy, centre, side * rho, R)
+                                                      for side in (-1.0, 1.0))
+                shortening = u_low - u_high
+                factor = axis_shortening(at_high, b_over_d, nu, rho_low=at_low)
             else:
                 shortening = abs(snap.attrs["v_top"])
-            row[f"E_{rho:g}_GPa"] = sigma * factors[rho] / (shortening / D) / 1e9
+            row[f"E_{rho:g}_GPa"] = sigma * factor / (shortening / D) / 1e9
             row[f"share_{rho:g}"] = shortening / abs(snap.attrs["v_top"])
             row[f"elastic_share_{rho:g}"] = factors[rho] / factors[1.0]
         rows.append(row)
@@ -144,7 +133,7 @@ def main(argv=None) -> None:
     print(f"\nthe elastic disc (nu {args.nu:g}): v/D over sigma/E and the shares of v between "
           "+-0.9 R and +-0.5 R")
     for b_over_d in sorted({round(row["b_over_D"], 3) for row in rows}):
-        g = {rho: axis_shortening_factor(rho, b_over_d, args.nu) for rho in (*GAUGES, 1.0)}
+        g = {rho: axis_shortening(rho, b_over_d, args.nu) for rho in (*GAUGES, 1.0)}
         print(f"b/D {b_over_d:.3f}: {g[1.0]:.3f}, {g[0.9] / g[1.0]:.3f}, {g[0.5] / g[1.0]:.3f}")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))

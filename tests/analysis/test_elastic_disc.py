@@ -5,7 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from ctdem.analysis.elastic_disc import arc_load_stresses, band_energy_split, hondros_axis_stresses
+from ctdem.analysis.elastic_disc import (
+    arc_load_stresses,
+    axis_shortening,
+    band_energy_split,
+    hondros_axis_stresses,
+)
 
 SMALL = {"terms": 400, "angles": 1024, "radii": 300}
 
@@ -76,3 +81,30 @@ def test_methods_page_states_the_closed_form():
     expected = (f"holds {values[0]:.2f} (D = 50 mm) and {values[1]:.2f} (150 mm) of the rest's "
                 f"energy at b = 2.5 mm, {values[2]:.2f} and {values[3]:.2f} at b = D/4")
     assert expected in text
+
+
+@pytest.mark.parametrize("rho", [0.25, 0.5, 0.9])
+@pytest.mark.parametrize("nu", [0.2, 0.35])
+def test_a_narrow_load_shortens_the_diameter_as_two_point_loads(rho, nu):
+    # Two opposed point loads: s_y / sigma_s = 1 - 4 / (1 - rho^2), s_x / sigma_s = 1 along the
+    # axis, so the shortening between +-rho R over D is 4 artanh(rho) - (1 - nu) rho.  An arc of
+    # b / D = 1e-4 differs from it by O((b / D)^2 / (1 - rho)^2) inside the disc.
+    exact = 4.0 * math.atanh(rho) - (1.0 - nu) * rho
+    assert axis_shortening(rho, 1e-4, nu) == pytest.approx(exact, rel=1e-6)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.2, 0.4])
+def test_a_load_over_the_whole_rim_shortens_the_diameter_as_a_uniform_pressure(nu):
+    # Arcs of half-angle pi/2 are a uniform pressure p = pi sigma_s / 2 all round: s_x = s_y =
+    # -p, so the diameter shortens by p (1 - nu) / E over D.
+    got = axis_shortening(1.0, math.sin(0.5 * math.pi - 1e-6), nu)
+    assert got == pytest.approx(0.5 * math.pi * (1.0 - nu), rel=1e-5)
+
+
+def test_the_shortening_adds_up_over_adjacent_stretches_and_grows_as_the_load_narrows():
+    whole = axis_shortening(0.8, 0.1, 0.2, rho_low=-0.3)
+    parts = axis_shortening(0.2, 0.1, 0.2, rho_low=-0.3) + axis_shortening(0.8, 0.1, 0.2,
+                                                                            rho_low=0.2)
+    assert parts == pytest.approx(whole, rel=1e-12)
+    g = [axis_shortening(1.0, b, 0.2) for b in (0.5, 0.25, 0.1, 0.05, 0.02)]
+    assert all(a < b for a, b in zip(g, g[1:]))

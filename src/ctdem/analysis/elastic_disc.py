@@ -15,6 +15,9 @@ positive: sigma_rr = -p on the loaded arcs and zero elsewhere, sigma_rt = 0 on t
 Hondros's closed form along the loaded diameter (:func:`hondros_axis_stresses`) checks the
 series.  Sums over theta are fast Fourier transforms; radial integrals Gauss-Legendre.
 
+:func:`axis_shortening` integrates the strain along the loaded diameter: the elastic disc's
+displacement between two points of it, the platens' included (benchmarks/disc_compliance.py).
+
 Used to read the DEM's energy split (``ctdem.analysis.energy``): before the disc fractures,
 the share of its elastic energy inside a band about the loaded diameter is set by the load's
 spread b/D and the band's width alone (:func:`band_energy_split`), because the band holds the
@@ -27,7 +30,8 @@ import math
 
 import numpy as np
 
-__all__ = ["hondros_axis_stresses", "arc_load_stresses", "band_energy_split"]
+__all__ = ["hondros_axis_stresses", "axis_shortening", "arc_load_stresses",
+           "band_energy_split"]
 
 
 def hondros_axis_stresses(rho, alpha, pressure=1.0):
@@ -53,6 +57,51 @@ def hondros_axis_stresses(rho, alpha, pressure=1.0):
     second = np.arctan((1.0 + rho2) / (1.0 - rho2) * math.tan(alpha))
     scale = 2.0 * pressure / math.pi
     return scale * (first - second), -scale * (first + second)
+
+
+#: composite Gauss-Legendre along the diameter (node spacing 2e-4 R: arcs down to b/D ~ 1e-3)
+_AXIS_ORDER, _AXIS_SEGMENTS = 32, 256
+
+
+def axis_shortening(rho, load_width_over_d, nu, rho_low=None):
+    """Elastic shortening of the loaded diameter between two points of it, over D, per
+    sigma_s / E.
+
+    g = -1/2 int_{rho_low}^{rho} (s_y - nu s_x) drho' with Hondros's axis stresses per unit
+    sigma_s = 2 P / (pi D L) (plane stress, or the plane constants of a 2-D assembly), so that
+    the shortening is g D sigma_s / E; rho = 1 and rho_low = -1 is the platens' approach.
+
+    Parameters
+    ----------
+    rho : float
+        Upper point over R, in (-1, 1].
+    load_width_over_d : float
+        Width b of each loaded arc's chord over D, in (0, 1).
+    nu : float
+        Poisson's ratio.
+    rho_low : float, optional
+        Lower point over R (default -rho).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    Two point loads: 4 artanh(rho) - (1 - nu) rho between +-rho R.
+
+    >>> round(axis_shortening(0.5, 1e-6, 0.2), 5), round(4 * math.atanh(0.5) - 0.4, 5)
+    (1.79722, 1.79722)
+    """
+    alpha = math.asin(load_width_over_d)
+    pressure = math.pi / (2.0 * math.sin(alpha))  # per unit sigma_s = P / (pi R L)
+    low = -rho if rho_low is None else rho_low
+    base, base_weights = np.polynomial.legendre.leggauss(_AXIS_ORDER)
+    edges = np.linspace(low, rho, _AXIS_SEGMENTS + 1)
+    half = 0.5 * np.diff(edges)[:, None]
+    nodes = (0.5 * (edges[:-1] + edges[1:]))[:, None] + half * base
+    sx, sy = hondros_axis_stresses(nodes.ravel(), alpha, pressure)
+    return float(-0.5 * np.sum((half * base_weights).ravel() * (sy - nu * sx)))
 
 
 def _coefficients(alpha, pressure, terms):
