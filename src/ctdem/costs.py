@@ -22,7 +22,13 @@ estimated from the configuration alone, and simply:
   so a job is not killed at its time limit; a tighter figure would be a measured one.
 - **runtime**: ``SIMULATE_STARTUP_S + RUNTIME_SAFETY * particles * steps / throughput``, with
   the measured :data:`PARTICLE_STEPS_PER_S`, times Snakemake's ``attempt`` (a job killed at
-  its limit is retried with twice the time, and resumes from its checkpoint).
+  its limit is retried with twice the time, and resumes from its checkpoint).  A limit, not a
+  prediction.
+- **expected runtime** (the custom resource ``expected_runtime_s``, listed by a dry run):
+  ``WARM_STARTUP_S + particles * expected_steps / throughput``, the steps from the measured
+  median of the controlled displacement at the end of a test (:data:`END_STRAIN`) instead of
+  the bound; the runs it was measured on took 0.2 to 1.7 times it (BENCHMARKS.md, paper,
+  "the dry run's expected runtimes").
 - **memory**: the solver's own prediction (:func:`ctdem.memory.predict_memory_bytes`, the
   one the run checks itself against) times :data:`MEMORY_MARGIN`.
 
@@ -46,8 +52,9 @@ import yaml
 from ctdem.memory import predict_memory_bytes
 
 __all__ = ["StageCost", "STAGES", "spheres_per_solid_area", "particles", "time_step_s",
-           "steps", "simulate_threads", "simulate_mem_mb", "simulate_runtime_min",
-           "report_mem_mb", "report_runtime_min", "PARTICLE_STEPS_PER_S"]
+           "steps", "expected_steps", "simulate_threads", "simulate_mem_mb",
+           "simulate_runtime_min", "simulate_expected_runtime_s", "report_mem_mb",
+           "report_runtime_min", "PARTICLE_STEPS_PER_S"]
 
 #: Particle-steps per second of one simulate job, one thread, whole runs: the nine sample
 #: discs at 2 mm/s (`snakemake -j2`, two jobs at a time, the 2-core AMD EPYC VM; particles
@@ -60,6 +67,16 @@ RUNTIME_SAFETY = 1.5
 #: cold (measured warm: 2.5-3 s, benchmark s minus the run's wall; cold compile not measured,
 #: ctdem pack's was 25 s).
 SIMULATE_STARTUP_S = 120.0
+#: Imports, loading the specimen and the kernels from a warm Numba cache (2.5-3 s measured,
+#: above): the expected runtime's fixed part.
+WARM_STARTUP_S = 3.0
+#: The controlled displacement at the end of a whole test over D T / E (T, E of the matrix),
+#: the median of measured runs under the default bearing strips: CMOD control, rate x the
+#: run's time (the controller's target; 0.14-1.11 on the sample pipeline's ten discs of
+#: 2026-12-25, median 0.67); velocity control, the top's displacement (0.59-1.15 on the
+#: paper CT series' fourteen D50 and D150 discs, median 0.85).  The solver's bound
+#: (END_OVER_PEAK x PEAK_STRAIN_FACTOR) is 12 and 15.
+END_STRAIN = {"cmod": 0.67, "velocity": 0.85}
 #: Scene particles over pi D^2/4 times the grading's spheres per solid area: 0.882, 0.882
 #: and 0.888 on the sample's D = 30, 38, 45 mm discs (1134, 1820, 2569 particles; the
 #: D = 150 mm CT disc of BENCHMARKS.md, 28,359: 0.882), rounded up.
@@ -247,6 +264,31 @@ def steps(diameter_mm: float, config, *, random: bool = False) -> float:
                u_end_m / (rate_m_s * time_step_s(config, random=random)))
 
 
+def expected_steps(diameter_mm: float, config, *, random: bool = False) -> float:
+    """Steps the test is expected to take: ``END_STRAIN[control] D T / E / (rate dt)``, at
+    most ``dem.max_steps`` (a median of measured runs, :data:`END_STRAIN`; :func:`steps` is
+    the bound).
+
+    Parameters
+    ----------
+    diameter_mm : float
+    config : dict
+        The validated configuration.
+    random : bool
+        A random mesostructure (its time step, :func:`time_step_s`).
+
+    Returns
+    -------
+    float
+    """
+    dem, material = _dem(config), config["material"]
+    strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
+    u_end_m = END_STRAIN[dem["control"]] * 1e-3 * diameter_mm * strain
+    rate_m_s = dem[RATE_KEY[dem["control"]]]
+    return min(float(dem["max_steps"]),
+               u_end_m / (rate_m_s * time_step_s(config, random=random)))
+
+
 def simulate_threads(diameter_mm: float, config, *, random: bool = False) -> int:
     """1, or :data:`PARALLEL_THREADS` for a scene that runs the parallel kernels."""
     many = particles(diameter_mm, config, random=random) >= _dem(config)["parallel_min_particles"]
@@ -288,6 +330,28 @@ def simulate_runtime_min(diameter_mm: float, config, attempt: int = 1, *,
     work_s = (RUNTIME_SAFETY * particles(diameter_mm, config, random=random)
               * steps(diameter_mm, config, random=random))
     return math.ceil(attempt * (SIMULATE_STARTUP_S + work_s / PARTICLE_STEPS_PER_S) / 60)
+
+
+def simulate_expected_runtime_s(diameter_mm: float, config, *, random: bool = False) -> int:
+    """Expected wall time of a simulate job, seconds: ``WARM_STARTUP_S + particles
+    expected_steps / PARTICLE_STEPS_PER_S``, rounded up (one thread's throughput; what a dry
+    run lists beside the limit, :func:`simulate_runtime_min`).
+
+    Parameters
+    ----------
+    diameter_mm : float
+    config : dict
+        The validated configuration.
+    random : bool
+        A random mesostructure (:func:`particles`, :func:`expected_steps`).
+
+    Returns
+    -------
+    int
+    """
+    work = (particles(diameter_mm, config, random=random)
+            * expected_steps(diameter_mm, config, random=random))
+    return math.ceil(WARM_STARTUP_S + work / PARTICLE_STEPS_PER_S)
 
 
 def report_mem_mb(n_specimens: int) -> int:

@@ -266,6 +266,13 @@ def simulate_runtime_min(wildcards, attempt):
                                             attempt, random=SAMPLES[wildcards.sample]["random"])
 
 
+def simulate_expected_runtime_s(wildcards):
+    """Expected wall time (s) of the simulation of ``wildcards``: a dry run lists it beside
+    the limit (ctdem.costs)."""
+    return ctdem.costs.simulate_expected_runtime_s(diameter_mm(wildcards), run_config(wildcards),
+                                                   random=SAMPLES[wildcards.sample]["random"])
+
+
 def stage_runtime_min(stage):
     """The runtime (minutes) of a job of ``stage`` (ctdem.costs.STAGES), times its attempt."""
     return lambda wildcards, attempt: attempt * ctdem.costs.STAGES[stage].runtime_min

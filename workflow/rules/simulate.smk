@@ -25,6 +25,7 @@ rule simulate:
     resources:
         mem_mb=simulate_mem_mb,
         runtime=simulate_runtime_min,
+        expected_runtime_s=simulate_expected_runtime_s,
     conda:
         "../envs/ctdem.yaml"
     script:
