@@ -53,18 +53,18 @@ def test_simulate_runtime_from_particles_steps_and_the_measured_throughput(confi
 
 
 def test_expected_steps_and_runtime_from_the_measured_end_of_a_test(config):
-    # 0.67 x 0.045 m x 25 / 15000 / (0.002 m/s x 8.7429e-8 s) = 5.025e-5 / 1.74858e-10
-    assert costs.expected_steps(45, config) == pytest.approx(2.8737e5, rel=1e-4)
-    # 3 s + 2604.3 x 2.8737e5 / 1e7 = 3 + 74.84 -> 78 s
-    assert costs.simulate_expected_runtime_s(45, config) == 78
+    # 0.72 x 0.045 m x 25 / 15000 / (0.002 m/s x 8.7429e-8 s) = 5.4e-5 / 1.74858e-10
+    assert costs.expected_steps(45, config) == pytest.approx(3.0882e5, rel=1e-4)
+    # 3 s + 2604.3 x 3.0882e5 / 1e7 = 3 + 80.43 -> 84 s
+    assert costs.simulate_expected_runtime_s(45, config) == 84
     # the expectation is the bound's END_STRAIN / (END_OVER_PEAK PEAK_STRAIN_FACTOR)
     assert costs.expected_steps(45, config) / costs.steps(45, config) == pytest.approx(
-        0.67 / 12.0, rel=1e-12)
+        0.72 / 12.0, rel=1e-12)
     capped = validate_config({"dem": {"max_steps": 1000}})
     assert costs.expected_steps(45, capped) == 1000
     velocity = validate_config({"dem": {"control": "velocity", "velocity_m_s": 0.05}})
     assert costs.expected_steps(45, velocity) == pytest.approx(
-        0.85 * 0.045 * 25 / 15000 / (0.05 * 8.7429e-8), rel=1e-4)
+        0.88 * 0.045 * 25 / 15000 / (0.05 * 8.7429e-8), rel=1e-4)
 
 
 def test_simulate_memory_is_the_solvers_prediction_with_its_margin(config):

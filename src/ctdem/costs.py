@@ -27,8 +27,8 @@ estimated from the configuration alone, and simply:
 - **expected runtime** (the custom resource ``expected_runtime_s``, listed by a dry run):
   ``WARM_STARTUP_S + particles * expected_steps / throughput``, the steps from the measured
   median of the controlled displacement at the end of a test (:data:`END_STRAIN`) instead of
-  the bound; the runs it was measured on took 0.2 to 1.7 times it (BENCHMARKS.md, paper,
-  "the dry run's expected runtimes").
+  the bound; the runs it was measured on took 0.19 to 1.76 times its steps (BENCHMARKS.md,
+  paper, "the dry run's expected runtimes").
 - **memory**: the solver's own prediction (:func:`ctdem.memory.predict_memory_bytes`, the
   one the run checks itself against) times :data:`MEMORY_MARGIN`.
 
@@ -72,11 +72,11 @@ SIMULATE_STARTUP_S = 120.0
 WARM_STARTUP_S = 3.0
 #: The controlled displacement at the end of a whole test over D T / E (T, E of the matrix),
 #: the median of measured runs under the default bearing strips: CMOD control, rate x the
-#: run's time (the controller's target; 0.14-1.11 on the sample pipeline's ten discs of
-#: 2026-12-25, median 0.67); velocity control, the top's displacement (0.59-1.15 on the
-#: paper CT series' fourteen D50 and D150 discs, median 0.85).  The solver's bound
+#: run's time (the controller's target; 0.14-1.17 on the sample pipeline's eleven discs of
+#: 2026-12-25, median 0.72); velocity control, the top's displacement (0.59-1.15 on sixteen
+#: D50 and D150 discs of the paper's CT series, median 0.88).  The solver's bound
 #: (END_OVER_PEAK x PEAK_STRAIN_FACTOR) is 12 and 15.
-END_STRAIN = {"cmod": 0.67, "velocity": 0.85}
+END_STRAIN = {"cmod": 0.72, "velocity": 0.88}
 #: Scene particles over pi D^2/4 times the grading's spheres per solid area: 0.882, 0.882
 #: and 0.888 on the sample's D = 30, 38, 45 mm discs (1134, 1820, 2569 particles; the
 #: D = 150 mm CT disc of BENCHMARKS.md, 28,359: 0.882), rounded up.
