@@ -35,6 +35,11 @@ from ctdem.codes import PHASE_AGGREGATE
 from ctdem.formats.sim import load_sim
 
 GAUGES = (0.5, 0.9)  # rho of the interior gauges
+#: (state, column) summarised per diameter
+SUMMARY = (("peak", "sigma_MPa"), ("peak", "v_over_D_percent"), ("peak", "E_tangent_GPa"),
+           ("peak", "E_1_over_E_tangent"), ("peak", "strain_over_sigma_E"),
+           ("pre80", "strain_over_sigma_E"), ("pre80", "E_0.5_GPa"), ("pre80", "share_0.9"),
+           ("pre80", "share_0.5"))
 TANGENT_WINDOW = (0.1, 0.4)  # of P_max, on the rising branch
 def gauge(x, y, uy, centre, rho, radius):
     """Mean uy (m) and mean position over R of the spheres near the loaded axis at
@@ -110,6 +115,7 @@ def measure(path: Path, nu: float) -> list:
             row[f"E_{rho:g}_GPa"] = sigma * factor / (shortening / D) / 1e9
             row[f"share_{rho:g}"] = shortening / abs(snap.attrs["v_top"])
             row[f"elastic_share_{rho:g}"] = factors[rho] / factors[1.0]
+        row["E_1_over_E_tangent"] = row["E_1_GPa"] / row["E_tangent_GPa"]
         rows.append(row)
     return rows
 
@@ -135,6 +141,15 @@ def main(argv=None) -> None:
     for b_over_d in sorted({round(row["b_over_D"], 3) for row in rows}):
         g = {rho: axis_shortening(rho, b_over_d, args.nu) for rho in (*GAUGES, 1.0)}
         print(f"b/D {b_over_d:.3f}: {g[1.0]:.3f}, {g[0.9] / g[1.0]:.3f}, {g[0.5] / g[1.0]:.3f}")
+    print("\nper diameter, mean (sd; min-max) over the runs")
+    for diameter in sorted({row["D_mm"] for row in rows}):
+        for state, key in SUMMARY:
+            got = np.array([row[key] for row in rows if row["D_mm"] == diameter
+                            and row["state"] == state and np.isfinite(row[key])])
+            if got.size:
+                spread = f"{got.std(ddof=1):.3g}; " if got.size > 1 else ""
+                print(f"D {diameter:g} mm, {state}, {key}: {got.mean():.3g} ({spread}"
+                      f"{got.min():.3g}-{got.max():.3g}), {got.size} runs")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
 
