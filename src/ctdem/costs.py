@@ -240,6 +240,17 @@ def time_step_s(config, *, random: bool = False) -> float:
     return dem["dt_safety"] * DT_CRITICAL_FACTOR * d_min_m * math.sqrt(density / modulus_pa)
 
 
+def _steps_to(end_over_d_strain: float, diameter_mm: float, config, random: bool) -> float:
+    """Steps until the controlled displacement reaches ``end_over_d_strain`` D T / E, at most
+    ``dem.max_steps``."""
+    dem, material = _dem(config), config["material"]
+    strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
+    u_end_m = end_over_d_strain * 1e-3 * diameter_mm * strain
+    rate_m_s = dem[RATE_KEY[dem["control"]]]
+    return min(float(dem["max_steps"]),
+               u_end_m / (rate_m_s * time_step_s(config, random=random)))
+
+
 def steps(diameter_mm: float, config, *, random: bool = False) -> float:
     """Steps of the test, the solver's bound: ``END_OVER_PEAK peak_strain_factor D T / E /
     (rate dt)``, at most ``dem.max_steps``.
@@ -256,37 +267,15 @@ def steps(diameter_mm: float, config, *, random: bool = False) -> float:
     -------
     float
     """
-    dem, material = _dem(config), config["material"]
-    strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
-    u_end_m = END_OVER_PEAK * PEAK_STRAIN_FACTOR[dem["control"]] * 1e-3 * diameter_mm * strain
-    rate_m_s = dem[RATE_KEY[dem["control"]]]
-    return min(float(dem["max_steps"]),
-               u_end_m / (rate_m_s * time_step_s(config, random=random)))
+    factor = END_OVER_PEAK * PEAK_STRAIN_FACTOR[_dem(config)["control"]]
+    return _steps_to(factor, diameter_mm, config, random)
 
 
 def expected_steps(diameter_mm: float, config, *, random: bool = False) -> float:
     """Steps the test is expected to take: ``END_STRAIN[control] D T / E / (rate dt)``, at
-    most ``dem.max_steps`` (a median of measured runs, :data:`END_STRAIN`; :func:`steps` is
-    the bound).
-
-    Parameters
-    ----------
-    diameter_mm : float
-    config : dict
-        The validated configuration.
-    random : bool
-        A random mesostructure (its time step, :func:`time_step_s`).
-
-    Returns
-    -------
-    float
-    """
-    dem, material = _dem(config), config["material"]
-    strain = material["matrix_T_MPa"] / (material["matrix_E_GPa"] * 1e3)
-    u_end_m = END_STRAIN[dem["control"]] * 1e-3 * diameter_mm * strain
-    rate_m_s = dem[RATE_KEY[dem["control"]]]
-    return min(float(dem["max_steps"]),
-               u_end_m / (rate_m_s * time_step_s(config, random=random)))
+    most ``dem.max_steps`` (a median of measured runs, :data:`END_STRAIN`); the parameters and
+    the return value of :func:`steps`, which is the bound."""
+    return _steps_to(END_STRAIN[_dem(config)["control"]], diameter_mm, config, random)
 
 
 def simulate_threads(diameter_mm: float, config, *, random: bool = False) -> int:
