@@ -208,6 +208,24 @@ def _dry_run_outputs(results, *configfiles, config=()):
     return jobs
 
 
+def test_two_results_dirs_keep_their_own_logs(tmp_path):
+    # every job's log and benchmark file lies under its results_dir, so two studies of the
+    # same sample (the same job names) write none of each other's
+    logs = {}
+    for study in ("one", "two"):
+        results = tmp_path / study
+        done = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--forceall",
+                               "--directory", str(ROOT), "--config", f"results_dir={results}"],
+                              capture_output=True, text=True, timeout=300, cwd=ROOT)
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        logs[study] = {Path(path) for paths in re.findall(r"^\s+(?:log|benchmark): (.*)$",
+                                                          done.stdout, re.MULTILINE)
+                       for path in paths.split(", ")}
+        assert {"simulate", "analyze", "report"} <= {path.parent.name for path in logs[study]}
+        assert all(path.is_relative_to(results / "logs") for path in logs[study])
+    assert not logs["one"] & logs["two"]
+
+
 def test_sweeps_never_write_each_others_files_and_a_larger_sweep_reruns_only_the_new(tmp_path):
     results = tmp_path / "results"
     small = {"sweep": {"diameters_mm": [20], "replicates": 2, "presets": ["fast"],

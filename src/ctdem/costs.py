@@ -58,7 +58,7 @@ __all__ = ["StageCost", "STAGES", "spheres_per_solid_area", "particles", "time_s
 
 #: Particle-steps per second of one simulate job, one thread, whole runs: the nine sample
 #: discs at 2 mm/s (`snakemake -j2`, two jobs at a time, the 2-core AMD EPYC VM; particles
-#: x steps over the run loop's wall time in logs/simulate/*.log) gave 1.02e7 to 1.12e7.  The
+#: x steps over the run loop's wall time in the simulate jobs' logs) gave 1.02e7 to 1.12e7.  The
 #: solver benchmark (BENCHMARKS.md "solver") gives 1.5e7 on a quiet VM, 7e6 in its slow group.
 PARTICLE_STEPS_PER_S = 1.0e7
 #: Runtime over the measured throughput: 1 / 1.5 of it, 6.7e6, is below the slow group.

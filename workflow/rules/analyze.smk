@@ -9,7 +9,7 @@ rule analyze:
         metrics=f"{RESULTS}/{{name}}/metrics.json",
         row=f"{RESULTS}/{{name}}/metrics.csv",
     log:
-        "logs/analyze/{sample}_{name}.log",
+        f"{LOGS}/analyze/{{sample}}_{{name}}.log",
     params:
         config=lambda wildcards: {"analysis": sample_config(wildcards)["analysis"]},
     threads: 1
@@ -29,7 +29,7 @@ use rule analyze as analyze_point with:
         metrics=f"{RESULTS}/{{point}}/{{name}}/metrics.json",
         row=f"{RESULTS}/{{point}}/{{name}}/metrics.csv",
     log:
-        "logs/analyze/{sample}_{point}_{name}.log",
+        f"{LOGS}/analyze/{{sample}}_{{point}}_{{name}}.log",
 
 
 FINAL_TARGETS["analyze"] = [

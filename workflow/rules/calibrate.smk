@@ -12,7 +12,7 @@ rule calibrate_sample:
     output:
         calibration=f"{RESULTS}/calibrate/calibration.yaml",
     log:
-        "logs/calibrate/{sample}.log",
+        f"{LOGS}/calibrate/{{sample}}.log",
     params:
         config=lambda wildcards: {
             key: sample_config(wildcards)[key]

@@ -68,6 +68,9 @@ POINT_VALUES = dict(zip(POINT_NAMES, ctdem.sweep.points(config)))
 
 RESULTS_DIR = config["results_dir"]
 RESULTS = f"{RESULTS_DIR}/{{sample}}"
+# every job's log and benchmark file beside the results it belongs to: two studies of the
+# same sample in two results_dirs keep their own
+LOGS = f"{RESULTS_DIR}/logs"
 
 
 def _alternatives(names):

@@ -14,7 +14,7 @@ rule cut:
         specimen=f"{RESULTS}/specimen_{{name}}.h5",
         figure=f"{RESULTS}/specimen/specimen_{{name}}.png",
     log:
-        "logs/cut/{sample}_{name}.log",
+        f"{LOGS}/cut/{{sample}}_{{name}}.log",
     params:
         config=lambda wildcards: {
             "specimen": {

@@ -8,7 +8,7 @@ rule export:
     output:
         vtk=directory(f"{RESULTS}/{{name}}/vtk"),
     log:
-        "logs/export/{sample}_{name}.log",
+        f"{LOGS}/export/{{sample}}_{{name}}.log",
     params:
         config=lambda wildcards: {"analysis": sample_config(wildcards)["analysis"]},
     threads: 1
@@ -27,7 +27,7 @@ use rule export as export_point with:
     output:
         vtk=directory(f"{RESULTS}/{{point}}/{{name}}/vtk"),
     log:
-        "logs/export/{sample}_{point}_{name}.log",
+        f"{LOGS}/export/{{sample}}_{{point}}_{{name}}.log",
 
 
 rule export_all:

@@ -10,7 +10,7 @@ rule pack:
         grading=f"{RESULTS}/pack/grading.png",
         report=f"{RESULTS}/pack/pack_report.json",
     log:
-        "logs/pack/{sample}.log",
+        f"{LOGS}/pack/{{sample}}.log",
     params:
         config=lambda wildcards: {"pack": sample_config(wildcards)["pack"]},
     threads: 1
@@ -34,7 +34,7 @@ rule pack_seed:
         grading=f"{RESULTS}/pack/s{{seed}}/grading.png",
         report=f"{RESULTS}/pack/s{{seed}}/pack_report.json",
     log:
-        "logs/pack/{sample}_s{seed}.log",
+        f"{LOGS}/pack/{{sample}}_s{{seed}}.log",
     params:
         config=lambda wildcards: {
             "pack": dict(sample_config(wildcards)["pack"], seed=int(wildcards.seed))
@@ -58,7 +58,7 @@ rule pack_random:
         grading=f"{RESULTS}/pack/D{{diameter}}_s{{seed}}/grading.png",
         report=f"{RESULTS}/pack/D{{diameter}}_s{{seed}}/pack_report.json",
     log:
-        "logs/pack/{sample}_D{diameter}_s{seed}.log",
+        f"{LOGS}/pack/{{sample}}_D{{diameter}}_s{{seed}}.log",
     params:
         config=lambda wildcards: {
             "pack": dict(sample_config(wildcards)["pack"], seed=int(wildcards.seed))

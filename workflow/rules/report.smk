@@ -38,7 +38,7 @@ rule report:
             subcategory="{sample}",
         ),
     log:
-        "logs/report/{sample}.log",
+        f"{LOGS}/report/{{sample}}.log",
     params:
         config=lambda wildcards: {
             key: value for key, value in run_config(wildcards).items() if key != "sweep"
@@ -79,7 +79,7 @@ use rule report as report_point with:
             subcategory="{sample} {point}",
         ),
     log:
-        "logs/report/{sample}_{point}.log",
+        f"{LOGS}/report/{{sample}}_{{point}}.log",
 
 
 rule size_effect:
@@ -89,7 +89,7 @@ rule size_effect:
         table=f"{RESULTS_DIR}/size_effect.csv",
         replicates=f"{RESULTS_DIR}/replicates.csv",
     log:
-        "logs/report/size_effect.log",
+        f"{LOGS}/report/size_effect.log",
     params:
         origins=run_origins(),
         config={"report": config["report"]},

@@ -18,7 +18,7 @@ rule segment:
         aggregates=f"{RESULTS}/segment/aggregates.csv",
         **({"model": f"{RESULTS}/segment/model.joblib"} if SEGMENT_TRAINS else {}),
     log:
-        "logs/segment/{sample}.log",
+        f"{LOGS}/segment/{{sample}}.log",
     params:
         config={"segment": config["segment"]},
         pixel_size_mm=lambda wildcards: sample_of(wildcards)["pixel_size_mm"],

@@ -14,9 +14,9 @@ rule simulate:
     output:
         sim=f"{RESULTS}/{{name}}/sim.h5",
     log:
-        "logs/simulate/{sample}_{name}.log",
+        f"{LOGS}/simulate/{{sample}}_{{name}}.log",
     benchmark:
-        "logs/simulate/{sample}_{name}.benchmark.tsv"
+        f"{LOGS}/simulate/{{sample}}_{{name}}.benchmark.tsv"
     params:
         config=lambda wildcards: {
             key: run_config(wildcards)[key] for key in ("material", "dem")
@@ -36,6 +36,6 @@ use rule simulate as simulate_point with:
     output:
         sim=f"{RESULTS}/{{point}}/{{name}}/sim.h5",
     log:
-        "logs/simulate/{sample}_{point}_{name}.log",
+        f"{LOGS}/simulate/{{sample}}_{{point}}_{{name}}.log",
     benchmark:
-        "logs/simulate/{sample}_{point}_{name}.benchmark.tsv"
+        f"{LOGS}/simulate/{{sample}}_{{point}}_{{name}}.benchmark.tsv"

@@ -16,7 +16,7 @@ checkpoint spares:
     output:
         spares=f"{RESULTS}/spares/round{{round}}.json",
     log:
-        "logs/spares/{sample}_round{round}.log",
+        f"{LOGS}/spares/{{sample}}_round{{round}}.log",
     params:
         config=lambda wildcards: {
             "specimen": SPECIMEN_CONFIG[wildcards.sample]["specimen"],
