@@ -322,22 +322,10 @@ def simulate_runtime_min(diameter_mm: float, config, attempt: int = 1, *,
 
 
 def simulate_expected_runtime_s(diameter_mm: float, config, *, random: bool = False) -> int:
-    """Expected wall time of a simulate job, seconds: ``WARM_STARTUP_S + particles
+    """Expected wall time of a simulate job, whole seconds: ``WARM_STARTUP_S + particles
     expected_steps / PARTICLE_STEPS_PER_S``, rounded up (one thread's throughput; what a dry
-    run lists beside the limit, :func:`simulate_runtime_min`).
-
-    Parameters
-    ----------
-    diameter_mm : float
-    config : dict
-        The validated configuration.
-    random : bool
-        A random mesostructure (:func:`particles`, :func:`expected_steps`).
-
-    Returns
-    -------
-    int
-    """
+    run lists beside the limit, :func:`simulate_runtime_min`); the parameters of
+    :func:`expected_steps`."""
     work = (particles(diameter_mm, config, random=random)
             * expected_steps(diameter_mm, config, random=random))
     return math.ceil(WARM_STARTUP_S + work / PARTICLE_STEPS_PER_S)
