@@ -12,7 +12,8 @@ segment:
   min_void_diameter_mm: 1.0
 
 # Stage 2 and 3 (ctdem.pack, ctdem.specimen): the sample's 50 x 60 mm field gives discs up to
-# 45 mm; three replicates of each diameter, loaded along the slice's axes at 0, 60 and 120 deg.
+# 45 mm; three replicates of each diameter, replicate k loaded along the axis at 60 k deg and
+# cut from the matrix packed with seed pack.seed + k around the same grains: no two share one.
 pack:
   seed: 0
   matrix_grading:                 # share of the solid area; linear in d inside each class
@@ -24,6 +25,7 @@ pack:
 specimen:
   diameters_mm: [30, 38, 45]      # D = 25 mm (2.5 x the longest grain) did not split centrally
   replicates: 3
+  replicate_seeds: distinct       # replicate k: axis at k 180/n deg, pack seed k (BENCHMARKS.md)
   spares: 2                       # a disc that does not split from its centre is replaced
   loading: strips                 # bearing strips of width D/4: the discs split in the centre
   cmod_kind: areas

@@ -53,6 +53,7 @@ pack:
 specimen:
   diameters_mm: [50, 150]
   replicates: 3
+  replicate_seeds: null           # the axes 0, 60, 120 deg of one matrix (as measured so far)
   spares: 2                       # a disc that does not split from its centre is replaced
   loading: strips
   cmod_kind: areas

@@ -42,7 +42,8 @@ def _disc(D, rng, r):
 
 
 def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_mm=0.02,
-             snap_back=False, fpz_width_mm=3.9, crack_x_mm=0.0, samples=300, seed=0,
+             snap_back=False, fpz_width_mm=3.9, crack_x_mm=0.0, crack_theta_deg=0.0,
+             samples=300, seed=0,
              pre_peak_fraction=0.4, residual_share=0.002, stop_reason=STOP_CRITERION,
              breaks=None, r_mm=None):
     """Write a synthetic ``sim.h5`` and return the known answers.
@@ -61,7 +62,10 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
     snap_back : bool
         Whether v falls back after the peak (a CMOD-controlled snap-back).
     fpz_width_mm, crack_x_mm : float
-        Width and x-position of the linear displacement ramp across the crack.
+        Width and x-position at mid-height of the linear displacement ramp across the crack.
+    crack_theta_deg : float
+        Inclination of the crack (and of its band of broken bonds) from the loaded diameter:
+        it runs along x = crack_x + tan(theta) y.
     samples : int
         Series length; CMOD grows linearly in time.
     pre_peak_fraction : float
@@ -132,7 +136,8 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
     # Bonds that break: those in the crack band, from the centre outwards.
     mx = 0.5 * (x0[bi] + x0[bj])
     my = 0.5 * (y0[bi] + y0[bj])
-    band = np.abs(mx - crack_x_mm / 1e3) < 0.5 * fpz_width_mm / 1e3
+    slope = math.tan(math.radians(crack_theta_deg))
+    band = np.abs(mx - slope * my - crack_x_mm / 1e3) < 0.5 * fpz_width_mm / 1e3
     order = np.argsort(np.abs(my[band]))
     rank = np.empty(order.size)
     rank[order] = (np.arange(order.size) + 0.5) / order.size
@@ -187,7 +192,7 @@ def make_sim(path, *, D_mm=50.0, L_mm=1.0, P_max=400.0, cmod_peak_mm=0.01, soft_
     # Displacement field: elastic stretch + a ramp of width w across the crack.
     w = fpz_width_mm / 1e3
     xc = crack_x_mm / 1e3
-    ramp = np.clip(2.0 * (x0 - xc) / w, -1.0, 1.0)
+    ramp = np.clip(2.0 * (x0 - slope * y0 - xc) / w, -1.0, 1.0)
     opening = np.maximum(cmod - c_pk, 0.0) + 0.02 * c_pk * (cmod / c_pk).clip(0, 1)
     datasets = {
         "series/step": (step, "1"), "series/t": (t, "s"), "series/v_top": (v, "m"),

@@ -164,7 +164,8 @@ def test_a_slurm_dry_run_of_a_200_simulation_sweep_asks_the_cost_models_resource
     stdout = _slurm_dry_run(tmp_path, SWEEP)
     counts = {row[0]: int(row[1]) for row in map(str.split, stdout.splitlines())
               if len(row) == 2 and row[1].isdigit()}
-    assert counts["total"] == 458 and counts["cut"] == 50
+    # config/config.yaml gives each replicate its own matrix: 9 more packs for 10 replicates
+    assert counts["total"] == 467 and counts["cut"] == 50 and counts["pack_seed"] == 9
     assert counts["simulate_point"] == counts["analyze_point"] == 200
     assert counts["report_point"] == 4 and counts["size_effect"] == 1
     assert "simulate" not in counts  # no run outside the sweep's points
@@ -187,7 +188,7 @@ def test_a_slurm_dry_run_of_a_200_simulation_sweep_asks_the_cost_models_resource
         assert int(resources["runtime"]) == ctdem.costs.simulate_runtime_min(
             d, point_configs[point]), (point, name)
     assert {threads for threads, _, _ in jobs.values()} == {1, 2}  # D = 70 mm runs in parallel
-    runtimes = {point: int(jobs[(point, "D45_a036_s0")][1]["runtime"]) for point in folders}
+    runtimes = {point: int(jobs[(point, "D45_a036_s2")][1]["runtime"]) for point in folders}
     assert runtimes["preset~fast_material~paper"] < runtimes["preset~accurate_material~paper"]
     assert runtimes["preset~accurate_material~paper"] < \
         runtimes["preset~accurate_material~stiff-itz"]  # stiffer ITZ, smaller time step
@@ -254,7 +255,7 @@ def test_sweeps_never_write_each_others_files_and_a_larger_sweep_reruns_only_the
     sims = sorted(str(path.relative_to(results)) for path in rerun if path.name == "sim.h5")
     assert sims == sorted(f"mortar/{point}/{name}/sim.h5"
                           for point in ("preset~fast_material~paper", "preset~none_material~paper")
-                          for name in ("D20_a000_s0", "D20_a090_s0", "D30_a000_s0", "D30_a090_s0")
+                          for name in ("D20_a000_s0", "D20_a090_s1", "D30_a000_s0", "D30_a090_s1")
                           if (point, name[:3]) != ("preset~fast_material~paper", "D20"))
     assert {rule for rule, _ in after if rule.startswith("cut")} == {"cut"}
     assert sum(rule == "cut" for rule, _ in after) == 2  # D30 only: D20 is cut for both
@@ -282,7 +283,7 @@ def test_the_slices_of_one_scan_are_samples_of_one_series_with_a_report_each(tmp
     outputs = {path for _, paths in jobs for path in paths}
     for k in (20, 60, 100):
         assert f"{tmp_path}/results/scan-z{k:03d}/report.pdf" in outputs
-        assert f"{tmp_path}/results/scan-z{k:03d}/D30_a090_s0/sim.h5" in outputs
+        assert f"{tmp_path}/results/scan-z{k:03d}/D30_a090_s1/sim.h5" in outputs
     assert rules.count("size_effect") == 1
 
 

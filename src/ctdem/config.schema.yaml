@@ -506,7 +506,8 @@ properties:
         description: >
           Loading axis of each replicate, counter-clockwise from the slice's vertical, in
           [0, 180) to 0.01 degree: the disc is cut at the same place and turned so that this
-          diameter is loaded; null = k 180/n (or 0 with replicate_centers_mm).
+          diameter is loaded; null = k 180/n (or 0 with replicate_centers_mm or
+          replicate_seeds).
         type: [array, "null"]
         items: {type: number, minimum: 0, exclusiveMaximum: 180}
         default: null
@@ -514,9 +515,14 @@ properties:
         description: >
           Pack seed of the assembly each replicate is cut from: another seed packs another
           matrix around the same grains (the workflow packs assembly_s<seed>.h5 for each seed
-          other than pack.seed); null = pack.seed for every replicate.
-        type: [array, "null"]
-        items: {type: integer, minimum: 0}
+          other than pack.seed); null = pack.seed for every replicate; distinct = pack.seed + k
+          for replicate k, a matrix of its own each (the angles then follow their rule, k
+          180/n, unless replicate_angles_deg gives them).
+        oneOf:
+          - type: "null"
+          - {type: string, enum: [distinct]}
+          - type: array
+            items: {type: integer, minimum: 0}
         default: null
       replicate_centers_mm:
         description: >
@@ -1085,8 +1091,10 @@ properties:
         description: >
           The FPZ is the ramp of a least-squares fit
           ux = a + b x + c y + (J + K y) ramp((x - xc) / w) over the mid-height strip, loose
-          particles left out; the jump counts only if it explains at least this share of the
-          variance the uniform part leaves (else the width is NaN: no localized zone).
+          particles left out (vertical, or along the median line of the bonds broken in the
+          strip, x - s y for x, where that explains more); the jump counts only if it
+          explains at least this share of the variance the uniform part leaves (else the
+          width is NaN: no localized zone).
         type: number
         minimum: 0
         exclusiveMaximum: 1

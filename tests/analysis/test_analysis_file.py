@@ -62,6 +62,26 @@ def test_metrics_match_the_constructed_answers(sims, tmp_path, which):
     assert float(row["energy_shares_peak_elastic"]) == pytest.approx(shares["elastic"])
 
 
+@pytest.mark.parametrize("theta_deg", [25.0, -20.0])
+def test_an_inclined_crack_is_measured_along_its_broken_bonds(sims, tmp_path, theta_deg):
+    """A 1.5 mm zone crossing the mid-height strip at theta, its bonds broken along it
+    (spheres of 1 mm, as the sample's mortar): the FPZ is measured along the bonds'
+    inclination and has the width built in, where a vertical ramp sees it spread over the
+    3.6-4.7 mm it travels across the strip; a vertical crack keeps a vertical zone."""
+    known = make_sim(tmp_path / "inclined.h5", D_mm=50.0, fpz_width_mm=1.5, crack_x_mm=1.0,
+                     crack_theta_deg=theta_deg, r_mm=0.5, seed=5)
+    m = ctdem.analysis.run(known["path"], tmp_path / "m.json", defaults())
+    assert m["fpz"]["bonds_inclination_deg"] == pytest.approx(theta_deg, abs=2.0)
+    assert m["fpz"]["inclination_deg"] == pytest.approx(theta_deg, abs=1.0)
+    assert m["fpz_width_mm"] == pytest.approx(1.5, abs=0.15)
+    assert m["fpz"]["centre_mm"] == pytest.approx(1.0, abs=0.15)
+    assert m["failure"]["opening_centre_mm"] == pytest.approx(1.0, abs=0.15)
+    end = m["crack_displacements"]["end"]
+    assert end["tangential_mm"] == pytest.approx(0.15 * end["normal_mm"], rel=0.02)
+    vertical = ctdem.analysis.run(sims[0]["path"], tmp_path / "v.json", defaults())
+    assert vertical["fpz"]["inclination_deg"] == 0.0
+
+
 def test_absorbed_released_follow_the_band_fractions(sims, tmp_path):
     known = sims[0]
     m = ctdem.analysis.run(known["path"], tmp_path / "m.json", defaults())

@@ -144,6 +144,44 @@ def test_a_zone_wider_than_a_quarter_of_d_is_found_and_a_smooth_field_is_not():
     assert res["located"] and math.isnan(res["width_m"])
 
 
+def test_an_inclined_crack_widens_a_vertical_ramp_and_its_own_slope_recovers_the_width():
+    """A sharp zone 1.5 mm wide crossing the 10 mm strip at 25 degrees: a vertical ramp sees
+    it spread over about the 4.7 mm it travels across the strip; the ramp along the crack's
+    own slope (dx/dy) finds the width and the centre at mid-height built in."""
+    rng = np.random.default_rng(6)
+    D, J, w, xc = 0.04, 2e-5, 0.0015, 0.001
+    slope = math.tan(math.radians(25.0))
+    x, y = _strip_particles(rng, D)
+    ux = 2e-4 * x + J * fpz.ramp_basis(x - slope * y, xc, w) + rng.normal(0, 0.03 * J, x.size)
+    vertical = fpz.fpz_from_jump(x, y, ux, D, strip_m=0.01, bin_m=5e-4)
+    inclined = fpz.fpz_from_jump(x, y, ux, D, strip_m=0.01, bin_m=5e-4, slope=slope)
+    assert vertical["width_m"] > 2.5 * w
+    assert inclined["width_m"] == pytest.approx(w, abs=2.5e-4)
+    assert inclined["centre_m"] == pytest.approx(xc, abs=2e-4)
+    assert inclined["explained"] > vertical["explained"] + 0.05
+    uy = -1e-3 * y + 4e-6 * fpz.ramp_basis(x - slope * y, xc, w)
+    moved = fpz.crack_displacements(x, y, ux, uy, centre_m=xc, width_m=w, strip_m=0.01,
+                                    slope=slope)
+    assert moved["tangential_m"] == pytest.approx(4e-6, rel=1e-6)
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, 20.0, -32.5])
+def test_crack_slope_is_the_median_line_of_the_broken_bonds(theta_deg):
+    """Bonds broken along x = 2 mm + tan(theta) y, scattered by a grain's size, with a
+    quarter of them elsewhere (other cracks, the band's edge): the slope is the crack's."""
+    rng = np.random.default_rng(7)
+    y = rng.uniform(-0.005, 0.005, 120)
+    x = 0.002 + math.tan(math.radians(theta_deg)) * y + rng.normal(0, 2e-4, y.size)
+    stray = rng.random(y.size) < 0.25
+    x[stray] = rng.uniform(-0.008, 0.012, stray.sum())
+    far = np.r_[x, rng.uniform(0.02, 0.03, 40)]          # beyond the band: not counted
+    slope = fpz.crack_slope(far, np.r_[y, rng.uniform(-0.005, 0.005, 40)], strip_m=0.01,
+                            centre_m=0.002, half_band_m=0.01)
+    assert math.degrees(math.atan(slope)) == pytest.approx(theta_deg, abs=2.0)
+    assert fpz.crack_slope(x[:4], y[:4], strip_m=0.01, centre_m=0.002,
+                           half_band_m=0.01) is None
+
+
 def test_fpz_is_nan_without_a_jump():
     rng = np.random.default_rng(2)
     D = 0.05

@@ -135,6 +135,21 @@ def test_seeds_name_other_matrices_around_the_same_grains():
         specimen_names(_config(diameters_mm=[20], replicates=3, replicate_seeds=[1, 2]))
 
 
+def test_distinct_seeds_give_each_replicate_its_own_axis_and_matrix_for_any_n():
+    """replicate_seeds: distinct is replicate k at k 180/n degrees from pack seed + k, so
+    raising the replicates needs no longer lists; one replicate keeps its plain name."""
+    config = _config(diameters_mm=[20, 30], replicates=[3, 1], replicate_seeds="distinct")
+    config["pack"]["seed"] = 5
+    assert specimen_names(config) == ["D20_a000_s5", "D20_a060_s6", "D20_a120_s7", "D30"]
+    assert pack_seeds(config) == [6, 7]
+    ten = _config(diameters_mm=[20], replicates=10, replicate_seeds="distinct")
+    assert [(r.angle_deg, r.seed) for r in map(parse_name, specimen_names(ten))] == \
+        [(18.0 * k, k) for k in range(10)]
+    listed = _config(diameters_mm=[20], replicates=2, replicate_angles_deg=[30, 45],
+                     replicate_seeds="distinct")
+    assert specimen_names(listed) == ["D20_a030_s0", "D20_a045_s1"]
+
+
 def test_auto_centres_lie_inside_the_field_centre_first():
     field = [0.0, 0.0, 50e-3, 60e-3]
     centres = auto_centers(field, 45e-3, 5e-3)

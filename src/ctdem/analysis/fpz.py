@@ -20,12 +20,20 @@ Method (the same words are in the report and in the config schema):
 4. The jump counts only if ``J > 0``, the ramp explains at least ``threshold`` of the
    variance left by the uniform part alone, and ``w`` stays below the search bound;
    otherwise the width is NaN (no localized zone).
+5. A crack that crosses the strip at an angle shows in a vertical ramp as wide as the
+   distance it travels across the strip.  Its inclination is read from where it is: the
+   median line ``x = x_c + s y`` through the midpoints of the bonds broken by that state in
+   the strip (:func:`crack_slope`).  The fit is repeated in the sheared coordinate
+   ``x - s y`` (``ramp(x - s y)``: the zone runs along the crack, ``w`` is still its
+   horizontal width at mid-height) and kept where it explains more than the vertical ramp
+   (:func:`zone_fit`).  The inclination is not fitted to ux: over all angles that turns two
+   parallel cracks into one inclined sharp one (BENCHMARKS.md).
 
 The crack opening (normal, omega) and sliding (tangential, delta) at any state are the
 jumps ``J`` of ux and of uy at mid-height, fitted with the same basis and the zone
-(``xc``, ``w``) found at the FPZ state.  The broken-bond band is the width between the
-``q`` and ``1 - q`` quantiles of the x of the broken bonds' midpoints in the same strip,
-divided by ``1 - 2 q`` (exact for a uniform band).
+(``xc``, ``w`` and its inclination) found at the FPZ state.  The broken-bond band is the
+width between the ``q`` and ``1 - q`` quantiles of the x of the broken bonds' midpoints in
+the same strip, divided by ``1 - 2 q`` (exact for a uniform band).
 """
 
 from __future__ import annotations
@@ -34,13 +42,18 @@ import math
 
 import numpy as np
 
-__all__ = ["WIDTH_BOUND_OVER_D", "ramp_basis", "fit_jump", "fpz_from_jump",
-           "crack_displacements", "broken_bond_band"]
+__all__ = ["WIDTH_BOUND_OVER_D", "CRACK_SLOPE_BOUND_DEG", "ramp_basis", "fit_jump",
+           "fpz_from_jump", "crack_slope", "zone_fit", "crack_displacements",
+           "broken_bond_band"]
 
 #: The widest ramp searched, over D.  A ramp the search would take wider is a smooth field,
 #: not a localized zone.  D/4 cut off zones the fit finds inside D/3 and D/2 alike on the
 #: sample's D = 30 mm discs, whose grains reach 10 mm (an 8.5 mm zone: BENCHMARKS.md).
 WIDTH_BOUND_OVER_D = 1.0 / 3.0
+
+#: The steepest crack inclination :func:`crack_slope` searches, from the loaded diameter
+#: (degrees); the sample's discs cross the strip at up to 31 degrees (BENCHMARKS.md).
+CRACK_SLOPE_BOUND_DEG = 45.0
 
 
 def ramp_basis(x, xc, w):
@@ -120,7 +133,7 @@ def _search(x, y, u, diameter_m, half_m, bin_m):
 
 
 def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge=0.05,
-                  loose=6.0):
+                  loose=6.0, slope=0.0):
     """Width of the localized zone from the jump of ux across mid-height.
 
     Parameters
@@ -140,6 +153,9 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
     loose : float
         A particle is loose, and left out, when its residual exceeds this many robust
         standard deviations and the jump itself.
+    slope : float
+        Inclination of the zone, dx/dy: the ramp is fitted in ``x - slope y``, so the
+        width and the centre are those at mid-height (0: a vertical zone).
 
     Returns
     -------
@@ -158,7 +174,7 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
            "located": False}
     if sel.sum() < 8:
         return out
-    x, y, u = x0[sel], y0[sel], ux[sel]
+    x, y, u = x0[sel] - slope * y0[sel], y0[sel], ux[sel]
     kept = np.ones(x.size, dtype=bool)
     for _ in range(4):
         (sse, xc, w, jump), total, at_bound = _search(x[kept], y[kept], u[kept], diameter_m,
@@ -180,8 +196,83 @@ def fpz_from_jump(x0, y0, ux, diameter_m, *, strip_m, bin_m, threshold=0.5, edge
     return out
 
 
-def crack_displacements(x0, y0, ux, uy, *, centre_m, width_m, strip_m):
-    """Crack opening and sliding at mid-height across a known zone.
+def crack_slope(mid_x, mid_y, *, strip_m, centre_m, half_band_m, min_bonds=5):
+    """Inclination dx/dy of the crack in the mid-height strip, from its broken bonds.
+
+    The median line ``x = c + s y`` through the midpoints of the broken bonds in the strip
+    within ``half_band_m`` of ``centre_m``: least absolute deviations over slopes every half
+    degree up to :data:`CRACK_SLOPE_BOUND_DEG` (``c`` the median of ``x - s y`` for each).
+
+    Parameters
+    ----------
+    mid_x, mid_y : (B,) array_like
+        Initial midpoints of the broken bonds (m).
+    strip_m : float
+        Height of the mid-height strip (m).
+    centre_m, half_band_m : float
+        The bonds taken lie within ``half_band_m`` of ``x = centre_m`` (m).
+    min_bonds : int
+        Fewer bonds give None.
+
+    Returns
+    -------
+    float or None
+        ``s``; None with fewer than ``min_bonds`` bonds.
+    """
+    mid_x, mid_y = (np.asarray(a, dtype=float) for a in (mid_x, mid_y))
+    sel = (np.abs(mid_y) < 0.5 * strip_m) & (np.abs(mid_x - centre_m) < half_band_m)
+    if sel.sum() < min_bonds:
+        return None
+    x, y = mid_x[sel], mid_y[sel]
+    slopes = np.tan(np.radians(np.arange(-CRACK_SLOPE_BOUND_DEG, CRACK_SLOPE_BOUND_DEG + 0.25,
+                                         0.5)))
+    sheared = x[None, :] - slopes[:, None] * y[None, :]
+    cost = np.abs(sheared - np.median(sheared, axis=1, keepdims=True)).sum(axis=1)
+    return float(slopes[int(np.argmin(cost))])
+
+
+def zone_fit(x0, y0, ux, diameter_m, *, bond_mid_x, bond_mid_y, strip_m, bin_m,
+             threshold=0.5):
+    """The localized zone, vertical or along the crack.
+
+    :func:`fpz_from_jump` with a vertical zone; then the inclination of the broken bonds
+    in the strip within D/4 of that zone's centre (:func:`crack_slope`) and the zone along
+    it, kept where it explains more than the vertical one.
+
+    Parameters
+    ----------
+    x0, y0, ux, diameter_m, strip_m, bin_m, threshold
+        As :func:`fpz_from_jump`.
+    bond_mid_x, bond_mid_y : (B,) array_like or None
+        Initial midpoints of the bonds broken at this state (m); None: vertical only.
+
+    Returns
+    -------
+    dict
+        :func:`fpz_from_jump`'s, with ``inclination_deg`` of the zone kept (0: vertical) and
+        ``bonds_inclination_deg`` of the bonds (None without them or with fewer than five).
+    """
+    def fit(slope):
+        return fpz_from_jump(x0, y0, ux, diameter_m, strip_m=strip_m, bin_m=bin_m,
+                             threshold=threshold, slope=slope)
+
+    best, slope = fit(0.0), None
+    if bond_mid_x is not None:
+        centre = best["centre_m"] if math.isfinite(best["centre_m"]) else 0.0
+        slope = crack_slope(bond_mid_x, bond_mid_y, strip_m=strip_m, centre_m=centre,
+                            half_band_m=0.25 * diameter_m)
+    bonds_deg = None if slope is None else math.degrees(math.atan(slope))
+    inclination = 0.0
+    if slope:
+        inclined = fit(slope)
+        if inclined["explained"] > best["explained"]:
+            best, inclination = inclined, bonds_deg
+    return {**best, "inclination_deg": inclination, "bonds_inclination_deg": bonds_deg}
+
+
+def crack_displacements(x0, y0, ux, uy, *, centre_m, width_m, strip_m, slope=0.0):
+    """Crack opening and sliding at mid-height across a known zone (inclined by ``slope``,
+    dx/dy, as in :func:`fpz_from_jump`).
 
     Returns
     -------
@@ -193,8 +284,9 @@ def crack_displacements(x0, y0, ux, uy, *, centre_m, width_m, strip_m):
     sel = np.abs(y0) < 0.5 * strip_m
     if sel.sum() < 8 or not math.isfinite(width_m):
         return {"normal_m": math.nan, "tangential_m": math.nan}
-    normal, _ = fit_jump(x0[sel], y0[sel], ux[sel], centre_m, width_m)
-    tangential, _ = fit_jump(x0[sel], y0[sel], uy[sel], centre_m, width_m)
+    x = x0[sel] - slope * y0[sel]
+    normal, _ = fit_jump(x, y0[sel], ux[sel], centre_m, width_m)
+    tangential, _ = fit_jump(x, y0[sel], uy[sel], centre_m, width_m)
     return {"normal_m": normal, "tangential_m": tangential}
 
 

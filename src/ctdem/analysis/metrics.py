@@ -107,18 +107,34 @@ class Context:
     def jump_at(self, state):
         """The jump of ux across mid-height at snapshot ``state`` (m,
         :func:`ctdem.analysis.fpz.fpz_from_jump` with the analysis options), fitted once per
-        state; None when that snapshot has no ux."""
+        state; None when that snapshot has no ux.  The zone is vertical, or along the bonds
+        broken by that state in the strip within D/4 of the vertical zone where that
+        explains more (:func:`ctdem.analysis.fpz.zone_fit`): ``inclination_deg`` of the
+        zone (0 vertical) and ``bonds_inclination_deg`` of the bonds (None with fewer than
+        five)."""
         if state not in self._jumps:
             shot, mask, opts = self.sim.snapshots.get(state), self.mask, self.options
             jump = None
             if shot is not None and "ux" in shot.data:
-                x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
-                jump = fpz.fpz_from_jump(x0[mask], y0[mask], shot.data["ux"][mask],
-                                         self.diameter_m, strip_m=self.strip_m,
-                                         bin_m=opts["fpz_bin_mm"] / 1e3,
-                                         threshold=opts["fpz_threshold"])
+                x0, y0 = self.sim.particles["x0"][mask], self.sim.particles["y0"][mask]
+                mid_x, mid_y = self.broken_midpoints(shot)
+                jump = fpz.zone_fit(x0, y0, shot.data["ux"][mask], self.diameter_m,
+                                    bond_mid_x=mid_x, bond_mid_y=mid_y, strip_m=self.strip_m,
+                                    bin_m=opts["fpz_bin_mm"] / 1e3,
+                                    threshold=opts["fpz_threshold"])
             self._jumps[state] = jump
         return self._jumps[state]
+
+    def broken_midpoints(self, shot):
+        """Initial midpoints (m) of the bonds broken by snapshot ``shot``; (None, None)
+        without bond states."""
+        b = self.sim.bonds
+        if "bond_state" not in shot.data or "i" not in b:
+            return None, None
+        x0, y0 = self.sim.particles["x0"], self.sim.particles["y0"]
+        broken = np.asarray(shot.data["bond_state"]) > 0
+        i, j = b["i"][broken], b["j"][broken]
+        return 0.5 * (x0[i] + x0[j]), 0.5 * (y0[i] + y0[j])
 
     @functools.cached_property
     def fpz_jump(self) -> dict:
@@ -130,7 +146,8 @@ class Context:
                         self.options["fpz_state"])
             return {"width_m": math.nan, "centre_m": math.nan, "left_m": math.nan,
                     "right_m": math.nan, "jump_m": math.nan, "explained": math.nan,
-                    "particles": 0, "located": False}
+                    "particles": 0, "located": False, "inclination_deg": 0.0,
+                    "bonds_inclination_deg": None}
         return jump
 
     @functools.cached_property
@@ -269,21 +286,19 @@ def states_and_forces(c: Context) -> dict:
 
 def process_zone(c: Context) -> dict:
     """FPZ width from the displacement jump, its fit, and the broken bonds' band."""
-    opts, jump, shot, b = c.options, c.fpz_jump, c.fpz_snapshot, c.sim.bonds
+    opts, jump, shot = c.options, c.fpz_jump, c.fpz_snapshot
     zone = {(k[:-2] + "_mm" if k.endswith("_m") else k): (val * 1e3 if k.endswith("_m") else val)
             for k, val in jump.items()}
     zone["method"] = ("least-squares ramp fit of ux over the mid-height strip "
                       f"(height {opts['fpz_strip_mm']} mm, grid {opts['fpz_bin_mm']} mm, "
                       f"explained share >= {opts['fpz_threshold']}; loose particles, off the "
-                      f"fit by more than 6 robust sd and the jump, left out) at {opts['fpz_state']}")
+                      f"fit by more than 6 robust sd and the jump, left out; vertical, or "
+                      f"along the broken bonds in the strip where that explains more) at "
+                      f"{opts['fpz_state']}")
     band_w = {"width_m": math.nan, "bonds": 0}
-    if shot is not None and "bond_state" in shot.data and "i" in b:
-        x0, y0 = c.sim.particles["x0"], c.sim.particles["y0"]
-        i, j = b["i"], b["j"]
-        mx, my = 0.5 * (x0[i] + x0[j]), 0.5 * (y0[i] + y0[j])
-        broken = np.asarray(shot.data["bond_state"]) > 0
-        band_w = fpz.broken_bond_band(mx[broken], my[broken], strip_m=c.strip_m,
-                                      q=opts["fpz_quantile"])
+    mid_x, mid_y = c.broken_midpoints(shot) if shot is not None else (None, None)
+    if mid_x is not None:
+        band_w = fpz.broken_bond_band(mid_x, mid_y, strip_m=c.strip_m, q=opts["fpz_quantile"])
     return {"fpz_state": opts["fpz_state"], "fpz_width_mm": jump["width_m"] * 1e3, "fpz": zone,
             "fpz_bond_band_mm": band_w["width_m"] * 1e3, "fpz_bond_band_bonds": band_w["bonds"]}
 
@@ -299,7 +314,8 @@ def crack_displacements(c: Context) -> dict:
             continue
         d = fpz.crack_displacements(x0[mask], y0[mask], shot.data["ux"][mask],
                                     shot.data["uy"][mask], centre_m=jump["centre_m"],
-                                    width_m=jump["width_m"], strip_m=c.strip_m)
+                                    width_m=jump["width_m"], strip_m=c.strip_m,
+                                    slope=math.tan(math.radians(jump["inclination_deg"])))
         crack[name] = {"v_over_D": states[name]["v_over_D"],
                        "normal_mm": d["normal_m"] * 1e3, "tangential_mm": d["tangential_m"] * 1e3}
     return {"crack_displacements": crack}

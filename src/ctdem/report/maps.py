@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 from matplotlib.collections import EllipseCollection, LineCollection
-from matplotlib.patches import Rectangle
+from matplotlib.patches import Polygon
 
 from ctdem.report.canvas import add_caption, new_figure
 
@@ -102,19 +102,25 @@ def _deformed(spec, magnification):
         fpz = spec.metrics.get("fpz") or {}
         if name == spec.metrics.get("fpz_state") and fpz.get("width_mm") is not None:
             strip = (spec.metrics.get("analysis_options") or {}).get("fpz_strip_mm", 10.0)
-            ax.add_patch(Rectangle((fpz["left_mm"], -0.5 * strip), fpz["width_mm"], strip,
-                                   facecolor="c", alpha=0.35, edgecolor="c"))
+            # the zone at mid-height, along its inclination (0: vertical) across the strip
+            dx = 0.5 * strip * math.tan(math.radians(fpz.get("inclination_deg") or 0.0))
+            left, right = fpz["left_mm"], fpz["right_mm"]
+            ax.add_patch(Polygon([(left - dx, -0.5 * strip), (right - dx, -0.5 * strip),
+                                  (right + dx, 0.5 * strip), (left + dx, 0.5 * strip)],
+                                 closed=True, facecolor="c", alpha=0.35, edgecolor="c"))
         P = float(shot.attrs.get("P", math.nan))
         _frame(ax, D_mm, f"{name}: P = {P:.0f} N, displacements x {mag:.0f}")
     fig.suptitle(f"Deformed specimen and cracks, {spec.name} (paper Figs. 6 and 16)")
     fw = spec.metrics.get("fpz_width_mm")
+    tilt = (spec.metrics.get("fpz") or {}).get("inclination_deg") or 0.0
+    along = f", along the broken bonds at {tilt:.0f} deg from the loaded diameter" if tilt else ""
     caption = (f"Specimen {spec.label} at 0.8 P_max after the peak and at the end; the part of "
                f"the displacements that differs from the best-fit uniform deformation is "
                f"magnified (factor in the titles), so cracks open visibly. Black: aggregates "
                f"(rigid clusters), grey: "
                f"cement matrix, white: voids, blue: loading bodies, cyan lines: broken bonds, "
-               f"cyan box: localized zone (FPZ) at mid-height, width "
-               f"{'n/a' if fw is None else f'{fw:.2f} mm'} from the displacement jump.")
+               f"cyan band: localized zone (FPZ) at mid-height, width "
+               f"{'n/a' if fw is None else f'{fw:.2f} mm'} from the displacement jump{along}.")
     add_caption(fig, caption)
     return [(f"fig16_deformed_{spec.label}", fig, caption)]
 

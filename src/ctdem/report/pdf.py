@@ -356,8 +356,12 @@ FPZ width. Particles in the mid-height strip |y| < fpz_strip_mm/2 (central 90 % 
 ux fitted by least squares as a + b x + c y + (J + K y) ramp((x - xc)/w), the ramp rising
 linearly over the width w (K: the halves turn apart); xc and w searched on a grid of
 fpz_bin_mm, then ten times finer. Loose particles (residual above 6 robust sd and above J)
-are left out and the fit repeated. w is the FPZ width when J > 0, w < D/3 and the ramp
-explains at least fpz_threshold of the non-uniform variance.
+are left out and the fit repeated. A crack crossing the strip at an angle looks to a vertical
+ramp as wide as its travel across the strip: the fit is repeated along the median line of the
+bonds broken in the strip (ramp((x - s y - xc)/w), s from their least-absolute-deviation line)
+and kept where it explains more (inclination_deg in metrics.json; w stays the width along x
+at mid-height). w is the FPZ width when J > 0, w < D/3 and the ramp explains at least
+fpz_threshold of the non-uniform variance.
 Cross-check: the q..1-q spread of the broken bonds' midpoints in the strip / (1 - 2q).
 Crack opening and sliding: the jumps J of ux and uy across the same zone at each state.
 

@@ -8,7 +8,9 @@ another seed packs another matrix around the same grains).  Angles, centres and 
 from ``specimen.replicate_angles_deg``, ``specimen.replicate_centers_mm`` and
 ``specimen.replicate_seeds`` where the configuration gives them (one entry per replicate; a
 centre or seed list alone keeps the angle 0), else from the rule: angles 0, 180/n,
-2 180/n, ... degrees at the one centre and seed.
+2 180/n, ... degrees at the one centre, and seed ``pack.seed`` for every replicate, or
+``pack.seed + k`` for replicate k with ``replicate_seeds: distinct`` (a matrix of its own
+each).
 
 A specimen is named by what made it, ``D45_a060_s0`` (D in mm, angle in degrees, seed),
 with ``_c1`` before the seed when the centres vary; one replicate at angle 0 of the
@@ -32,6 +34,8 @@ __all__ = ["Replicate", "NAME_PATTERN", "specimen_name", "parse_name", "replicat
 
 HALF_TURN_DEG = 180.0
 """A disc loaded along a diameter is the same test after half a turn: angles lie in [0, 180)."""
+#: ``specimen.replicate_seeds`` for a matrix of its own for each replicate: pack.seed + k.
+DISTINCT_SEEDS = "distinct"
 
 ANGLE_DECIMALS = 2
 """Decimals of an angle in a name; the name carries the angle exactly (0.01 degree)."""
@@ -113,7 +117,7 @@ def _count(spec_cfg, position):
 def _listed(spec_cfg, key, n):
     """The per-replicate list ``specimen.<key>`` (None when not given), checked to hold n."""
     values = spec_cfg[key]
-    if values is None or values == "auto":
+    if values is None or isinstance(values, str):  # a rule: "auto" centres, "distinct" seeds
         return values
     if len(values) < n:
         raise InputError(None, f"specimen.{key}", f"{len(values)} entries for {n} replicates",
@@ -144,9 +148,14 @@ def replicates_of(spec_cfg, pack_seed, position) -> list[Replicate]:
     angles = _listed(spec_cfg, "replicate_angles_deg", n)
     centres = _listed(spec_cfg, "replicate_centers_mm", n)
     seeds = _listed(spec_cfg, "replicate_seeds", n)
-    if angles is None and centres is None and seeds is None:
+    if angles is None and centres is None and seeds in (None, DISTINCT_SEEDS):
         angles = [round(k * HALF_TURN_DEG / n, ANGLE_DECIMALS) for k in range(n)]
-    seeds = [int(pack_seed)] * n if seeds is None else [int(seed) for seed in seeds]
+    if seeds is None:
+        seeds = [int(pack_seed)] * n
+    elif seeds == DISTINCT_SEEDS:
+        seeds = [int(pack_seed) + k for k in range(n)]
+    else:
+        seeds = [int(seed) for seed in seeds]
     if (n == 1 and centres is None and not (angles[0] if angles is not None else 0.0)
             and seeds[0] == int(pack_seed)):
         return [Replicate(diameter)]
