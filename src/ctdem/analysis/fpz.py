@@ -205,10 +205,8 @@ def crack_slope(mid_x, mid_y, *, strip_m, centre_m, half_band_m, min_bonds=5):
 
     Parameters
     ----------
-    mid_x, mid_y : (B,) array_like
-        Initial midpoints of the broken bonds (m).
-    strip_m : float
-        Height of the mid-height strip (m).
+    mid_x, mid_y, strip_m
+        As :func:`broken_bond_band`.
     centre_m, half_band_m : float
         The bonds taken lie within ``half_band_m`` of ``x = centre_m`` (m).
     min_bonds : int
