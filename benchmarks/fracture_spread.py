@@ -8,9 +8,10 @@ shares of the external work W (``/series/energy_band``, ``/series/energy_rest``)
 over P_max; and how the energy of the bonds broken in tension spreads about the crack.  A bond
 that breaks in tension at its capacity F_t holds F_t^2 / (2 kn) of normal elastic energy
 (the tangential part at the break is not in the file, so this is a lower bound per bond, used
-only for shares).  The crack line is the FPZ zone of metrics.json (``fpz.centre_mm`` and
-``fpz.inclination_deg`` at mid-height); shares are those of the bonds whose initial midpoint
-lies within 2, 5 and 10 mm of it, and within 0.2 R of the poles (the loader zones).
+only for shares).  The crack's path is the median x of the bonds broken in tension in each
+row of y 2.5 mm high (within D/4 of the loaded diameter), so it follows a crack that winds
+or turns; shares are those of the bonds whose initial midpoint lies within 2, 5 and 10 mm of
+it in x, and within 0.2 R of the poles (the loader zones).
 
     python benchmarks/fracture_spread.py results/paper/ct/D*/sim.h5
 """
@@ -19,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 import h5py
@@ -28,6 +28,22 @@ import numpy as np
 from ctdem.codes import BREAK_TENSION
 
 HALF_WIDTHS_MM = (2.0, 5.0, 10.0)
+ROW_M = 2.5e-3  # height of the rows of the crack's path
+
+
+def crack_path(broken_x, broken_y, y, radius, row=ROW_M):
+    """x of the crack's path at each y: the median x of the broken bonds within R/2 of the
+    loaded diameter in the row of ``y`` (rows ``row`` high; a row with none takes the
+    nearest row's)."""
+    near = np.abs(broken_x) < 0.5 * radius
+    edges = np.arange(-radius, radius + row, row)
+    rows = np.clip(np.digitize(broken_y[near], edges) - 1, 0, edges.size - 2)
+    filled = {k: float(np.median(broken_x[near][rows == k])) for k in np.unique(rows)}
+    keys = np.array(sorted(filled))
+    centres = np.array([filled[k] for k in keys])
+    wanted = np.clip(np.digitize(y, edges) - 1, 0, edges.size - 2)
+    nearest = keys[np.abs(wanted[:, None] - keys[None, :]).argmin(axis=1)]
+    return centres[np.searchsorted(keys, nearest)]
 
 
 def spread(sim_path):
@@ -50,11 +66,8 @@ def spread(sim_path):
     my = 0.5 * (y0[bonds["i"]] + y0[bonds["j"]])
     tension = (bonds["break_step"] >= 0) & (bonds["break_mode"] == BREAK_TENSION)
     energy = np.where(tension, bonds["tensile_strength"] ** 2 / (2.0 * bonds["kn"]), 0.0)
-    zone = metrics.get("fpz") or {}
-    centre = (zone.get("centre_mm") or 0.0) / 1e3
-    slope = math.tan(math.radians(zone.get("inclination_deg") or 0.0))
-    distance = np.abs(mx - (centre + slope * my))
     radius = 0.5e-3 * metrics["D_mm"]
+    distance = np.abs(mx - crack_path(mx[tension], my[tension], my, radius))
     total = float(energy.sum())
     return {"disc": sim_path.parent.name, "D_mm": metrics["D_mm"],
             "failure_mode": metrics["failure_mode"],
