@@ -5,8 +5,7 @@ a sharp crack that crosses the strip at an angle as a zone as wide as the horizo
 the crack travels across the strip.  For each sim.h5, at the FPZ state, this script sets side
 by side: the vertical ramp (``ctdem.analysis.fpz.fpz_from_jump``); the inclination of the
 broken bonds in the strip (``crack_slope``) and the zone the analysis keeps
-(``zone_fit``: vertical, or inclined within a few degrees of the bonds where that explains
-more); and, the alternative not taken, the ramp inclined at whatever angle explains ux best,
+(``zone_fit``: vertical, or along the bonds where that explains more); and, the alternative not taken, the ramp inclined at whatever angle explains ux best,
 searched every 2.5 degrees up to 35 degrees with no regard to the bonds.
 Prints one row per disc; ``--json`` writes them.
 
@@ -23,19 +22,20 @@ from pathlib import Path
 import numpy as np
 
 from ctdem.analysis import fpz
+from ctdem.analysis.metrics import Context
+from ctdem.config import defaults
 from ctdem.formats.sim import load_sim
 
-STRIP_M = 0.010  # the default analysis.fpz_strip_mm
-BIN_M = 0.0005  # the default analysis.fpz_bin_mm
 SLOPES = np.tan(np.radians(np.arange(-35.0, 35.1, 2.5)))  # theta -35 to 35 deg
 
 
-def inclined_fit(x0, y0, ux, diameter_m, slopes=SLOPES):
-    """The ramp fit of :func:`ctdem.analysis.fpz.fpz_from_jump` in coordinates ``x - s y``
-    for each slope ``s``; the fit with the largest explained share and its slope."""
+def inclined_fit(x0, y0, ux, diameter_m, options, slopes=SLOPES):
+    """The ramp fit of :func:`ctdem.analysis.fpz.fpz_from_jump` (with the analysis
+    ``options``) for each slope ``s``; the fit with the largest explained share and its slope."""
     best = None
     for s in slopes:
-        fit = fpz.fpz_from_jump(x0 - s * y0, y0, ux, diameter_m, strip_m=STRIP_M, bin_m=BIN_M)
+        fit = fpz.fpz_from_jump(x0, y0, ux, diameter_m, strip_m=options["fpz_strip_mm"] / 1e3,
+                                bin_m=options["fpz_bin_mm"] / 1e3, slope=s)
         explained = fit["explained"] if math.isfinite(fit["explained"]) else -math.inf
         if best is None or explained > best[1]["explained"]:
             best = (float(s), dict(fit, explained=explained))
@@ -43,20 +43,16 @@ def inclined_fit(x0, y0, ux, diameter_m, slopes=SLOPES):
 
 
 def disc_row(path, state):
-    """One disc's vertical, kept and ux-only zones at ``state``."""
-    sim = load_sim(path)
+    """One disc's vertical, kept (the analysis' own, ``Context.jump_at``) and ux-only zones
+    at ``state``, with the default analysis options."""
+    sim, options = load_sim(path), defaults()["analysis"]
+    context = Context(sim, options)
     mask, d = sim.specimen_mask, sim.diameter_m
-    x0, y0 = sim.particles["x0"], sim.particles["y0"]
-    shot = sim.snapshots[state]
-    ux = shot.data["ux"][mask]
-    vertical = fpz.fpz_from_jump(x0[mask], y0[mask], ux, d, strip_m=STRIP_M, bin_m=BIN_M)
-    b = sim.bonds
-    broken = np.asarray(shot.data["bond_state"]) > 0
-    mx = 0.5 * (x0[b["i"]] + x0[b["j"]])[broken]
-    my = 0.5 * (y0[b["i"]] + y0[b["j"]])[broken]
-    kept = fpz.zone_fit(x0[mask], y0[mask], ux, d, bond_mid_x=mx, bond_mid_y=my,
-                        strip_m=STRIP_M, bin_m=BIN_M)
-    slope, ux_only = inclined_fit(x0[mask], y0[mask], ux, d)
+    x0, y0 = sim.particles["x0"][mask], sim.particles["y0"][mask]
+    ux = sim.snapshots[state].data["ux"][mask]
+    _, vertical = inclined_fit(x0, y0, ux, d, options, slopes=(0.0,))
+    kept = context.jump_at(state)
+    slope, ux_only = inclined_fit(x0, y0, ux, d, options)
     return {"disc": Path(path).parent.name, "D_mm": d * 1e3, "state": state,
             "vertical_width_mm": vertical["width_m"] * 1e3,
             "vertical_explained": vertical["explained"],

@@ -22,10 +22,10 @@ import argparse
 import json
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 from ctdem.codes import BREAK_TENSION
+from ctdem.formats.sim import load_sim
 
 HALF_WIDTHS_MM = (2.0, 5.0, 10.0)
 ROW_M = 2.5e-3  # height of the rows of the crack's path
@@ -38,35 +38,27 @@ def crack_path(broken_x, broken_y, y, radius, row=ROW_M):
     near = np.abs(broken_x) < 0.5 * radius
     edges = np.arange(-radius, radius + row, row)
     rows = np.clip(np.digitize(broken_y[near], edges) - 1, 0, edges.size - 2)
-    filled = {k: float(np.median(broken_x[near][rows == k])) for k in np.unique(rows)}
-    keys = np.array(sorted(filled))
-    centres = np.array([filled[k] for k in keys])
+    filled = np.unique(rows)
+    medians = np.array([np.median(broken_x[near][rows == k]) for k in filled])
     wanted = np.clip(np.digitize(y, edges) - 1, 0, edges.size - 2)
-    nearest = keys[np.abs(wanted[:, None] - keys[None, :]).argmin(axis=1)]
-    return centres[np.searchsorted(keys, nearest)]
+    return medians[np.abs(wanted[:, None] - filled[None, :]).argmin(axis=1)]
 
 
 def spread(sim_path):
     """One disc's row (see the module's docstring)."""
     sim_path = Path(sim_path)
+    sim = load_sim(sim_path)
     metrics = json.loads(sim_path.with_name("metrics.json").read_text())
-    with h5py.File(sim_path, "r") as h5:
-        x0, y0 = h5["particles/x0"][:], h5["particles/y0"][:]
-        bonds = {k: h5[f"bonds/{k}"][:] for k in ("i", "j", "kn", "tensile_strength",
-                                                  "break_mode", "break_step")}
-        work = float(h5["series/energy/W"][-1])
-        p = h5["series/P"][:]
-        ledger = {}
-        for region in ("band", "rest"):
-            g = h5[f"series/energy_{region}"]
-            ledger[region] = {"damping": float(g["damping"][-1]) / work,
-                              "removed": float(g["removed_tensile"][-1]
-                                               + g["removed_shear"][-1]) / work}
-    mx = 0.5 * (x0[bonds["i"]] + x0[bonds["j"]])
-    my = 0.5 * (y0[bonds["i"]] + y0[bonds["j"]])
-    tension = (bonds["break_step"] >= 0) & (bonds["break_mode"] == BREAK_TENSION)
-    energy = np.where(tension, bonds["tensile_strength"] ** 2 / (2.0 * bonds["kn"]), 0.0)
-    radius = 0.5e-3 * metrics["D_mm"]
+    x0, y0, b = sim.particles["x0"], sim.particles["y0"], sim.bonds
+    work, p = float(sim.energy["W"][-1]), sim.series["P"]
+    ledger = {region: {"damping": float(terms["damping"][-1]) / work,
+                       "removed": float(terms["removed_tensile"][-1]
+                                        + terms["removed_shear"][-1]) / work}
+              for region, terms in (("band", sim.energy_band), ("rest", sim.energy_rest))}
+    mx, my = 0.5 * (x0[b["i"]] + x0[b["j"]]), 0.5 * (y0[b["i"]] + y0[b["j"]])
+    tension = (b["break_step"] >= 0) & (b["break_mode"] == BREAK_TENSION)
+    energy = np.where(tension, b["tensile_strength"] ** 2 / (2.0 * b["kn"]), 0.0)
+    radius = 0.5 * sim.diameter_m
     distance = np.abs(mx - crack_path(mx[tension], my[tension], my, radius))
     total = float(energy.sum())
     return {"disc": sim_path.parent.name, "D_mm": metrics["D_mm"],
